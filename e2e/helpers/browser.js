@@ -1,0 +1,68 @@
+import { chromium } from 'playwright-core';
+import { mkdtemp, rm, mkdir } from 'node:fs/promises';
+import { existsSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+/** Where e2e screenshots go (git-ignored). */
+export const ARTIFACTS = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../artifacts');
+
+export const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
+
+/** Launch flags that work headless on this kind of machine (see docs/testing.md). */
+export const CHROMIUM_ARGS = [
+  '--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+  '--autoplay-policy=no-user-gesture-required', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+];
+
+/**
+ * One simulated user = one browser process (two pages in one process throttle each other).
+ * @param {object} [opts]
+ * @param {string[]} [opts.extraArgs] e.g. fake-microphone flags
+ * @param {{width:number,height:number}} [opts.viewport={width:1280,height:720}]
+ * @returns {Promise<{browser, context, page, consoleErrors:string[], close:() => Promise<void>}>}
+ */
+export async function launchUser({ extraArgs = [], viewport = { width: 1280, height: 720 } } = {}) {
+  if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: run npm test (it installs Debian's chromium)`);
+  const userDataDir = await mkdtemp(path.join(os.tmpdir(), 'cyberspace-chromium-'));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: [...CHROMIUM_ARGS, ...extraArgs],
+    ignoreDefaultArgs: ['--mute-audio'],
+    viewport,
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const consoleErrors = [];
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(`pageerror: ${e.message}`));
+  return {
+    browser: context,
+    context,
+    page,
+    consoleErrors,
+    async close() {
+      await context.close().catch(() => {});
+      await rm(userDataDir, { recursive: true, force: true });
+    },
+  };
+}
+
+/** Saves a screenshot under e2e/artifacts/<name>.png and returns its path. */
+export async function screenshot(page, name) {
+  await mkdir(ARTIFACTS, { recursive: true });
+  const file = path.join(ARTIFACTS, `${name}.png`);
+  await page.screenshot({ path: file });
+  return file;
+}
+
+/**
+ * Polls `fn` in the page until it returns a truthy value (a wait on a condition, never a sleep).
+ * @returns {Promise<any>} the truthy value
+ */
+export async function waitForState(page, predicateSource, { timeoutMs = 15000, arg } = {}) {
+  const handle = await page.waitForFunction(predicateSource, arg, { timeout: timeoutMs, polling: 50 });
+  return handle.jsonValue();
+}

@@ -1,0 +1,487 @@
+/**
+ * The cyberspace wire protocol: one binary layout shared by the browser, the server and the tests.
+ *
+ * Every WebSocket frame is binary and starts with one byte, the protocol version, followed by one or
+ * more messages. Each message is `type (u8) | length (u16 LE) | payload (length bytes)`. The server
+ * bundles all messages for one recipient into one frame every `bundleIntervalMs`. The full byte
+ * layout is documented in docs/protocol.md; this module is its single implementation.
+ *
+ * Works unchanged in Node (Buffer is a Uint8Array) and in the browser.
+ * @module protocol/wire
+ */
+
+/** Protocol version carried in byte 0 of every frame. */
+export const PROTOCOL_VERSION = 1;
+
+/** Bytes before the first message: the version byte. */
+export const FRAME_HEADER_BYTES = 1;
+/** Bytes of a message header: type (u8) + payload length (u16 LE). */
+export const MESSAGE_HEADER_BYTES = 3;
+/** Largest payload one message can carry (u16 length). */
+export const MAX_MESSAGE_PAYLOAD = 0xffff;
+
+/** Message types. Client-to-server (C2S) and server-to-client (S2C) share one numbering. */
+export const MsgType = Object.freeze({
+  /** C2S: room, name, initial position, heading and emotion. */
+  JOIN: 0x01,
+  /** S2C: your id, limits and the room snapshot. */
+  WELCOME: 0x02,
+  /** S2C: a user record (same layout as in the snapshot). */
+  PEER_JOINED: 0x03,
+  /** S2C: user id. */
+  PEER_LEFT: 0x04,
+  /** C2S: position + heading. S2C: sender id + the same. */
+  STATE: 0x05,
+  /** C2S: emotion, intensity and optional AU weights. S2C: sender id + the same. */
+  EXPRESSION: 0x06,
+  /** Reserved (issue: voice to mouth): capture time + 13 quantised mouth values, vowel, energy. */
+  MOUTH: 0x07,
+  /** Reserved (issue: voices through the room): capture time + one Opus packet. */
+  AUDIO: 0x08,
+  /** S2C: error code and message, sent just before the server closes the connection. */
+  ERROR: 0x09,
+  /** C2S: client clock (f64 ms). S2C PONG echoes it with the server clock. */
+  PING: 0x0a,
+  /** S2C: echoed client clock + server clock (f64 ms each). */
+  PONG: 0x0b,
+});
+
+/** Emotions in wire order; the index is the emotion id on the wire. */
+export const EMOTIONS = Object.freeze(['neutral', 'anger', 'sadness', 'happiness', 'disgust', 'surprise', 'fear']);
+/** Emotion id by name. */
+export const EmotionId = Object.freeze(Object.fromEntries(EMOTIONS.map((name, i) => [name, i])));
+
+/**
+ * Default limits. The server enforces them before buffering; the welcome message tells the client
+ * the values in force. Every option is documented in docs/protocol.md.
+ */
+export const DEFAULT_LIMITS = Object.freeze({
+  /** Largest client frame in bytes (checked by ws from the frame header, before buffering). */
+  maxFrameBytes: 16 * 1024,
+  /** Users per room. */
+  maxUsersPerRoom: 256,
+  /** Sustained messages per second per client (token bucket). */
+  maxMessagesPerSecond: 300,
+  /** Token bucket burst, in messages. */
+  messageBurst: 600,
+  /** Longest display name, in characters (after trimming). */
+  maxNameLength: 32,
+  /** Longest room name, in characters. */
+  maxRoomNameLength: 64,
+  /** A connection that has not joined within this time is closed. */
+  joinTimeoutMs: 10000,
+  /** Server bundles each recipient's messages every this many ms. */
+  bundleIntervalMs: 20,
+  /** A recipient whose socket buffers more than this is skipped for droppable traffic. */
+  softBufferedBytes: 256 * 1024,
+  /** A recipient whose socket buffers more than this is closed with ERR_SLOW_CLIENT. */
+  hardBufferedBytes: 4 * 1024 * 1024,
+  /** Coordinates must stay within +-worldExtent metres on x and z. */
+  worldExtent: 10000,
+});
+
+/**
+ * Protocol errors: stable string code, numeric code on the wire, and the WebSocket close status.
+ * Close statuses 4000-4999 are application-defined (RFC 6455 §7.4.2); oversized frames use the
+ * standard 1009 "message too big" because ws rejects them from the frame header before buffering.
+ */
+export const ErrorCode = Object.freeze({
+  ERR_MALFORMED_FRAME: { id: 1, status: 4001, text: 'frame is not a valid sequence of messages' },
+  ERR_UNSUPPORTED_VERSION: { id: 2, status: 4002, text: 'unsupported protocol version' },
+  ERR_FRAME_TOO_LARGE: { id: 3, status: 1009, text: 'frame exceeds maxFrameBytes' },
+  ERR_UNKNOWN_TYPE: { id: 4, status: 4004, text: 'unknown message type' },
+  ERR_BAD_PAYLOAD: { id: 5, status: 4005, text: 'payload does not match its message type' },
+  ERR_NOT_JOINED: { id: 6, status: 4006, text: 'message sent before JOIN' },
+  ERR_ALREADY_JOINED: { id: 7, status: 4007, text: 'JOIN sent twice' },
+  ERR_ROOM_FULL: { id: 8, status: 4008, text: 'room has reached maxUsersPerRoom' },
+  ERR_RATE_LIMITED: { id: 9, status: 4009, text: 'more messages than maxMessagesPerSecond' },
+  ERR_NAME_INVALID: { id: 10, status: 4010, text: 'name is empty, too long or has control characters' },
+  ERR_ROOM_INVALID: { id: 11, status: 4011, text: 'room name is empty, too long or has characters other than A-Z a-z 0-9 _ -' },
+  ERR_TEXT_FRAME: { id: 12, status: 4012, text: 'text frames are not accepted; the protocol is binary' },
+  ERR_JOIN_TIMEOUT: { id: 13, status: 4013, text: 'no JOIN within joinTimeoutMs' },
+  ERR_SLOW_CLIENT: { id: 14, status: 4014, text: 'client reads too slowly; outbound buffer over hardBufferedBytes' },
+  ERR_BAD_VALUE: { id: 15, status: 4015, text: 'value out of range (non-finite or outside the world)' },
+  ERR_DIRECTION: { id: 16, status: 4016, text: 'message type may not be sent by a client' },
+});
+
+/** Error code name by numeric id. */
+export const ErrorCodeById = Object.freeze(
+  Object.fromEntries(Object.entries(ErrorCode).map(([name, e]) => [e.id, name])),
+);
+/** Error code name by close status (4xxx and 1009). */
+export const ErrorCodeByStatus = Object.freeze(
+  Object.fromEntries(Object.entries(ErrorCode).map(([name, e]) => [e.status, name])),
+);
+
+/** A protocol violation with a stable `code` (e.g. 'ERR_BAD_PAYLOAD'). */
+export class ProtocolError extends Error {
+  /**
+   * @param {keyof typeof ErrorCode} code
+   * @param {string} [detail] what exactly was wrong
+   */
+  constructor(code, detail) {
+    const entry = ErrorCode[code];
+    if (!entry) throw new TypeError(`unknown protocol error code ${code}`);
+    super(detail ? `${code}: ${entry.text} (${detail})` : `${code}: ${entry.text}`);
+    this.name = 'ProtocolError';
+    this.code = code;
+    this.status = entry.status;
+    this.detail = detail ?? '';
+  }
+}
+
+const textEncoder = new TextEncoder();
+const textDecoder = new TextDecoder('utf-8', { fatal: true });
+
+/** Sizes of fixed payloads. */
+export const STATE_BYTES = 16; // x, y, z, heading as f32
+export const USER_ID_BYTES = 4;
+
+/**
+ * Growable little-endian byte writer.
+ */
+export class ByteWriter {
+  /** @param {number} [capacity=256] */
+  constructor(capacity = 256) {
+    this.bytes = new Uint8Array(capacity);
+    this.view = new DataView(this.bytes.buffer);
+    this.length = 0;
+  }
+  /** @param {number} n bytes about to be written */
+  reserve(n) {
+    if (this.length + n <= this.bytes.length) return;
+    let cap = this.bytes.length * 2;
+    while (cap < this.length + n) cap *= 2;
+    const next = new Uint8Array(cap);
+    next.set(this.bytes.subarray(0, this.length));
+    this.bytes = next;
+    this.view = new DataView(next.buffer);
+  }
+  u8(v) { this.reserve(1); this.view.setUint8(this.length, v); this.length += 1; return this; }
+  u16(v) { this.reserve(2); this.view.setUint16(this.length, v, true); this.length += 2; return this; }
+  u32(v) { this.reserve(4); this.view.setUint32(this.length, v, true); this.length += 4; return this; }
+  f32(v) { this.reserve(4); this.view.setFloat32(this.length, v, true); this.length += 4; return this; }
+  f64(v) { this.reserve(8); this.view.setFloat64(this.length, v, true); this.length += 8; return this; }
+  /** @param {Uint8Array} b */
+  raw(b) { this.reserve(b.length); this.bytes.set(b, this.length); this.length += b.length; return this; }
+  /** UTF-8 string with a u8 byte-length prefix (at most 255 bytes). */
+  str8(s) {
+    const b = textEncoder.encode(s);
+    if (b.length > 255) throw new RangeError(`string of ${b.length} bytes exceeds 255`);
+    return this.u8(b.length).raw(b);
+  }
+  /** @returns {Uint8Array} a view of what was written */
+  finish() { return this.bytes.subarray(0, this.length); }
+}
+
+/**
+ * Bounds-checked little-endian reader over one payload. Reading past the end throws
+ * ERR_BAD_PAYLOAD, so a truncated message can never be half-applied.
+ */
+export class ByteReader {
+  /** @param {Uint8Array} bytes */
+  constructor(bytes) {
+    this.bytes = bytes;
+    this.view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+    this.offset = 0;
+  }
+  need(n, what) {
+    if (this.offset + n > this.bytes.length) {
+      throw new ProtocolError('ERR_BAD_PAYLOAD', `truncated ${what}: need ${n} bytes at offset ${this.offset}, payload has ${this.bytes.length}`);
+    }
+  }
+  u8(what = 'u8') { this.need(1, what); return this.view.getUint8(this.offset++); }
+  u16(what = 'u16') { this.need(2, what); const v = this.view.getUint16(this.offset, true); this.offset += 2; return v; }
+  u32(what = 'u32') { this.need(4, what); const v = this.view.getUint32(this.offset, true); this.offset += 4; return v; }
+  f32(what = 'f32') { this.need(4, what); const v = this.view.getFloat32(this.offset, true); this.offset += 4; return v; }
+  f64(what = 'f64') { this.need(8, what); const v = this.view.getFloat64(this.offset, true); this.offset += 8; return v; }
+  raw(n, what = 'bytes') { this.need(n, what); const b = this.bytes.subarray(this.offset, this.offset + n); this.offset += n; return b; }
+  str8(what = 'string') {
+    const n = this.u8(`${what} length`);
+    const b = this.raw(n, what);
+    try { return textDecoder.decode(b); } catch { throw new ProtocolError('ERR_BAD_PAYLOAD', `${what} is not valid UTF-8`); }
+  }
+  get remaining() { return this.bytes.length - this.offset; }
+  /** Throws when bytes are left over: every payload has an exact layout. */
+  end(what) {
+    if (this.offset !== this.bytes.length) {
+      throw new ProtocolError('ERR_BAD_PAYLOAD', `${what}: ${this.bytes.length - this.offset} unexpected trailing bytes`);
+    }
+  }
+}
+
+/**
+ * Encodes one message (header + payload).
+ * @param {number} type a MsgType value
+ * @param {Uint8Array} payload
+ * @returns {Uint8Array}
+ */
+export function encodeMessage(type, payload) {
+  if (payload.length > MAX_MESSAGE_PAYLOAD) throw new RangeError(`payload of ${payload.length} bytes exceeds ${MAX_MESSAGE_PAYLOAD}`);
+  const out = new Uint8Array(MESSAGE_HEADER_BYTES + payload.length);
+  out[0] = type;
+  out[1] = payload.length & 0xff;
+  out[2] = payload.length >>> 8;
+  out.set(payload, MESSAGE_HEADER_BYTES);
+  return out;
+}
+
+/**
+ * Joins encoded messages into one frame: version byte + messages.
+ * @param {Uint8Array[]} messages outputs of encodeMessage
+ * @returns {Uint8Array}
+ */
+export function encodeFrame(messages) {
+  let total = FRAME_HEADER_BYTES;
+  for (const m of messages) total += m.length;
+  const out = new Uint8Array(total);
+  out[0] = PROTOCOL_VERSION;
+  let o = FRAME_HEADER_BYTES;
+  for (const m of messages) { out.set(m, o); o += m.length; }
+  return out;
+}
+
+/**
+ * Splits a frame into messages without copying payloads.
+ * @param {Uint8Array} frame
+ * @returns {{type:number, payload:Uint8Array}[]}
+ * @throws {ProtocolError} ERR_MALFORMED_FRAME or ERR_UNSUPPORTED_VERSION
+ */
+export function decodeFrame(frame) {
+  if (frame.length < FRAME_HEADER_BYTES + MESSAGE_HEADER_BYTES) {
+    throw new ProtocolError('ERR_MALFORMED_FRAME', `frame of ${frame.length} bytes is shorter than one message header`);
+  }
+  if (frame[0] !== PROTOCOL_VERSION) {
+    throw new ProtocolError('ERR_UNSUPPORTED_VERSION', `got version ${frame[0]}, this server speaks ${PROTOCOL_VERSION}`);
+  }
+  const messages = [];
+  let o = FRAME_HEADER_BYTES;
+  while (o < frame.length) {
+    if (o + MESSAGE_HEADER_BYTES > frame.length) {
+      throw new ProtocolError('ERR_MALFORMED_FRAME', `${frame.length - o} stray bytes after message ${messages.length}`);
+    }
+    const type = frame[o];
+    const len = frame[o + 1] | (frame[o + 2] << 8);
+    const start = o + MESSAGE_HEADER_BYTES;
+    if (start + len > frame.length) {
+      throw new ProtocolError('ERR_MALFORMED_FRAME', `message ${messages.length} declares ${len} payload bytes, ${frame.length - start} remain`);
+    }
+    messages.push({ type, payload: frame.subarray(start, start + len) });
+    o = start + len;
+  }
+  return messages;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Payload codecs. encodeX returns a payload (no header); decodeX takes a payload and validates it.
+// ---------------------------------------------------------------------------------------------
+
+/** Emotion intensity is quantised to u8: 0..255 maps to 0..1. */
+const quantUnit = (v) => Math.max(0, Math.min(255, Math.round(v * 255)));
+
+function writeState(w, s) {
+  w.f32(s.position[0]).f32(s.position[1]).f32(s.position[2]).f32(s.heading);
+}
+function readState(r, what) {
+  const position = [r.f32(`${what} x`), r.f32(`${what} y`), r.f32(`${what} z`)];
+  const heading = r.f32(`${what} heading`);
+  return { position, heading };
+}
+
+/**
+ * @typedef {object} Expression
+ * @property {number} emotion emotion id (index into EMOTIONS; ids above 6 are custom emotions)
+ * @property {number} intensity 0..1
+ * @property {Object<string, number>} [aus] AU weights 0..1 keyed 'AU12'; carried for custom emotions
+ */
+
+function writeExpression(w, e) {
+  w.u8(e.emotion).u8(quantUnit(e.intensity ?? 1));
+  const aus = Object.entries(e.aus ?? {});
+  w.u8(aus.length);
+  for (const [key, weight] of aus) {
+    const n = Number(key.replace(/^AU/, ''));
+    if (!Number.isInteger(n) || n < 0 || n > 255) throw new RangeError(`bad AU key ${key}`);
+    w.u8(n).u8(quantUnit(weight));
+  }
+}
+function readExpression(r) {
+  const emotion = r.u8('emotion');
+  const intensity = r.u8('intensity') / 255;
+  const count = r.u8('AU count');
+  const aus = {};
+  for (let i = 0; i < count; i++) {
+    const n = r.u8('AU number');
+    aus[`AU${n}`] = r.u8('AU weight') / 255;
+  }
+  return { emotion, intensity, aus };
+}
+
+/**
+ * @typedef {object} UserRecord
+ * @property {number} id server-assigned user id
+ * @property {string} name
+ * @property {number[]} position [x, y, z] metres
+ * @property {number} heading radians, 0 = facing -z, growing counter-clockwise seen from above
+ * @property {Expression} expression
+ */
+
+function writeUser(w, u) {
+  w.u32(u.id).str8(u.name);
+  writeState(w, u);
+  writeExpression(w, u.expression);
+}
+function readUser(r) {
+  const id = r.u32('user id');
+  const name = r.str8('name');
+  const { position, heading } = readState(r, 'user');
+  const expression = readExpression(r);
+  return { id, name, position, heading, expression };
+}
+
+/**
+ * JOIN payload: room (str8), name (str8), initial state (16 B), expression.
+ * @param {{room:string, name:string, position:number[], heading:number, expression:Expression}} j
+ */
+export function encodeJoin(j) {
+  const w = new ByteWriter(64);
+  w.str8(j.room).str8(j.name);
+  writeState(w, j);
+  writeExpression(w, j.expression ?? { emotion: 0, intensity: 0 });
+  return w.finish();
+}
+/** @param {Uint8Array} p */
+export function decodeJoin(p) {
+  const r = new ByteReader(p);
+  const room = r.str8('room');
+  const name = r.str8('name');
+  const { position, heading } = readState(r, 'join');
+  const expression = readExpression(r);
+  r.end('JOIN');
+  return { room, name, position, heading, expression };
+}
+
+/**
+ * WELCOME payload: your id (u32), server time (f64 ms), bundle interval (u16 ms),
+ * max users per room (u16), user count (u16), then that many user records (you included).
+ * @param {{selfId:number, serverTimeMs:number, bundleIntervalMs:number, maxUsersPerRoom:number, users:UserRecord[]}} m
+ */
+export function encodeWelcome(m) {
+  const w = new ByteWriter(64 + m.users.length * 48);
+  w.u32(m.selfId).f64(m.serverTimeMs).u16(m.bundleIntervalMs).u16(m.maxUsersPerRoom).u16(m.users.length);
+  for (const u of m.users) writeUser(w, u);
+  return w.finish();
+}
+/** @param {Uint8Array} p */
+export function decodeWelcome(p) {
+  const r = new ByteReader(p);
+  const selfId = r.u32('self id');
+  const serverTimeMs = r.f64('server time');
+  const bundleIntervalMs = r.u16('bundle interval');
+  const maxUsersPerRoom = r.u16('max users');
+  const n = r.u16('user count');
+  const users = [];
+  for (let i = 0; i < n; i++) users.push(readUser(r));
+  r.end('WELCOME');
+  return { selfId, serverTimeMs, bundleIntervalMs, maxUsersPerRoom, users };
+}
+
+/** PEER_JOINED payload: one user record. @param {UserRecord} u */
+export function encodePeerJoined(u) { const w = new ByteWriter(48); writeUser(w, u); return w.finish(); }
+/** @param {Uint8Array} p */
+export function decodePeerJoined(p) { const r = new ByteReader(p); const u = readUser(r); r.end('PEER_JOINED'); return u; }
+
+/** PEER_LEFT payload: user id (u32). @param {number} id */
+export function encodePeerLeft(id) { return new ByteWriter(4).u32(id).finish(); }
+/** @param {Uint8Array} p */
+export function decodePeerLeft(p) { const r = new ByteReader(p); const id = r.u32('user id'); r.end('PEER_LEFT'); return id; }
+
+/**
+ * STATE payload from a client: x, y, z, heading (f32 each, 16 bytes).
+ * @param {{position:number[], heading:number}} s
+ */
+export function encodeState(s) { const w = new ByteWriter(STATE_BYTES); writeState(w, s); return w.finish(); }
+/** @param {Uint8Array} p */
+export function decodeState(p) { const r = new ByteReader(p); const s = readState(r, 'state'); r.end('STATE'); return s; }
+
+/** EXPRESSION payload from a client: emotion (u8), intensity (u8), AU count (u8), (AU u8, weight u8)*. */
+export function encodeExpression(e) { const w = new ByteWriter(8); writeExpression(w, e); return w.finish(); }
+/** @param {Uint8Array} p */
+export function decodeExpression(p) { const r = new ByteReader(p); const e = readExpression(r); r.end('EXPRESSION'); return e; }
+
+/**
+ * Relayed payloads (S2C STATE, EXPRESSION, MOUTH, AUDIO) are the sender's payload prefixed by the
+ * sender's id, which the server writes: a client can never speak for another id.
+ * @param {number} senderId
+ * @param {Uint8Array} payload
+ * @returns {Uint8Array} a complete message (header included)
+ */
+export function encodeRelayed(type, senderId, payload) {
+  const len = USER_ID_BYTES + payload.length;
+  const out = new Uint8Array(MESSAGE_HEADER_BYTES + len);
+  out[0] = type;
+  out[1] = len & 0xff;
+  out[2] = len >>> 8;
+  out[3] = senderId & 0xff;
+  out[4] = (senderId >>> 8) & 0xff;
+  out[5] = (senderId >>> 16) & 0xff;
+  out[6] = senderId >>> 24;
+  out.set(payload, MESSAGE_HEADER_BYTES + USER_ID_BYTES);
+  return out;
+}
+/**
+ * @param {Uint8Array} p relayed payload
+ * @returns {{senderId:number, payload:Uint8Array}}
+ */
+export function decodeRelayed(p) {
+  if (p.length < USER_ID_BYTES) throw new ProtocolError('ERR_BAD_PAYLOAD', `relayed payload of ${p.length} bytes has no sender id`);
+  const senderId = (p[0] | (p[1] << 8) | (p[2] << 16) | (p[3] << 24)) >>> 0;
+  return { senderId, payload: p.subarray(USER_ID_BYTES) };
+}
+
+/** ERROR payload: code id (u16), message (str8). */
+export function encodeError(code, detail = '') {
+  const entry = ErrorCode[code];
+  let text = `${code}: ${detail || entry.text}`;
+  while (textEncoder.encode(text).length > 255) text = text.slice(0, -1);
+  return new ByteWriter(64).u16(entry.id).str8(text).finish();
+}
+/** @param {Uint8Array} p */
+export function decodeError(p) {
+  const r = new ByteReader(p);
+  const id = r.u16('error code');
+  const message = r.str8('error message');
+  return { code: ErrorCodeById[id] ?? `ERR_UNKNOWN_${id}`, message };
+}
+
+/** PING payload: client clock (f64 ms). */
+export function encodePing(clientTimeMs) { return new ByteWriter(8).f64(clientTimeMs).finish(); }
+/** @param {Uint8Array} p */
+export function decodePing(p) { const r = new ByteReader(p); const t = r.f64('client time'); r.end('PING'); return t; }
+/** PONG payload: echoed client clock, server clock (f64 ms each). */
+export function encodePong(clientTimeMs, serverTimeMs) { return new ByteWriter(16).f64(clientTimeMs).f64(serverTimeMs).finish(); }
+/** @param {Uint8Array} p */
+export function decodePong(p) {
+  const r = new ByteReader(p);
+  const clientTimeMs = r.f64('client time');
+  const serverTimeMs = r.f64('server time');
+  r.end('PONG');
+  return { clientTimeMs, serverTimeMs };
+}
+
+/**
+ * Validates a display name: trimmed, 1..maxNameLength characters, no control characters.
+ * @returns {string|null} the trimmed name, or null when invalid
+ */
+export function normaliseName(name, maxNameLength = DEFAULT_LIMITS.maxNameLength) {
+  const n = String(name ?? '').trim().normalize('NFC');
+  const chars = [...n];
+  // eslint-disable-next-line no-control-regex
+  if (chars.length < 1 || chars.length > maxNameLength || /[\u0000-\u001f\u007f-\u009f]/.test(n)) return null;
+  return n;
+}
+
+/** Room names: 1..maxRoomNameLength of A-Z a-z 0-9 _ -. */
+export function isValidRoomName(room, maxRoomNameLength = DEFAULT_LIMITS.maxRoomNameLength) {
+  return typeof room === 'string' && room.length >= 1 && room.length <= maxRoomNameLength && /^[A-Za-z0-9_-]+$/.test(room);
+}

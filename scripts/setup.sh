@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs whatever is missing on a fresh machine, then returns quickly on later runs:
+#   npm packages (npm ci when the lockfile changed), the wasm32 Rust target, the wasm build
+#   (when wasm-dsp sources changed), and with --test the test tools from Debian
+#   (chromium, espeak-ng, sox, binaryen's wasm-opt).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+want_test=0
+[ "${1:-}" = "--test" ] && want_test=1
+
+say() { echo "[setup] $*"; }
+
+# 1. npm packages. npm ci when node_modules is missing or older than the lockfile.
+if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
+  say "installing npm packages (npm ci)…"
+  npm ci --no-audit --no-fund --loglevel=error
+  touch node_modules/.package-lock.json
+fi
+
+# 2. Debian packages for tests and the wasm optimiser.
+if [ "$want_test" = 1 ]; then
+  missing=()
+  [ -x /usr/bin/chromium ] || missing+=(chromium)
+  command -v espeak-ng >/dev/null || missing+=(espeak-ng)
+  command -v sox >/dev/null || missing+=(sox)
+  command -v wasm-opt >/dev/null || missing+=(binaryen)
+  if [ ${#missing[@]} -gt 0 ]; then
+    say "installing Debian packages: ${missing[*]} (apt-get)…"
+    SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+fi
+
+# 3. Rust's wasm32 target.
+if ! command -v cargo >/dev/null; then
+  echo "[setup] cargo is missing: install Rust (rustup) first" >&2
+  exit 1
+fi
+if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+  say "adding the wasm32-unknown-unknown Rust target…"
+  rustup target add wasm32-unknown-unknown
+fi
+
+# 4. The wasm build (skipped when sources are unchanged).
+bash scripts/build-wasm.sh

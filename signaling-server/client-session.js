@@ -1,0 +1,235 @@
+import {
+  MsgType, ErrorCode, ProtocolError, EMOTIONS,
+  decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing,
+  encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong,
+  normaliseName, isValidRoomName,
+} from '../protocol/wire.js';
+import { TokenBucket } from './rate-limiter.js';
+
+/** Largest payloads of the reserved stream types until their issues define exact layouts. */
+export const MAX_MOUTH_PAYLOAD = 64;
+export const MAX_AUDIO_PAYLOAD = 1500;
+/** Most AU weights one expression may carry. */
+export const MAX_EXPRESSION_AUS = 64;
+/** Highest emotion id: the six basic emotions and neutral, then custom ones. */
+export const MAX_EMOTION_ID = 255;
+
+const KNOWN_TYPES = new Set(Object.values(MsgType));
+const CLIENT_TYPES = new Set([MsgType.JOIN, MsgType.STATE, MsgType.EXPRESSION, MsgType.MOUTH, MsgType.AUDIO, MsgType.PING]);
+
+/**
+ * One WebSocket connection: validates what the client sends, keeps its user record, and
+ * queues what it must receive until the next bundle flush.
+ */
+export class ClientSession {
+  /**
+   * @param {object} opts
+   * @param {import('ws').WebSocket} opts.ws
+   * @param {number} opts.id server-assigned id
+   * @param {typeof import('../protocol/wire.js').DEFAULT_LIMITS} opts.limits
+   * @param {import('./room.js').RoomRegistry} opts.rooms
+   * @param {object} opts.stats shared counters
+   * @param {(msg: string) => void} opts.log
+   */
+  constructor({ ws, id, limits, rooms, stats, log }) {
+    this.ws = ws;
+    this.id = id;
+    this.limits = limits;
+    this.rooms = rooms;
+    this.stats = stats;
+    this.log = log;
+    /** @type {import('./room.js').Room|null} */
+    this.room = null;
+    this.name = '';
+    this.position = [0, 0, 0];
+    this.heading = 0;
+    this.expression = { emotion: 0, intensity: 0, aus: {} };
+    /** Messages that must arrive (joins, leaves, expressions). @type {Uint8Array[]} */
+    this.control = [];
+    /** Messages a backlogged recipient may skip (state, mouth, audio). @type {Uint8Array[]} */
+    this.stream = [];
+    this.bucket = new TokenBucket(limits.maxMessagesPerSecond, limits.messageBurst);
+    this.closed = false;
+    this.joinTimer = setTimeout(() => this.fail('ERR_JOIN_TIMEOUT', `${limits.joinTimeoutMs} ms`), limits.joinTimeoutMs);
+  }
+
+  /** The user record others see. */
+  record() {
+    return { id: this.id, name: this.name, position: this.position, heading: this.heading, expression: this.expression };
+  }
+
+  /** @param {Uint8Array} msg */
+  enqueueControl(msg) { this.control.push(msg); }
+  /** @param {Uint8Array} msg */
+  enqueueStream(msg) { this.stream.push(msg); }
+
+  /**
+   * Sends everything queued as one frame. Called every bundleIntervalMs.
+   * @returns {number} messages delivered
+   */
+  flush() {
+    if (this.closed || (this.control.length === 0 && this.stream.length === 0)) return 0;
+    const buffered = this.ws.bufferedAmount;
+    if (buffered > this.limits.hardBufferedBytes) {
+      this.fail('ERR_SLOW_CLIENT', `${buffered} bytes buffered`);
+      return 0;
+    }
+    let messages = this.control;
+    if (buffered > this.limits.softBufferedBytes) {
+      this.stats.droppedStream += this.stream.length;
+    } else if (this.stream.length) {
+      messages = messages.length ? messages.concat(this.stream) : this.stream;
+    }
+    this.control = [];
+    this.stream = [];
+    if (messages.length === 0) return 0;
+    this.ws.send(encodeFrame(messages), { binary: true });
+    this.stats.framesOut++;
+    this.stats.messagesOut += messages.length;
+    return messages.length;
+  }
+
+  /**
+   * Handles one WebSocket message from the client.
+   * @param {Buffer} data
+   * @param {boolean} isBinary
+   */
+  onFrame(data, isBinary) {
+    if (this.closed) return;
+    try {
+      if (!isBinary) throw new ProtocolError('ERR_TEXT_FRAME');
+      const messages = decodeFrame(data);
+      if (!this.bucket.take(messages.length)) {
+        throw new ProtocolError('ERR_RATE_LIMITED', `limit ${this.limits.maxMessagesPerSecond}/s, burst ${this.limits.messageBurst}`);
+      }
+      this.stats.messagesIn += messages.length;
+      for (const { type, payload } of messages) {
+        this.onMessage(type, payload);
+        if (this.closed) return;
+      }
+    } catch (err) {
+      if (err instanceof ProtocolError) this.fail(err.code, err.detail);
+      else {
+        this.log(`session ${this.id}: internal error ${err.stack ?? err}`);
+        this.fail('ERR_MALFORMED_FRAME', 'internal error while handling the frame');
+      }
+    }
+  }
+
+  onMessage(type, payload) {
+    if (!CLIENT_TYPES.has(type)) {
+      if (KNOWN_TYPES.has(type)) throw new ProtocolError('ERR_DIRECTION', `type 0x${type.toString(16)}`);
+      throw new ProtocolError('ERR_UNKNOWN_TYPE', `type 0x${type.toString(16).padStart(2, '0')}`);
+    }
+    if (type === MsgType.JOIN) return this.onJoin(payload);
+    if (type === MsgType.PING) {
+      const t = decodePing(payload);
+      this.ws.send(encodeFrame([encodeMessage(MsgType.PONG, encodePong(t, Date.now()))]), { binary: true });
+      return;
+    }
+    if (!this.room) throw new ProtocolError('ERR_NOT_JOINED', `type 0x${type.toString(16).padStart(2, '0')}`);
+    switch (type) {
+      case MsgType.STATE: {
+        const s = decodeState(payload);
+        this.checkState(s);
+        this.position = s.position;
+        this.heading = s.heading;
+        this.room.relay(MsgType.STATE, this.id, payload, true);
+        return;
+      }
+      case MsgType.EXPRESSION: {
+        const e = decodeExpression(payload);
+        if (Object.keys(e.aus).length > MAX_EXPRESSION_AUS) throw new ProtocolError('ERR_BAD_PAYLOAD', `more than ${MAX_EXPRESSION_AUS} AU weights`);
+        this.expression = e;
+        this.room.relay(MsgType.EXPRESSION, this.id, payload, false);
+        return;
+      }
+      case MsgType.MOUTH:
+        if (payload.length === 0 || payload.length > MAX_MOUTH_PAYLOAD) throw new ProtocolError('ERR_BAD_PAYLOAD', `MOUTH payload of ${payload.length} bytes (1..${MAX_MOUTH_PAYLOAD})`);
+        this.room.relay(MsgType.MOUTH, this.id, payload, true);
+        return;
+      case MsgType.AUDIO:
+        if (payload.length === 0 || payload.length > MAX_AUDIO_PAYLOAD) throw new ProtocolError('ERR_BAD_PAYLOAD', `AUDIO payload of ${payload.length} bytes (1..${MAX_AUDIO_PAYLOAD})`);
+        this.room.relay(MsgType.AUDIO, this.id, payload, true);
+        return;
+      default:
+        throw new ProtocolError('ERR_UNKNOWN_TYPE', `type 0x${type.toString(16)}`);
+    }
+  }
+
+  checkState(s) {
+    const ext = this.limits.worldExtent;
+    const finite = s.position.every(Number.isFinite) && Number.isFinite(s.heading);
+    if (!finite || Math.abs(s.position[0]) > ext || Math.abs(s.position[2]) > ext || Math.abs(s.position[1]) > ext) {
+      throw new ProtocolError('ERR_BAD_VALUE', `position ${s.position.join(',')} heading ${s.heading}`);
+    }
+  }
+
+  onJoin(payload) {
+    if (this.room) throw new ProtocolError('ERR_ALREADY_JOINED');
+    const j = decodeJoin(payload);
+    if (!isValidRoomName(j.room, this.limits.maxRoomNameLength)) throw new ProtocolError('ERR_ROOM_INVALID', JSON.stringify(j.room).slice(0, 80));
+    const name = normaliseName(j.name, this.limits.maxNameLength);
+    if (name === null) throw new ProtocolError('ERR_NAME_INVALID', `max ${this.limits.maxNameLength} characters`);
+    this.checkState(j);
+    const room = this.rooms.getOrCreate(j.room);
+    if (room.size >= this.limits.maxUsersPerRoom) {
+      this.rooms.releaseIfEmpty(room);
+      throw new ProtocolError('ERR_ROOM_FULL', `${room.size} of ${this.limits.maxUsersPerRoom}`);
+    }
+    clearTimeout(this.joinTimer);
+    this.name = name;
+    this.position = j.position;
+    this.heading = j.heading;
+    this.expression = j.expression;
+    room.add(this);
+    this.room = room;
+    const welcome = encodeWelcome({
+      selfId: this.id,
+      serverTimeMs: Date.now(),
+      bundleIntervalMs: this.limits.bundleIntervalMs,
+      maxUsersPerRoom: this.limits.maxUsersPerRoom,
+      users: room.users(),
+    });
+    // The snapshot goes out at once, ahead of any bundled message that refers to it.
+    this.ws.send(encodeFrame([encodeMessage(MsgType.WELCOME, welcome)]), { binary: true });
+    this.log(`join room=${room.name} id=${this.id} name=${JSON.stringify(name)} users=${room.size} emotion=${EMOTIONS[j.expression.emotion] ?? j.expression.emotion}`);
+  }
+
+  /**
+   * Reports a violation to the client (ERROR message, then close with the code's status) and
+   * leaves the room. The room and every other member carry on.
+   * @param {keyof typeof ErrorCode} code
+   * @param {string} [detail]
+   */
+  fail(code, detail = '') {
+    if (this.closed) return;
+    this.stats.errors[code] = (this.stats.errors[code] ?? 0) + 1;
+    this.log(`session ${this.id}: ${code}${detail ? ` (${detail})` : ''}`);
+    try {
+      if (this.ws.readyState === this.ws.OPEN && code !== 'ERR_SLOW_CLIENT') {
+        this.ws.send(encodeFrame([encodeMessage(MsgType.ERROR, encodeError(code, detail))]), { binary: true });
+      }
+      this.ws.close(ErrorCode[code].status, code);
+    } catch (err) {
+      this.log(`session ${this.id}: close failed: ${err.message}`);
+      this.ws.terminate();
+    }
+    this.leave();
+  }
+
+  /** Leaves the room (idempotent); called on close and on failure. */
+  leave() {
+    if (this.closed) return;
+    this.closed = true;
+    clearTimeout(this.joinTimer);
+    this.control = [];
+    this.stream = [];
+    if (this.room) {
+      this.room.remove(this.id);
+      this.rooms.releaseIfEmpty(this.room);
+      this.log(`leave room=${this.room.name} id=${this.id} users=${this.room.size}`);
+      this.room = null;
+    }
+  }
+}

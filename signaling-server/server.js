@@ -1,0 +1,93 @@
+import http from 'node:http';
+import { WebSocketServer } from 'ws';
+import { DEFAULT_LIMITS } from '../protocol/wire.js';
+import { ClientSession } from './client-session.js';
+import { RoomRegistry } from './room.js';
+import { serveStatic, sendText } from './static-files.js';
+
+/** WebSocket endpoint path. */
+export const WS_PATH = '/ws';
+
+/**
+ * Starts the cyberspace server: static files of web/ and static/, and the relay on WS_PATH, on one
+ * port.
+ * @param {object} [opts]
+ * @param {number} [opts.port=8080] 0 picks a free port
+ * @param {string} [opts.host='0.0.0.0']
+ * @param {Partial<typeof DEFAULT_LIMITS>} [opts.limits] overrides of DEFAULT_LIMITS
+ * @param {(msg: string) => void} [opts.log=console.log]
+ * @returns {Promise<{port:number, url:string, close:() => Promise<void>, rooms:RoomRegistry, stats:object, limits:object}>}
+ */
+export async function createServer({ port = 8080, host = '0.0.0.0', limits = {}, log = (m) => console.log(`[server] ${m}`) } = {}) {
+  const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
+  const rooms = new RoomRegistry();
+  const stats = { connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, errors: {} };
+  const sessions = new Set();
+  let nextId = 1;
+
+  const httpServer = http.createServer((req, res) => {
+    if (req.method !== 'GET' && req.method !== 'HEAD') return sendText(res, 405, 'method not allowed');
+    if (req.url === '/healthz') {
+      res.writeHead(200, { 'Content-Type': 'application/json' });
+      return res.end(JSON.stringify({ ok: true, rooms: rooms.rooms.size, connections: sessions.size, stats }));
+    }
+    serveStatic(req, res).catch((err) => {
+      log(`http error ${req.url}: ${err.message}`);
+      if (!res.headersSent) sendText(res, 500, 'internal error');
+      else res.destroy();
+    });
+  });
+
+  const wss = new WebSocketServer({ noServer: true, maxPayload: lim.maxFrameBytes, perMessageDeflate: false });
+
+  httpServer.on('upgrade', (req, socket, head) => {
+    if (new URL(req.url, 'http://x').pathname !== WS_PATH) {
+      socket.end('HTTP/1.1 404 Not Found\r\n\r\n');
+      return;
+    }
+    wss.handleUpgrade(req, socket, head, (ws) => wss.emit('connection', ws, req));
+  });
+
+  wss.on('connection', (ws) => {
+    const session = new ClientSession({ ws, id: nextId++, limits: lim, rooms, stats, log });
+    sessions.add(session);
+    stats.connections++;
+    ws.on('message', (data, isBinary) => session.onFrame(data, isBinary));
+    ws.on('error', (err) => {
+      // ws closes by itself after a protocol error (e.g. 1009 for an oversized frame).
+      const code = err.code === 'WS_ERR_UNSUPPORTED_MESSAGE_LENGTH' ? 'ERR_FRAME_TOO_LARGE' : err.code;
+      stats.errors[code] = (stats.errors[code] ?? 0) + 1;
+      log(`session ${session.id}: ${code} (${err.message})`);
+    });
+    ws.on('close', () => {
+      session.leave();
+      sessions.delete(session);
+    });
+  });
+
+  // One timer bundles every recipient's queue into one frame per interval.
+  const flushTimer = setInterval(() => {
+    for (const s of sessions) s.flush();
+  }, lim.bundleIntervalMs);
+
+  await new Promise((resolve, reject) => {
+    httpServer.once('error', reject);
+    httpServer.listen(port, host, resolve);
+  });
+  const actualPort = httpServer.address().port;
+
+  return {
+    port: actualPort,
+    url: `http://localhost:${actualPort}`,
+    rooms,
+    stats,
+    limits: lim,
+    sessions,
+    async close() {
+      clearInterval(flushTimer);
+      for (const s of sessions) s.ws.terminate();
+      await new Promise((resolve) => wss.close(() => resolve()));
+      await new Promise((resolve) => httpServer.close(() => resolve()));
+    },
+  };
+}

@@ -1,0 +1,137 @@
+import { createHash } from 'node:crypto';
+import { readFile, stat } from 'node:fs/promises';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+/** Repository root (one level above this folder). */
+export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+
+const MIME = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.mjs': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8',
+  '.json': 'application/json; charset=utf-8',
+  '.wasm': 'application/wasm',
+  '.png': 'image/png',
+  '.jpg': 'image/jpeg',
+  '.jpeg': 'image/jpeg',
+  '.webp': 'image/webp',
+  '.svg': 'image/svg+xml',
+  '.bin': 'application/octet-stream',
+  '.wav': 'audio/wav',
+  '.txt': 'text/plain; charset=utf-8',
+  '.md': 'text/markdown; charset=utf-8',
+};
+
+/**
+ * URL prefixes and the folders they serve. Everything the browser needs comes from the project
+ * or its npm dependencies: no CDN.
+ */
+export const MOUNTS = [
+  { prefix: '/static/', dir: path.join(ROOT, 'static') },
+  { prefix: '/protocol/', dir: path.join(ROOT, 'protocol') },
+  { prefix: '/vendor/three/build/', dir: path.join(ROOT, 'node_modules/three/build') },
+  { prefix: '/vendor/three/examples/jsm/', dir: path.join(ROOT, 'node_modules/three/examples/jsm') },
+  { prefix: '/', dir: path.join(ROOT, 'web') },
+];
+
+/** Pages by route: the lobby and the room (any /r/<room>). */
+function routePage(pathname) {
+  if (pathname === '/' || pathname === '/index.html') return path.join(ROOT, 'web/index.html');
+  if (/^\/r\/[^/]+\/?$/.test(pathname)) return path.join(ROOT, 'web/room.html');
+  return null;
+}
+
+/**
+ * Maps a URL path to a file inside one of the mounts, refusing anything that escapes it.
+ * @param {string} pathname decoded URL path
+ * @returns {string|null}
+ */
+export function resolveFile(pathname) {
+  const page = routePage(pathname);
+  if (page) return page;
+  for (const { prefix, dir } of MOUNTS) {
+    if (!pathname.startsWith(prefix)) continue;
+    const rel = pathname.slice(prefix.length);
+    const file = path.resolve(dir, rel);
+    if (file !== dir && !file.startsWith(dir + path.sep)) return null;
+    return file;
+  }
+  return null;
+}
+
+const INLINE_SCRIPT = /<script(?:\s[^>]*)?>([\s\S]*?)<\/script>/g;
+
+/**
+ * Content-Security-Policy for a page: only this origin, plus the hashes of the page's own inline
+ * scripts (the import map must be inline).
+ * @param {string} html
+ */
+export function contentSecurityPolicy(html) {
+  const hashes = [];
+  for (const m of html.matchAll(INLINE_SCRIPT)) {
+    if (m[1].trim()) hashes.push(`'sha256-${createHash('sha256').update(m[1]).digest('base64')}'`);
+  }
+  return [
+    "default-src 'self'",
+    `script-src 'self' 'wasm-unsafe-eval' ${hashes.join(' ')}`.trim(),
+    "style-src 'self' 'unsafe-inline'",
+    "img-src 'self' data: blob:",
+    "media-src 'self' blob:",
+    "connect-src 'self' ws: wss:",
+    "worker-src 'self' blob:",
+    "object-src 'none'",
+    "base-uri 'none'",
+    "frame-ancestors 'none'",
+  ].join('; ');
+}
+
+/**
+ * Serves one GET/HEAD request from the mounts.
+ * @param {import('node:http').IncomingMessage} req
+ * @param {import('node:http').ServerResponse} res
+ */
+export async function serveStatic(req, res) {
+  let pathname;
+  try {
+    pathname = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+  } catch {
+    return sendText(res, 400, 'bad URL encoding');
+  }
+  if (pathname.includes('\0')) return sendText(res, 400, 'bad path');
+  const file = resolveFile(pathname);
+  if (!file) return sendText(res, 404, `not found: ${pathname}`);
+  let info;
+  try {
+    info = await stat(file);
+  } catch {
+    return sendText(res, 404, `not found: ${pathname}`);
+  }
+  if (!info.isFile()) return sendText(res, 404, `not found: ${pathname}`);
+  const etag = `"${info.size.toString(16)}-${Math.floor(info.mtimeMs).toString(16)}"`;
+  const headers = {
+    'Content-Type': MIME[path.extname(file).toLowerCase()] ?? 'application/octet-stream',
+    'Cache-Control': 'no-cache',
+    ETag: etag,
+    'X-Content-Type-Options': 'nosniff',
+  };
+  if (req.headers['if-none-match'] === etag) {
+    res.writeHead(304, headers);
+    return res.end();
+  }
+  const body = await readFile(file);
+  if (file.endsWith('.html')) {
+    headers['Content-Security-Policy'] = contentSecurityPolicy(body.toString('utf8'));
+    headers['Referrer-Policy'] = 'no-referrer';
+  }
+  headers['Content-Length'] = body.length;
+  res.writeHead(200, headers);
+  res.end(req.method === 'HEAD' ? undefined : body);
+}
+
+/** @param {import('node:http').ServerResponse} res */
+export function sendText(res, status, text) {
+  res.writeHead(status, { 'Content-Type': 'text/plain; charset=utf-8', 'X-Content-Type-Options': 'nosniff' });
+  res.end(text);
+}

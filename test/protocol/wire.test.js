@@ -1,0 +1,103 @@
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import {
+  MsgType, PROTOCOL_VERSION, ProtocolError, ErrorCode, ErrorCodeByStatus,
+  encodeFrame, decodeFrame, encodeMessage, encodeJoin, decodeJoin, encodeWelcome, decodeWelcome,
+  encodeState, decodeState, encodeExpression, decodeExpression, encodeRelayed, decodeRelayed,
+  encodeError, decodeError, encodePeerLeft, decodePeerLeft, normaliseName, isValidRoomName,
+} from '../../protocol/wire.js';
+
+const user = (id, name) => ({ id, name, position: [1.5, 0, -2.25], heading: 0.5, expression: { emotion: 3, intensity: 1, aus: {} } });
+
+test('JOIN round-trips, byte layout as documented', () => {
+  const p = encodeJoin({ room: 'r1', name: 'Aiko', position: [1, 2, 3], heading: -1, expression: { emotion: 1, intensity: 0.5 } });
+  // str8 "r1" (3) + str8 "Aiko" (5) + 16 state + emotion, intensity, AU count (3)
+  assert.equal(p.length, 3 + 5 + 16 + 3);
+  assert.deepEqual([...p.subarray(0, 3)], [2, 0x72, 0x31]);
+  const j = decodeJoin(p);
+  assert.equal(j.room, 'r1');
+  assert.equal(j.name, 'Aiko');
+  assert.deepEqual(j.position, [1, 2, 3]);
+  assert.equal(j.heading, -1);
+  assert.equal(j.expression.emotion, 1);
+  assert.equal(j.expression.intensity, 128 / 255);
+});
+
+test('WELCOME carries every user with name, position, heading and emotion', () => {
+  const users = [user(7, 'Aiko'), user(9, 'Ben 🎈')];
+  const w = decodeWelcome(encodeWelcome({ selfId: 9, serverTimeMs: 1234.5, bundleIntervalMs: 20, maxUsersPerRoom: 256, users }));
+  assert.equal(w.selfId, 9);
+  assert.equal(w.serverTimeMs, 1234.5);
+  assert.equal(w.users.length, 2);
+  assert.equal(w.users[1].name, 'Ben 🎈');
+  assert.deepEqual(w.users[0].position, [1.5, 0, -2.25]);
+  assert.equal(w.users[0].expression.emotion, 3);
+});
+
+test('frames bundle several messages and split back exactly', () => {
+  const a = encodeMessage(MsgType.STATE, encodeState({ position: [0, 0, 1], heading: 2 }));
+  const b = encodeMessage(MsgType.PEER_LEFT, encodePeerLeft(42));
+  const frame = encodeFrame([a, b]);
+  assert.equal(frame[0], PROTOCOL_VERSION);
+  assert.equal(frame.length, 1 + 3 + 16 + 3 + 4);
+  const msgs = decodeFrame(frame);
+  assert.deepEqual(msgs.map((m) => m.type), [MsgType.STATE, MsgType.PEER_LEFT]);
+  assert.deepEqual(decodeState(msgs[0].payload), { position: [0, 0, 1], heading: 2 });
+  assert.equal(decodePeerLeft(msgs[1].payload), 42);
+});
+
+test('relayed messages carry the sender id the server wrote', () => {
+  const payload = encodeExpression({ emotion: 5, intensity: 1, aus: { AU1: 1, AU26: 0.4 } });
+  const msg = encodeRelayed(MsgType.EXPRESSION, 0xdeadbeef, payload);
+  const [{ type, payload: p }] = decodeFrame(encodeFrame([msg]));
+  assert.equal(type, MsgType.EXPRESSION);
+  const r = decodeRelayed(p);
+  assert.equal(r.senderId, 0xdeadbeef);
+  const e = decodeExpression(r.payload);
+  assert.equal(e.emotion, 5);
+  assert.equal(e.aus.AU1, 1);
+  assert.equal(e.aus.AU26, 102 / 255);
+});
+
+const code = (fn) => { try { fn(); } catch (e) { assert.ok(e instanceof ProtocolError, e.message); return e.code; } return 'no error'; };
+
+test('malformed frames give stable codes', () => {
+  assert.equal(code(() => decodeFrame(new Uint8Array([]))), 'ERR_MALFORMED_FRAME');
+  assert.equal(code(() => decodeFrame(new Uint8Array([1, 5]))), 'ERR_MALFORMED_FRAME');
+  assert.equal(code(() => decodeFrame(new Uint8Array([2, 5, 0, 0]))), 'ERR_UNSUPPORTED_VERSION');
+  // declares 16 payload bytes, carries 2
+  assert.equal(code(() => decodeFrame(new Uint8Array([1, 5, 16, 0, 1, 2]))), 'ERR_MALFORMED_FRAME');
+  // a valid message followed by 2 stray bytes
+  assert.equal(code(() => decodeFrame(new Uint8Array([1, 4, 4, 0, 1, 0, 0, 0, 9, 9]))), 'ERR_MALFORMED_FRAME');
+  assert.equal(code(() => decodeState(new Uint8Array(15))), 'ERR_BAD_PAYLOAD');
+  assert.equal(code(() => decodeState(new Uint8Array(17))), 'ERR_BAD_PAYLOAD');
+  assert.equal(code(() => decodeJoin(new Uint8Array([200, 1, 2]))), 'ERR_BAD_PAYLOAD');
+  assert.equal(code(() => decodeJoin(new Uint8Array([2, 0xff, 0xfe, 0]))), 'ERR_BAD_PAYLOAD'); // invalid UTF-8
+});
+
+test('error codes: table is consistent and messages survive the wire', () => {
+  const ids = new Set();
+  for (const [name, e] of Object.entries(ErrorCode)) {
+    assert.ok(!ids.has(e.id), `duplicate id ${e.id}`);
+    ids.add(e.id);
+    assert.ok(e.status === 1009 || (e.status >= 4000 && e.status < 5000), name);
+    assert.equal(ErrorCodeByStatus[e.status], name);
+  }
+  const d = decodeError(encodeError('ERR_ROOM_FULL', '256 of 256'));
+  assert.equal(d.code, 'ERR_ROOM_FULL');
+  assert.equal(d.message, 'ERR_ROOM_FULL: 256 of 256');
+  const long = decodeError(encodeError('ERR_BAD_PAYLOAD', 'é'.repeat(400)));
+  assert.ok(long.message.startsWith('ERR_BAD_PAYLOAD: éé'));
+});
+
+test('names and room names are validated', () => {
+  assert.equal(normaliseName('  Aiko  '), 'Aiko');
+  assert.equal(normaliseName(''), null);
+  assert.equal(normaliseName('a'.repeat(33)), null);
+  assert.equal(normaliseName('🎈'.repeat(32)), '🎈'.repeat(32));
+  assert.equal(normaliseName('bad\u0007bell'), null);
+  assert.equal(isValidRoomName('team-1_a'), true);
+  assert.equal(isValidRoomName('a b'), false);
+  assert.equal(isValidRoomName('x'.repeat(65)), false);
+  assert.equal(isValidRoomName('<script>'), false);
+});

@@ -1,0 +1,201 @@
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from '../../signaling-server/server.js';
+import { MsgType, ErrorCode, encodeState, encodeExpression, encodeJoin, encodeFrame, encodeMessage, decodeRelayed, decodeExpression } from '../../protocol/wire.js';
+import { clientFor } from '../helpers/wire-client.js';
+
+async function withServer(limits, fn) {
+  const logs = [];
+  const server = await createServer({ port: 0, host: '127.0.0.1', limits, log: (m) => logs.push(m) });
+  try {
+    await fn(server, logs);
+  } finally {
+    await server.close();
+  }
+}
+
+/** Asserts the client got ERROR `code` and then a close with the code's status and reason. */
+async function expectClosedWith(client, code) {
+  const info = await client.waitFor(() => client.closeInfo, 5000, `close with ${code}`);
+  assert.equal(info.code, ErrorCode[code].status, `close status for ${code}`);
+  if (ErrorCode[code].status !== 1009) {
+    assert.equal(info.reason, code);
+    assert.equal(client.errors.at(-1)?.code, code);
+  }
+}
+
+/** A healthy pair in room "calm"; returns [a, b] after both joined. */
+async function calmPair(server) {
+  const a = await clientFor(server);
+  await a.join('calm', 'A');
+  const b = await clientFor(server);
+  await b.join('calm', 'B');
+  return [a, b];
+}
+
+/** The pair still relays state both ways. */
+async function assertPairHealthy(a, b) {
+  const before = b.states().length;
+  a.send({ type: MsgType.STATE, payload: encodeState({ position: [3, 0, 4], heading: 1 }) });
+  await b.waitFor(() => b.states().length > before, 2000, 'relayed state');
+  const s = b.states().at(-1);
+  assert.equal(s.senderId, a.welcome.selfId);
+  assert.deepEqual(s.position, [3, 0, 4]);
+}
+
+test('join: welcome snapshot, peer joined/left, ids assigned by the server', async () => {
+  await withServer({}, async (server) => {
+    const a = await clientFor(server);
+    const wa = await a.join('room1', 'Aiko', { position: [1, 0, 2], heading: 0.25 }, { emotion: 3, intensity: 1 });
+    assert.equal(wa.users.length, 1);
+    assert.equal(wa.users[0].id, wa.selfId);
+    const b = await clientFor(server);
+    const wb = await b.join('room1', 'Ben');
+    assert.notEqual(wb.selfId, wa.selfId);
+    const aikoSeenByBen = wb.users.find((u) => u.id === wa.selfId);
+    assert.equal(aikoSeenByBen.name, 'Aiko');
+    assert.deepEqual(aikoSeenByBen.position, [1, 0, 2]);
+    assert.equal(aikoSeenByBen.heading, 0.25);
+    assert.equal(aikoSeenByBen.expression.emotion, 3);
+    await a.waitFor(() => a.joined().find((u) => u.id === wb.selfId), 2000, 'PEER_JOINED');
+    await b.close();
+    await a.waitFor(() => a.left().includes(wb.selfId), 2000, 'PEER_LEFT');
+    await a.close();
+    await new Promise((r) => setTimeout(r, 30));
+    assert.equal(server.rooms.rooms.size, 0, 'empty rooms are dropped');
+  });
+});
+
+test('a client cannot speak for another id: the server writes the sender id', async () => {
+  await withServer({}, async (server) => {
+    const [a, b] = await calmPair(server);
+    // A tries to smuggle B's id in front of an expression: the payload no longer matches its layout.
+    const fake = new Uint8Array(4 + 3);
+    new DataView(fake.buffer).setUint32(0, b.welcome.selfId, true);
+    fake.set(encodeExpression({ emotion: 1, intensity: 1 }), 4);
+    a.send({ type: MsgType.EXPRESSION, payload: fake });
+    await expectClosedWith(a, 'ERR_BAD_PAYLOAD');
+    // A proper expression is relayed with the sender's own id.
+    const c = await clientFor(server);
+    await c.join('calm', 'C');
+    c.send({ type: MsgType.EXPRESSION, payload: encodeExpression({ emotion: 1, intensity: 1 }) });
+    const got = await b.waitFor(() => b.ofType(MsgType.EXPRESSION).at(-1), 2000, 'expression');
+    const { senderId, payload } = decodeRelayed(got.payload);
+    assert.equal(senderId, c.welcome.selfId);
+    assert.equal(decodeExpression(payload).emotion, 1);
+  });
+});
+
+const violations = [
+  ['text frame', (c) => c.sendRaw('hello', { binary: false }), 'ERR_TEXT_FRAME'],
+  ['empty frame', (c) => c.sendRaw(new Uint8Array(0)), 'ERR_MALFORMED_FRAME'],
+  ['wrong version', (c) => c.sendRaw(new Uint8Array([9, 5, 0, 0])), 'ERR_UNSUPPORTED_VERSION'],
+  ['length past the end', (c) => c.sendRaw(new Uint8Array([1, 5, 200, 0, 1, 2, 3])), 'ERR_MALFORMED_FRAME'],
+  ['unknown type', (c) => c.sendRaw(new Uint8Array([1, 0x7f, 0, 0])), 'ERR_UNKNOWN_TYPE'],
+  ['server-only type', (c) => c.sendRaw(encodeFrame([encodeMessage(MsgType.WELCOME, new Uint8Array(4))])), 'ERR_DIRECTION'],
+  ['short state', (c) => c.send({ type: MsgType.STATE, payload: new Uint8Array(12) }), 'ERR_BAD_PAYLOAD'],
+  ['NaN position', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [NaN, 0, 0], heading: 0 }) }), 'ERR_BAD_VALUE'],
+  ['outside the world', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [1e6, 0, 0], heading: 0 }) }), 'ERR_BAD_VALUE'],
+  ['second join', (c) => c.send({ type: MsgType.JOIN, payload: encodeJoin({ room: 'calm', name: 'X', position: [0, 0, 0], heading: 0 }) }), 'ERR_ALREADY_JOINED'],
+  ['oversized mouth', (c) => c.send({ type: MsgType.MOUTH, payload: new Uint8Array(65) }), 'ERR_BAD_PAYLOAD'],
+  ['oversized frame', (c) => c.sendRaw(new Uint8Array(2048)), 'ERR_FRAME_TOO_LARGE'],
+];
+
+for (const [what, send, code] of violations) {
+  test(`violation (${what}) closes that client with ${code}; the room carries on`, async () => {
+    await withServer({ maxFrameBytes: 1024 }, async (server) => {
+      const [a, b] = await calmPair(server);
+      const v = await clientFor(server);
+      await v.join('calm', 'Mallory');
+      send(v);
+      await expectClosedWith(v, code);
+      await a.waitFor(() => a.left().includes(v.welcome.selfId), 2000, 'PEER_LEFT of the violator');
+      await assertPairHealthy(a, b);
+      await assertPairHealthy(b, a);
+    });
+  });
+}
+
+test('messages before JOIN are refused with ERR_NOT_JOINED', async () => {
+  await withServer({}, async (server) => {
+    const v = await clientFor(server);
+    v.send({ type: MsgType.STATE, payload: encodeState({ position: [0, 0, 0], heading: 0 }) });
+    await expectClosedWith(v, 'ERR_NOT_JOINED');
+  });
+});
+
+test('join validation: bad names, bad rooms, full rooms', async () => {
+  await withServer({ maxUsersPerRoom: 2, maxNameLength: 8 }, async (server) => {
+    const bad = async (room, name, code) => {
+      const c = await clientFor(server);
+      c.send({ type: MsgType.JOIN, payload: encodeJoin({ room, name, position: [0, 0, 0], heading: 0 }) });
+      await expectClosedWith(c, code);
+    };
+    await bad('ok', '', 'ERR_NAME_INVALID');
+    await bad('ok', 'ninechars', 'ERR_NAME_INVALID');
+    await bad('no spaces', 'A', 'ERR_ROOM_INVALID');
+    const [a, b] = await calmPair(server);
+    await bad('calm', 'Third', 'ERR_ROOM_FULL');
+    await assertPairHealthy(a, b);
+    assert.equal(server.rooms.rooms.get('calm').size, 2);
+  });
+});
+
+test('rate limit: a flood is closed with ERR_RATE_LIMITED, others unaffected', async () => {
+  await withServer({ maxMessagesPerSecond: 50, messageBurst: 20 }, async (server) => {
+    const [a, b] = await calmPair(server);
+    const v = await clientFor(server);
+    await v.join('calm', 'Flood');
+    const state = encodeState({ position: [0, 0, 0], heading: 0 });
+    for (let i = 0; i < 40; i++) v.send({ type: MsgType.STATE, payload: state });
+    await expectClosedWith(v, 'ERR_RATE_LIMITED');
+    await assertPairHealthy(a, b);
+  });
+});
+
+test('join timeout closes idle connections with ERR_JOIN_TIMEOUT', async () => {
+  await withServer({ joinTimeoutMs: 150 }, async (server) => {
+    const v = await clientFor(server);
+    await expectClosedWith(v, 'ERR_JOIN_TIMEOUT');
+  });
+});
+
+test('bundling: many senders reach a recipient in few frames', async () => {
+  await withServer({ bundleIntervalMs: 20 }, async (server) => {
+    const r = await clientFor(server);
+    await r.join('bundle', 'R');
+    const senders = [];
+    for (let i = 0; i < 8; i++) {
+      const s = await clientFor(server);
+      await s.join('bundle', `S${i}`);
+      senders.push(s);
+    }
+    const framesBefore = server.stats.framesOut;
+    for (let k = 0; k < 5; k++) {
+      for (const s of senders) s.send({ type: MsgType.STATE, payload: encodeState({ position: [k, 0, 0], heading: 0 }) });
+      await new Promise((res) => setTimeout(res, 5));
+    }
+    await r.waitFor(() => r.states().length >= 40, 3000, '40 relayed states');
+    // 40 states to R (plus 40*7 among the senders) in ~25 ms: one frame per recipient per 20 ms.
+    const frames = server.stats.framesOut - framesBefore;
+    assert.ok(frames <= 9 * 4, `expected <= 36 frames for 9 recipients over ~2-3 intervals, got ${frames}`);
+  });
+});
+
+test('a reader that stops reading is dropped with ERR_SLOW_CLIENT, memory bounded', async () => {
+  await withServer({ hardBufferedBytes: 64 * 1024, softBufferedBytes: 16 * 1024, maxMessagesPerSecond: 100000, messageBurst: 100000 }, async (server) => {
+    const [a, b] = await calmPair(server);
+    const slow = await clientFor(server);
+    await slow.join('calm', 'Slow');
+    slow.ws._socket.pause(); // stop reading: the server's send buffer for it grows
+    const big = new Uint8Array(1400);
+    const deadline = Date.now() + 8000;
+    while (!server.stats.errors.ERR_SLOW_CLIENT && Date.now() < deadline) {
+      for (let i = 0; i < 20; i++) a.send({ type: MsgType.AUDIO, payload: big });
+      await new Promise((res) => setTimeout(res, 5));
+    }
+    assert.equal(server.stats.errors.ERR_SLOW_CLIENT, 1);
+    await a.waitFor(() => a.left().includes(slow.welcome.selfId), 3000, 'PEER_LEFT of the slow client');
+    await assertPairHealthy(b, a);
+  });
+});

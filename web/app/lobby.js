@@ -1,0 +1,26 @@
+import { normaliseName, isValidRoomName, DEFAULT_LIMITS } from '../../protocol/wire.js';
+
+const form = document.getElementById('join-form');
+const nameInput = document.getElementById('name');
+const roomInput = document.getElementById('room');
+const error = document.getElementById('join-error');
+
+const params = new URLSearchParams(location.search);
+nameInput.value = localStorage.getItem('cyberspace.name') ?? '';
+if (params.get('room')) roomInput.value = params.get('room');
+(nameInput.value ? roomInput : nameInput).focus();
+
+form.addEventListener('submit', (ev) => {
+  ev.preventDefault();
+  const name = normaliseName(nameInput.value);
+  const room = roomInput.value.trim();
+  if (name === null) return showError(`Please enter a name of 1 to ${DEFAULT_LIMITS.maxNameLength} characters.`);
+  if (!isValidRoomName(room)) return showError('Room names use letters, digits, _ and - (up to 64).');
+  localStorage.setItem('cyberspace.name', name);
+  location.href = `/r/${encodeURIComponent(room)}?name=${encodeURIComponent(name)}`;
+});
+
+function showError(text) {
+  error.textContent = text;
+  error.hidden = false;
+}

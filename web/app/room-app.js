@@ -1,0 +1,159 @@
+import { normaliseName, isValidRoomName } from '../../protocol/wire.js';
+import { RoomConnection } from '../net/room-connection.js';
+import { WorldState } from '../world/world-state.js';
+import { step, wrapAngle } from '../world/movement.js';
+import { createControls } from '../input/controls.js';
+import { SceneRenderer } from '../render/scene-renderer.js';
+import { createHud } from '../ui/hud.js';
+
+/** State is sent at this rate while moving (the issue asks 10-20 Hz). */
+const STATE_SEND_HZ = 15;
+
+/**
+ * The room page: joins the room from the URL (/r/<room>?name=<name>), runs the frame loop and
+ * exposes `window.cyberspace` for tests (docs/testing.md).
+ */
+export function startRoomApp() {
+  const room = decodeURIComponent(location.pathname.split('/')[2] ?? '');
+  const params = new URLSearchParams(location.search);
+  const name = normaliseName(params.get('name') ?? localStorage.getItem('cyberspace.name') ?? '');
+  if (!isValidRoomName(room)) return showFatal(`"${room}" is not a valid room name: use letters, digits, _ and -.`);
+  if (name === null) {
+    location.replace(`/?room=${encodeURIComponent(room)}`);
+    return;
+  }
+  localStorage.setItem('cyberspace.name', name);
+  document.title = `${room} · Cyberspace`;
+
+  const canvas = document.getElementById('view');
+  const renderer = new SceneRenderer(canvas);
+  const world = new WorldState();
+  world.self.name = name;
+  // Everyone starts somewhere on a circle around the fountain, facing it.
+  const a = Math.random() * Math.PI * 2;
+  world.self.position = [Math.sin(a) * 6, 0, Math.cos(a) * 6];
+  world.self.heading = wrapAngle(a);
+
+  const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
+  const hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode });
+  let mode = 'walk';
+  function setMode(m) {
+    mode = m === 'fly' ? 'fly' : 'walk';
+    renderer.setMode(mode);
+    hud.setMode(mode);
+  }
+
+  const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
+  const conn = new RoomConnection({
+    url: wsUrl,
+    room,
+    name,
+    currentState: () => ({
+      position: world.self.position,
+      heading: world.self.heading,
+      expression: { emotion: world.self.expression.emotion, intensity: world.self.expression.intensity },
+    }),
+  });
+
+  const refreshPeople = () => hud.setPeople([
+    { name, self: true, emotion: world.self.expression.emotion },
+    ...[...world.peers.values()].map((p) => ({ name: p.name, self: false, emotion: p.expression.emotion })),
+  ]);
+
+  conn.on('welcome', (w) => {
+    const now = performance.now();
+    const { removed } = world.applySnapshot(w.selfId, w.users, now);
+    for (const id of removed) renderer.removeAvatar(id);
+    for (const id of [...renderer.avatars.keys()]) if (id !== w.selfId) renderer.removeAvatar(id);
+    renderer.addAvatar(w.selfId, name, true);
+    for (const p of world.peers.values()) renderer.addAvatar(p.id, p.name, false);
+    refreshPeople();
+  });
+  conn.on('peerJoined', (u) => {
+    if (u.id === world.self.id) return;
+    world.addPeer(u, performance.now());
+    renderer.addAvatar(u.id, u.name, false);
+    refreshPeople();
+  });
+  conn.on('peerLeft', (id) => {
+    world.removePeer(id);
+    renderer.removeAvatar(id);
+    refreshPeople();
+  });
+  conn.on('state', (s) => world.applyState(s, performance.now()));
+  conn.on('expression', (e) => {
+    world.applyExpression(e, performance.now());
+    refreshPeople();
+  });
+  conn.on('status', (s) => hud.setStatus(s));
+  conn.on('error', (e) => console.warn(`server: ${e.message}`));
+  conn.connect();
+
+  const controls = createControls({
+    surface: canvas,
+    mode: () => mode,
+    onOrbit: (dy, dp, z) => renderer.adjustOrbit(dy, dp, z),
+    onEmotion: (emotion) => {
+      world.setSelfEmotion(emotion, performance.now());
+      conn.sendExpression({ emotion, intensity: 1 });
+      refreshPeople();
+    },
+  });
+
+  let lastFrameMs = performance.now();
+  let lastSentMs = 0;
+  let unsentMove = false;
+  let frames = 0;
+  let fpsWindowStart = lastFrameMs;
+  let fps = 0;
+
+  function frame(nowMs) {
+    const dtS = (nowMs - lastFrameMs) / 1000;
+    lastFrameMs = nowMs;
+    const next = step(world.self, controls.intent(), dtS);
+    if (next.moved) {
+      world.self.position = next.position;
+      world.self.heading = next.heading;
+      unsentMove = true;
+    }
+    if (unsentMove && nowMs - lastSentMs >= 1000 / STATE_SEND_HZ) {
+      // Also sends the final resting state one interval after the last movement.
+      if (conn.sendState(world.self)) {
+        lastSentMs = nowMs;
+        unsentMove = next.moved;
+      }
+    }
+    const nowS = nowMs / 1000;
+    const list = [{ id: world.self.id, state: world.self, pose: world.self.animator.pose(nowS), emotion: world.self.expression.emotion }];
+    for (const p of world.peers.values()) {
+      list.push({ id: p.id, state: p.buffer.sample(nowMs), pose: p.animator.pose(nowS), emotion: p.expression.emotion });
+    }
+    renderer.render(list);
+    frames++;
+    if (nowMs - fpsWindowStart >= 1000) {
+      fps = (frames * 1000) / (nowMs - fpsWindowStart);
+      frames = 0;
+      fpsWindowStart = nowMs;
+    }
+    requestAnimationFrame(frame);
+  }
+  requestAnimationFrame(frame);
+
+  window.cyberspace = {
+    /** Plain-data snapshot of what this client knows and shows (docs/testing.md). */
+    state() {
+      const r = world.report(performance.now());
+      return { ...r, room, connected: conn.connected, mode, fps };
+    },
+    setMode,
+  };
+  setMode('walk');
+  refreshPeople();
+}
+
+function showFatal(text) {
+  const p = document.createElement('p');
+  p.className = 'fatal';
+  p.textContent = text;
+  document.body.replaceChildren(p);
+}

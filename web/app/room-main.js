@@ -1,0 +1,3 @@
+import { startRoomApp } from './room-app.js';
+
+startRoomApp();

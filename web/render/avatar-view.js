@@ -1,0 +1,151 @@
+import * as THREE from 'three';
+import { defaultFaceTexture } from './default-face.js';
+
+/** Balloon radius and the height of its centre above the ground, metres. */
+export const BALLOON_RADIUS = 0.55;
+export const BALLOON_CENTRE_Y = 1.35;
+/** Eye height for Walk Mode. */
+export const EYE_HEIGHT = 1.55;
+
+const balloonGeometry = new THREE.SphereGeometry(BALLOON_RADIUS, 40, 28);
+// The face: a cap of a slightly larger sphere over the front (-z) of the balloon.
+const FACE_WIDTH_RAD = 1.7;
+const FACE_HEIGHT_RAD = 1.5;
+const faceGeometry = new THREE.SphereGeometry(
+  BALLOON_RADIUS * 1.012, 32, 24,
+  1.5 * Math.PI - FACE_WIDTH_RAD / 2, FACE_WIDTH_RAD,
+  Math.PI / 2 - FACE_HEIGHT_RAD / 2, FACE_HEIGHT_RAD,
+);
+const knotGeometry = new THREE.ConeGeometry(0.07, 0.12, 12);
+const stringGeometry = new THREE.CylinderGeometry(0.008, 0.008, 0.75, 4);
+const shadowGeometry = new THREE.CircleGeometry(0.6, 24).rotateX(-Math.PI / 2);
+let shadowMaterial = null;
+
+/** A soft round shadow on the ground, shared by every avatar. */
+function getShadowMaterial() {
+  if (shadowMaterial) return shadowMaterial;
+  const canvas = document.createElement('canvas');
+  canvas.width = canvas.height = 64;
+  const g = canvas.getContext('2d');
+  const grad = g.createRadialGradient(32, 32, 2, 32, 32, 32);
+  grad.addColorStop(0, 'rgba(0,0,0,0.45)');
+  grad.addColorStop(1, 'rgba(0,0,0,0)');
+  g.fillStyle = grad;
+  g.fillRect(0, 0, 64, 64);
+  shadowMaterial = new THREE.MeshBasicMaterial({ map: new THREE.CanvasTexture(canvas), transparent: true, depthWrite: false });
+  return shadowMaterial;
+}
+
+/** A pleasant body colour from a user id. @param {number} id */
+export function bodyColour(id) {
+  const hue = ((id * 0.618033988749895) % 1 + 1) % 1;
+  return new THREE.Color().setHSL(hue, 0.55, 0.62);
+}
+
+/**
+ * One user's avatar: a shaded balloon body with a face on its front and a name label. It draws a
+ * given state; it decides nothing.
+ */
+export class AvatarView {
+  /**
+   * @param {object} opts
+   * @param {number} opts.id
+   * @param {string} opts.name
+   * @param {boolean} [opts.isSelf=false]
+   */
+  constructor({ id, name, isSelf = false }) {
+    this.id = id;
+    this.root = new THREE.Group();
+    this.root.name = `avatar-${id}`;
+    this.body = new THREE.Group();
+    this.body.position.y = BALLOON_CENTRE_Y;
+    this.root.add(this.body);
+
+    this.baseColour = bodyColour(id);
+    this.balloonMaterial = new THREE.MeshPhongMaterial({ color: this.baseColour.clone(), shininess: 80, specular: 0x444444 });
+    this.balloon = new THREE.Mesh(balloonGeometry, this.balloonMaterial);
+    this.balloon.scale.set(0.92, 1.08, 0.92);
+    this.body.add(this.balloon);
+
+    this.faceMaterial = new THREE.MeshLambertMaterial({ map: defaultFaceTexture('neutral'), transparent: true });
+    this.face = new THREE.Mesh(faceGeometry, this.faceMaterial);
+    this.face.scale.copy(this.balloon.scale);
+    this.body.add(this.face);
+
+    const knot = new THREE.Mesh(knotGeometry, this.balloonMaterial);
+    knot.position.y = -BALLOON_RADIUS * 1.08 - 0.03;
+    this.body.add(knot);
+    const string = new THREE.Mesh(stringGeometry, new THREE.MeshBasicMaterial({ color: 0x555555 }));
+    string.position.y = -BALLOON_RADIUS * 1.08 - 0.45;
+    this.body.add(string);
+
+    this.shadow = new THREE.Mesh(shadowGeometry, getShadowMaterial());
+    this.shadow.position.y = 0.01;
+    this.root.add(this.shadow);
+
+    this.label = makeLabel(isSelf ? `${name} (you)` : name);
+    this.label.position.y = BALLOON_CENTRE_Y + 0.95;
+    this.root.add(this.label);
+    this.emotion = 'neutral';
+    this.tmpColour = new THREE.Color();
+  }
+
+  /**
+   * @param {{position:number[], heading:number}} s
+   * @param {import('../world/balloon-motion.js').BalloonPose} pose
+   * @param {string} emotion
+   */
+  update(s, pose, emotion) {
+    this.root.position.set(s.position[0], s.position[1], s.position[2]);
+    this.root.rotation.y = s.heading;
+    this.body.position.set(pose.offset[0], BALLOON_CENTRE_Y + pose.offset[1], pose.offset[2]);
+    this.body.scale.set(pose.scale[0], pose.scale[1], pose.scale[2]);
+    // The shadow shrinks as the balloon rises.
+    const lift = Math.max(0, pose.offset[1]);
+    this.shadow.scale.setScalar(pose.scale[0] / (1 + lift * 1.5));
+    // Positive pitch leans forward, i.e. the top moves towards -z: a negative rotation about x.
+    this.body.rotation.set(-pose.pitch, pose.yaw, pose.roll, 'YXZ');
+    const a = pose.tintAmount;
+    const tint = this.tmpColour.setRGB(pose.tint[0], pose.tint[1], pose.tint[2]);
+    this.balloonMaterial.color.copy(this.baseColour).lerp(tint, a);
+    this.faceMaterial.color.setRGB(1, 1, 1).lerp(tint, a * 0.6);
+    if (emotion !== this.emotion) {
+      this.emotion = emotion;
+      this.faceMaterial.map = defaultFaceTexture(emotion);
+      this.faceMaterial.needsUpdate = true;
+    }
+  }
+
+  dispose() {
+    this.balloonMaterial.dispose();
+    this.faceMaterial.dispose();
+    this.label.material.map.dispose();
+    this.label.material.dispose();
+  }
+}
+
+function makeLabel(text) {
+  const canvas = document.createElement('canvas');
+  const g = canvas.getContext('2d');
+  const font = '600 40px system-ui, sans-serif';
+  g.font = font;
+  const w = Math.ceil(g.measureText(text).width) + 36;
+  canvas.width = w;
+  canvas.height = 64;
+  g.font = font;
+  g.fillStyle = 'rgba(20, 24, 40, 0.72)';
+  g.beginPath();
+  g.roundRect(0, 4, w, 56, 28);
+  g.fill();
+  g.fillStyle = '#fff';
+  g.textBaseline = 'middle';
+  g.textAlign = 'center';
+  // fillText draws text, never markup: names cannot inject anything here.
+  g.fillText(text, w / 2, 33);
+  const texture = new THREE.CanvasTexture(canvas);
+  texture.colorSpace = THREE.SRGBColorSpace;
+  const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: texture, depthWrite: false }));
+  sprite.scale.set((w / 64) * 0.32, 0.32, 1);
+  sprite.name = 'label';
+  return sprite;
+}

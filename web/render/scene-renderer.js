@@ -1,0 +1,113 @@
+import * as THREE from 'three';
+import { createWorldScene } from './world-scene.js';
+import { AvatarView, EYE_HEIGHT } from './avatar-view.js';
+
+/** View modes, as in the paper's menu. */
+export const ViewMode = Object.freeze({ WALK: 'walk', FLY: 'fly' });
+
+/**
+ * Owns the WebGL renderer, the scene, the camera and one AvatarView per user. The app hands it
+ * plain data every frame; nothing outside web/render/ touches three.js.
+ */
+export class SceneRenderer {
+  /** @param {HTMLCanvasElement} canvas */
+  constructor(canvas) {
+    this.canvas = canvas;
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, powerPreference: 'high-performance' });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.outputColorSpace = THREE.SRGBColorSpace;
+    this.scene = createWorldScene();
+    this.camera = new THREE.PerspectiveCamera(60, 1, 0.05, 400);
+    /** @type {Map<number, AvatarView>} */
+    this.avatars = new Map();
+    this.selfId = 0;
+    this.mode = ViewMode.WALK;
+    /** Fly Mode orbit around your avatar: yaw and pitch in radians, distance in metres. */
+    this.orbit = { yaw: 0.5, pitch: 0.55, distance: 9 };
+    this.resize();
+    window.addEventListener('resize', () => this.resize());
+  }
+
+  resize() {
+    const w = this.canvas.clientWidth || window.innerWidth;
+    const h = this.canvas.clientHeight || window.innerHeight;
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+  }
+
+  /** @param {number} id @param {string} name @param {boolean} isSelf */
+  addAvatar(id, name, isSelf) {
+    this.removeAvatar(id);
+    const view = new AvatarView({ id, name, isSelf });
+    this.avatars.set(id, view);
+    this.scene.add(view.root);
+    if (isSelf) this.selfId = id;
+    return view;
+  }
+
+  /** @param {number} id */
+  removeAvatar(id) {
+    const view = this.avatars.get(id);
+    if (!view) return;
+    this.scene.remove(view.root);
+    view.dispose();
+    this.avatars.delete(id);
+  }
+
+  /** @param {'walk'|'fly'} mode */
+  setMode(mode) {
+    this.mode = mode === ViewMode.FLY ? ViewMode.FLY : ViewMode.WALK;
+  }
+
+  /**
+   * Orbit and zoom of the Fly Mode camera.
+   * @param {number} dYaw radians
+   * @param {number} dPitch radians
+   * @param {number} zoomFactor multiplies the distance
+   */
+  adjustOrbit(dYaw, dPitch, zoomFactor = 1) {
+    const o = this.orbit;
+    o.yaw += dYaw;
+    o.pitch = Math.min(1.5, Math.max(0.08, o.pitch + dPitch));
+    o.distance = Math.min(80, Math.max(2.5, o.distance * zoomFactor));
+  }
+
+  /**
+   * Draws one frame.
+   * @param {{id:number, state:{position:number[], heading:number}, pose:object, emotion:string}[]} avatars
+   */
+  render(avatars) {
+    let self = null;
+    for (const a of avatars) {
+      const view = this.avatars.get(a.id);
+      if (!view) continue;
+      view.update(a.state, a.pose, a.emotion);
+      if (a.id === this.selfId) self = a.state;
+    }
+    const selfView = this.avatars.get(this.selfId);
+    if (selfView) selfView.root.visible = this.mode === ViewMode.FLY;
+    if (self) this.placeCamera(self);
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  placeCamera(self) {
+    const [x, y, z] = self.position;
+    const h = self.heading;
+    if (this.mode === ViewMode.WALK) {
+      // Through the avatar's eyes: gaze = face direction.
+      this.camera.position.set(x, y + EYE_HEIGHT, z);
+      this.camera.rotation.set(-0.05, h, 0, 'YXZ');
+      return;
+    }
+    const o = this.orbit;
+    const yaw = h + o.yaw;
+    const horizontal = Math.cos(o.pitch) * o.distance;
+    this.camera.position.set(
+      x + Math.sin(yaw) * horizontal,
+      y + EYE_HEIGHT + Math.sin(o.pitch) * o.distance,
+      z + Math.cos(yaw) * horizontal,
+    );
+    this.camera.lookAt(x, y + 1.2, z);
+  }
+}

@@ -1,0 +1,105 @@
+import * as THREE from 'three';
+
+/**
+ * The space everyone shares: a gradient sky, a textured ground and a few landmarks so that
+ * movement is visible from any view.
+ * @returns {THREE.Scene}
+ */
+export function createWorldScene() {
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0x9cc7ee);
+  scene.fog = new THREE.Fog(0xbcd7f0, 40, 120);
+
+  scene.add(createSky());
+  scene.add(createGround());
+
+  const hemi = new THREE.HemisphereLight(0xdfefff, 0x5a6b3a, 1.4);
+  scene.add(hemi);
+  const sun = new THREE.DirectionalLight(0xfff2dd, 1.6);
+  sun.position.set(20, 40, 10);
+  scene.add(sun);
+
+  addLandmarks(scene);
+  return scene;
+}
+
+function createSky() {
+  const geometry = new THREE.SphereGeometry(150, 24, 12);
+  const material = new THREE.ShaderMaterial({
+    side: THREE.BackSide,
+    depthWrite: false,
+    fog: false,
+    uniforms: {
+      top: { value: new THREE.Color(0x3d7fd6) },
+      horizon: { value: new THREE.Color(0xcfe5f7) },
+    },
+    vertexShader: `varying float h; void main() { h = normalize(position).y; gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }`,
+    fragmentShader: `uniform vec3 top; uniform vec3 horizon; varying float h; void main() { gl_FragColor = vec4(mix(horizon, top, pow(max(h, 0.0), 0.6)), 1.0); }`,
+  });
+  const sky = new THREE.Mesh(geometry, material);
+  sky.name = 'sky';
+  sky.renderOrder = -1;
+  return sky;
+}
+
+function createGround() {
+  const size = 256;
+  const canvas = document.createElement('canvas');
+  canvas.width = canvas.height = size;
+  const g = canvas.getContext('2d');
+  g.fillStyle = '#7fae5a';
+  g.fillRect(0, 0, size, size);
+  // A checker of slightly different greens, with lines every 2 m, so motion reads at a glance.
+  g.fillStyle = '#76a352';
+  g.fillRect(0, 0, size / 2, size / 2);
+  g.fillRect(size / 2, size / 2, size / 2, size / 2);
+  g.strokeStyle = 'rgba(255,255,255,0.35)';
+  g.lineWidth = 3;
+  g.strokeRect(0, 0, size, size);
+  const texture = new THREE.CanvasTexture(canvas);
+  texture.wrapS = texture.wrapT = THREE.RepeatWrapping;
+  texture.repeat.set(60, 60);
+  texture.anisotropy = 4;
+  texture.colorSpace = THREE.SRGBColorSpace;
+  const ground = new THREE.Mesh(
+    new THREE.PlaneGeometry(240, 240),
+    new THREE.MeshLambertMaterial({ map: texture }),
+  );
+  ground.rotation.x = -Math.PI / 2;
+  ground.name = 'ground';
+  return ground;
+}
+
+function addLandmarks(scene) {
+  const stone = new THREE.MeshLambertMaterial({ color: 0xc9c1b0 });
+  const wood = new THREE.MeshLambertMaterial({ color: 0x7a5230 });
+  const leaves = new THREE.MeshLambertMaterial({ color: 0x2f7d32 });
+  const red = new THREE.MeshLambertMaterial({ color: 0xc0392b });
+
+  // A ring of pillars around the meeting place.
+  for (let i = 0; i < 8; i++) {
+    const a = (i / 8) * Math.PI * 2;
+    const pillar = new THREE.Mesh(new THREE.CylinderGeometry(0.35, 0.4, 4, 12), stone);
+    pillar.position.set(Math.cos(a) * 14, 2, Math.sin(a) * 14);
+    scene.add(pillar);
+  }
+  // Trees scattered outside it.
+  const trees = [[-22, -8], [-26, 12], [20, -24], [28, 6], [6, 30], [-10, -30], [34, -14], [-34, 30]];
+  for (const [x, z] of trees) {
+    const trunk = new THREE.Mesh(new THREE.CylinderGeometry(0.25, 0.3, 2.4, 8), wood);
+    trunk.position.set(x, 1.2, z);
+    const crown = new THREE.Mesh(new THREE.ConeGeometry(1.8, 4, 10), leaves);
+    crown.position.set(x, 4.2, z);
+    scene.add(trunk, crown);
+  }
+  // A red tower far north: a compass for everyone.
+  const tower = new THREE.Mesh(new THREE.BoxGeometry(3, 14, 3), red);
+  tower.position.set(0, 7, -45);
+  scene.add(tower);
+  // A fountain in the centre.
+  const basin = new THREE.Mesh(new THREE.CylinderGeometry(2.2, 2.4, 0.6, 24), stone);
+  basin.position.set(0, 0.3, 0);
+  const water = new THREE.Mesh(new THREE.CylinderGeometry(2.0, 2.0, 0.05, 24), new THREE.MeshLambertMaterial({ color: 0x4aa3df }));
+  water.position.set(0, 0.6, 0);
+  scene.add(basin, water);
+}

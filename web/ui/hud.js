@@ -1,0 +1,100 @@
+/**
+ * The on-screen chrome of the room page: menu bar (view mode, help, room link), help panel (keys,
+ * mode, people present) and the connection banner. Plain DOM; every user-supplied string goes
+ * through textContent, never innerHTML.
+ */
+
+const EMOTION_HELP = [
+  ['F1 / 1', 'anger'], ['F2 / 2', 'sadness'], ['F3 / 3', 'happiness'], ['F4 / 4', 'disgust'],
+  ['F5 / 5', 'surprise'], ['F6 / 6', 'fear'], ['F7 / 0', 'neutral'],
+];
+
+function el(tag, attrs = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'text') e.textContent = v;
+    else if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
+    else e.setAttribute(k, v);
+  }
+  for (const c of children) e.append(c);
+  return e;
+}
+
+/**
+ * @param {object} opts
+ * @param {HTMLElement} opts.root container laid over the canvas
+ * @param {string} opts.room
+ * @param {string} opts.roomLink shareable URL
+ * @param {(mode:'walk'|'fly') => void} opts.onMode
+ */
+export function createHud({ root, room, roomLink, onMode }) {
+  const walkButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'true', id: 'mode-walk', text: 'Walk Mode', onclick: () => onMode('walk') });
+  const flyButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'false', id: 'mode-fly', text: 'Fly Mode', onclick: () => onMode('fly') });
+  const helpButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'true', id: 'toggle-help', text: 'Help', onclick: () => toggleHelp() });
+  const copyButton = el('button', { type: 'button', role: 'menuitem', id: 'copy-link', text: 'Copy room link', onclick: () => copyLink() });
+  const roomLabel = el('span', { class: 'room-name', text: `Room: ${room}` });
+  const menu = el('nav', { class: 'menubar', role: 'menubar', 'aria-label': 'View' },
+    el('span', { class: 'brand', text: 'Cyberspace' }), roomLabel,
+    el('span', { class: 'menu-group', role: 'group', 'aria-label': 'View mode' }, walkButton, flyButton),
+    helpButton, copyButton);
+
+  const modeLine = el('p', { class: 'mode-line', text: 'Walk Mode: you see through your avatar\'s eyes.' });
+  const people = el('ul', { class: 'people', 'aria-label': 'People present' });
+  const peopleTitle = el('h2', { text: 'People here (1)' });
+  const link = el('a', { href: roomLink, class: 'room-link', text: roomLink });
+  const keys = el('dl', { class: 'keys' },
+    el('dt', { text: 'W S / ↑ ↓' }), el('dd', { text: 'forward, back' }),
+    el('dt', { text: 'A D / ← →' }), el('dd', { text: 'turn left, right' }),
+    el('dt', { text: 'drag' }), el('dd', { text: 'Walk: move and turn · Fly: orbit, wheel: zoom' }),
+    el('dt', { text: 'F1-F7 / 1-6, 0' }), el('dd', { text: EMOTION_HELP.map(([k, e]) => `${k.split(' ')[0]} ${e}`).join(' · ') }));
+  const help = el('aside', { class: 'help', id: 'help', 'aria-label': 'Help' },
+    keys, modeLine, el('p', { class: 'share' }, 'Share: ', link), peopleTitle, people);
+
+  const banner = el('div', { class: 'banner', role: 'status', 'aria-live': 'polite', hidden: '' });
+  root.append(menu, help, banner);
+
+  function toggleHelp(show = help.hidden) {
+    help.hidden = !show;
+    helpButton.setAttribute('aria-checked', String(show));
+  }
+
+  async function copyLink() {
+    try {
+      await navigator.clipboard.writeText(roomLink);
+      copyButton.textContent = 'Link copied';
+    } catch {
+      copyButton.textContent = 'Copy failed: use the link in Help';
+    }
+    setTimeout(() => { copyButton.textContent = 'Copy room link'; }, 2000);
+  }
+
+  return {
+    /** @param {'walk'|'fly'} mode */
+    setMode(mode) {
+      walkButton.setAttribute('aria-checked', String(mode === 'walk'));
+      flyButton.setAttribute('aria-checked', String(mode === 'fly'));
+      modeLine.textContent = mode === 'walk'
+        ? 'Walk Mode: you see through your avatar\'s eyes.'
+        : 'Fly Mode: a bird\'s-eye view; drag to orbit, wheel to zoom.';
+    },
+    /** @param {{name:string, self:boolean, emotion:string}[]} list */
+    setPeople(list) {
+      peopleTitle.textContent = `People here (${list.length})`;
+      people.replaceChildren(...list.map((p) => el('li', { text: `${p.name}${p.self ? ' (you)' : ''} — ${p.emotion}` })));
+    },
+    /** @param {{connected:boolean, reconnectInMs:number, error:string|null}} s */
+    setStatus(s) {
+      if (s.connected) {
+        banner.hidden = true;
+        banner.className = 'banner';
+        return;
+      }
+      banner.hidden = false;
+      banner.className = 'banner banner-error';
+      banner.textContent = s.reconnectInMs < 0
+        ? `Cannot join: ${s.error}`
+        : `Connection lost${s.error ? ` (${s.error})` : ''}. Reconnecting in ${(s.reconnectInMs / 1000).toFixed(1)} s…`;
+    },
+    toggleHelp,
+  };
+}

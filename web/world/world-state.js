@@ -1,0 +1,108 @@
+import { EMOTIONS } from '../../protocol/wire.js';
+import { SnapshotBuffer } from './interpolation.js';
+import { BalloonAnimator } from './balloon-motion.js';
+import { wrapAngle } from './movement.js';
+
+/**
+ * What this client knows about the room: itself and every peer, as plain data. The network layer
+ * writes into it, the render layer reads poses out of it, and `window.cyberspace.state()` reports it.
+ */
+export class WorldState {
+  /** @param {{interpolationDelayMs?:number}} [opts] */
+  constructor({ interpolationDelayMs = 100 } = {}) {
+    this.interpolationDelayMs = interpolationDelayMs;
+    this.self = {
+      id: 0,
+      name: '',
+      position: [0, 0, 0],
+      heading: 0,
+      expression: { emotion: 'neutral', intensity: 1, aus: {} },
+      animator: new BalloonAnimator(),
+    };
+    /** @type {Map<number, {id:number, name:string, buffer:SnapshotBuffer, expression:object, animator:BalloonAnimator}>} */
+    this.peers = new Map();
+  }
+
+  /**
+   * Replaces the peer set with a room snapshot (WELCOME).
+   * @param {number} selfId
+   * @param {import('../../protocol/wire.js').UserRecord[]} users
+   * @param {number} nowMs
+   * @returns {{added:object[], removed:number[]}}
+   */
+  applySnapshot(selfId, users, nowMs) {
+    const removed = [...this.peers.keys()];
+    this.peers.clear();
+    this.self.id = selfId;
+    const added = [];
+    for (const u of users) {
+      if (u.id === selfId) continue;
+      added.push(this.addPeer(u, nowMs));
+    }
+    return { added, removed };
+  }
+
+  /** @param {import('../../protocol/wire.js').UserRecord} u @param {number} nowMs */
+  addPeer(u, nowMs) {
+    const buffer = new SnapshotBuffer({ delayMs: this.interpolationDelayMs });
+    buffer.reset(nowMs, u.position, u.heading);
+    const peer = { id: u.id, name: u.name, buffer, expression: wireExpression(u.expression), animator: new BalloonAnimator() };
+    peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000);
+    this.peers.set(u.id, peer);
+    return peer;
+  }
+
+  /** @param {number} id */
+  removePeer(id) {
+    return this.peers.delete(id);
+  }
+
+  /** @param {{id:number, position:number[], heading:number}} s @param {number} nowMs */
+  applyState(s, nowMs) {
+    this.peers.get(s.id)?.buffer.push(nowMs, s.position, s.heading);
+  }
+
+  /** @param {{id:number, emotion:number, intensity:number, aus:object}} e @param {number} nowMs */
+  applyExpression(e, nowMs) {
+    const peer = this.peers.get(e.id);
+    if (!peer) return;
+    peer.expression = wireExpression(e);
+    peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000);
+  }
+
+  /** @param {string} emotion @param {number} nowMs */
+  setSelfEmotion(emotion, nowMs, intensity = 1) {
+    this.self.expression = { emotion, intensity, aus: {} };
+    this.self.animator.set(emotion, intensity, nowMs / 1000);
+  }
+
+  /**
+   * Plain-data report for tests and debugging (docs/testing.md).
+   * @param {number} nowMs
+   */
+  report(nowMs) {
+    const s = this.self;
+    return {
+      self: { id: s.id, name: s.name, position: s.position.slice(), heading: s.heading, emotion: s.expression.emotion },
+      peers: [...this.peers.values()].map((p) => {
+        const shown = p.buffer.sample(nowMs);
+        const latest = p.buffer.latest();
+        return {
+          id: p.id,
+          name: p.name,
+          position: latest.position,
+          heading: wrapAngle(latest.heading),
+          shownPosition: shown.position,
+          shownHeading: wrapAngle(shown.heading),
+          emotion: p.expression.emotion,
+          intensity: p.expression.intensity,
+        };
+      }),
+    };
+  }
+}
+
+/** Wire expression (numeric emotion id) to app expression (emotion name). */
+function wireExpression(e) {
+  return { emotion: EMOTIONS[e.emotion] ?? `custom${e.emotion}`, intensity: e.intensity, aus: e.aus ?? {} };
+}
