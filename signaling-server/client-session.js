@@ -59,9 +59,24 @@ export class ClientSession {
   }
 
   /** @param {Uint8Array} msg */
-  enqueueControl(msg) { this.control.push(msg); }
+  enqueueControl(msg) {
+    if (this.limits.bundleIntervalMs === 0) return this.sendNow(msg);
+    this.control.push(msg);
+  }
+
   /** @param {Uint8Array} msg */
-  enqueueStream(msg) { this.stream.push(msg); }
+  enqueueStream(msg) {
+    if (this.limits.bundleIntervalMs === 0) return this.sendNow(msg);
+    this.stream.push(msg);
+  }
+
+  /** Unbundled mode (bundleIntervalMs = 0, for comparison benchmarks): one frame per message. */
+  sendNow(msg) {
+    if (this.closed) return;
+    this.ws.send(encodeFrame([msg]), { binary: true });
+    this.stats.framesOut++;
+    this.stats.messagesOut++;
+  }
 
   /**
    * Sends everything queued as one frame. Called every bundleIntervalMs.

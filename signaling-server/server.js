@@ -66,9 +66,10 @@ export async function createServer({ port = 8080, host = '0.0.0.0', limits = {},
   });
 
   // One timer bundles every recipient's queue into one frame per interval.
-  const flushTimer = setInterval(() => {
+  // bundleIntervalMs = 0 sends every message in its own frame (kept for comparison benchmarks).
+  const flushTimer = lim.bundleIntervalMs > 0 ? setInterval(() => {
     for (const s of sessions) s.flush();
-  }, lim.bundleIntervalMs);
+  }, lim.bundleIntervalMs) : null;
 
   await new Promise((resolve, reject) => {
     httpServer.once('error', reject);
@@ -84,7 +85,7 @@ export async function createServer({ port = 8080, host = '0.0.0.0', limits = {},
     limits: lim,
     sessions,
     async close() {
-      clearInterval(flushTimer);
+      if (flushTimer) clearInterval(flushTimer);
       for (const s of sessions) s.ws.terminate();
       await new Promise((resolve) => wss.close(() => resolve()));
       await new Promise((resolve) => httpServer.close(() => resolve()));

@@ -1,20 +1,44 @@
 import * as THREE from 'three';
 import { createWorldScene } from './world-scene.js';
 import { AvatarView, EYE_HEIGHT } from './avatar-view.js';
+import { ResolutionGovernor } from './resolution-governor.js';
 
 /** View modes, as in the paper's menu. */
 export const ViewMode = Object.freeze({ WALK: 'walk', FLY: 'fly' });
+
+/**
+ * Whether WebGL runs on a software rasteriser (SwiftShader, llvmpipe): there, multisampling and
+ * high pixel ratios cost more than they give, so the renderer turns them off.
+ * @returns {boolean}
+ */
+export function isSoftwareRenderer() {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  if (!gl) return false;
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+  gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return /swiftshader|llvmpipe|software/i.test(String(name));
+}
 
 /**
  * Owns the WebGL renderer, the scene, the camera and one AvatarView per user. The app hands it
  * plain data every frame; nothing outside web/render/ touches three.js.
  */
 export class SceneRenderer {
-  /** @param {HTMLCanvasElement} canvas */
-  constructor(canvas) {
+  /**
+   * @param {HTMLCanvasElement} canvas
+   * @param {object} [opts]
+   * @param {'auto'|'high'|'low'} [opts.quality='auto'] 'low' = no multisampling, pixel ratio 1;
+   *   'auto' picks 'low' on software WebGL
+   */
+  constructor(canvas, { quality = 'auto' } = {}) {
     this.canvas = canvas;
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, powerPreference: 'high-performance' });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.quality = quality === 'auto' ? (isSoftwareRenderer() ? 'low' : 'high') : quality;
+    const high = this.quality === 'high';
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: high, powerPreference: 'high-performance' });
+    this.basePixelRatio = high ? Math.min(window.devicePixelRatio, 2) : 1;
+    this.governor = new ResolutionGovernor();
+    this.renderer.setPixelRatio(this.basePixelRatio);
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
     this.scene = createWorldScene();
     this.camera = new THREE.PerspectiveCamera(60, 1, 0.05, 400);
@@ -29,6 +53,7 @@ export class SceneRenderer {
   }
 
   resize() {
+    this.renderer.setPixelRatio(this.basePixelRatio * this.governor.scale);
     const w = this.canvas.clientWidth || window.innerWidth;
     const h = this.canvas.clientHeight || window.innerHeight;
     this.renderer.setSize(w, h, false);
@@ -89,6 +114,13 @@ export class SceneRenderer {
     if (selfView) selfView.root.visible = this.mode === ViewMode.FLY;
     if (self) this.placeCamera(self);
     this.renderer.render(this.scene, this.camera);
+    if (this.governor.frame(performance.now())) this.resize();
+  }
+
+  /** Internal render size in pixels, and the governor's scale (1 = full resolution). */
+  renderSize() {
+    const size = this.renderer.getDrawingBufferSize(new THREE.Vector2());
+    return { width: size.x, height: size.y, scale: this.governor.scale };
   }
 
   placeCamera(self) {

@@ -1,0 +1,68 @@
+// Render benchmark: frames per second of the real room page in headless Chromium at 1280x720,
+// with 1, 4 and 16 avatars in view (the others are scripted clients placed in front of the viewer).
+// Prints what it measured on this run.
+import { launchUser, waitForState } from '../../e2e/helpers/browser.js';
+import { startTestServer } from '../../e2e/helpers/server.js';
+import { clientFor } from '../../test/helpers/wire-client.js';
+
+const COUNTS = (process.env.RENDER_COUNTS ?? '1,4,16').split(',').map(Number);
+const MEASURE_MS = Number(process.env.RENDER_MEASURE_MS ?? 5000);
+
+/** Places n avatars (viewer included) in a fan in front of a viewer at the origin facing -z. */
+function placements(n) {
+  const out = [];
+  for (let i = 0; i < n - 1; i++) {
+    const row = Math.floor(i / 5);
+    const col = (i % 5) - 2;
+    out.push({ position: [col * 1.6, 0, -4 - row * 2.2], heading: 0 });
+  }
+  return out;
+}
+
+export async function runRenderBench({ counts = COUNTS, measureMs = MEASURE_MS, query = '' } = {}) {
+  const server = await startTestServer({ maxMessagesPerSecond: 1e6, messageBurst: 1e6 });
+  const results = [];
+  try {
+    for (const n of counts) {
+      const room = `render-${n}`;
+      const bots = [];
+      for (const [i, s] of placements(n).entries()) {
+        const c = await clientFor(server);
+        await c.join(room, `Bot${i + 1}`, s, { emotion: (i % 6) + 1, intensity: 1 });
+        bots.push(c);
+      }
+      const u = await launchUser({ viewport: { width: 1280, height: 720 } });
+      try {
+        await u.page.goto(`${server.url}/r/${room}?name=Viewer${query}`);
+        await waitForState(u.page, (k) => window.cyberspace?.state().peers.length === k, { arg: n - 1, timeoutMs: 30000 });
+        // Put the viewer at the origin facing the crowd, in Fly Mode so that its own avatar is drawn too.
+        await u.page.evaluate(() => window.cyberspace.setMode('fly'));
+        await u.page.waitForTimeout(4000); // the resolution governor settles
+        const frames = await u.page.evaluate((ms) => new Promise((resolve) => {
+          let count = 0;
+          const t0 = performance.now();
+          const tick = (t) => {
+            count++;
+            if (t - t0 < ms) requestAnimationFrame(tick);
+            else resolve({ count, elapsed: t - t0 });
+          };
+          requestAnimationFrame(tick);
+        }), measureMs);
+        const fps = (frames.count * 1000) / frames.elapsed;
+        const { renderSize } = await u.page.evaluate(() => window.cyberspace.state());
+        results.push({ avatars: n, fps, renderSize });
+        console.log(`render: ${String(n).padStart(2)} avatars in view, 1280x720 page: ${fps.toFixed(1)} fps (${frames.count} frames in ${(frames.elapsed / 1000).toFixed(1)} s), internal resolution ${renderSize.width}x${renderSize.height}`);
+      } finally {
+        await u.close();
+        for (const b of bots) await b.close();
+      }
+    }
+  } finally {
+    await server.close();
+  }
+  return results;
+}
+
+if (import.meta.url === `file://${process.argv[1]}`) {
+  await runRenderBench();
+}

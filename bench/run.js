@@ -1,0 +1,19 @@
+// `npm run bench`: every benchmark, one after another, printing what each measured on this run.
+// Pick some with BENCH=relay,render (names below).
+import os from 'node:os';
+
+const BENCHES = {
+  relay: async () => (await import('./relay/relay.bench.js')).runRelayBench(),
+  render: async () => (await import('./render/render.bench.js')).runRenderBench(),
+};
+
+const chosen = (process.env.BENCH ?? Object.keys(BENCHES).join(',')).split(',').filter(Boolean);
+console.log(`bench: ${new Date().toISOString()} on ${os.cpus().length} x ${os.cpus()[0]?.model ?? 'cpu'}, ${(os.totalmem() / 2 ** 30).toFixed(0)} GiB, Node ${process.version}, load average ${os.loadavg().map((l) => l.toFixed(2)).join(' ')}`);
+for (const name of chosen) {
+  if (!BENCHES[name]) {
+    console.error(`unknown benchmark ${name}; known: ${Object.keys(BENCHES).join(', ')}`);
+    process.exit(2);
+  }
+  console.log(`\n== ${name}`);
+  await BENCHES[name]();
+}
