@@ -78,6 +78,17 @@ export const DEFAULT_LIMITS = Object.freeze({
   hardBufferedBytes: 4 * 1024 * 1024,
   /** Coordinates must stay within +-worldExtent metres on x and z. */
   worldExtent: 10000,
+  /** Interest management: full-rate state and mouth from avatars within this distance, metres. */
+  nearRadiusM: 15,
+  /** Audio only from speakers within this distance. */
+  hearingRadiusM: 25,
+  /** Reduced-rate state (at most every farStateIntervalMs) and mouth up to this distance. */
+  viewRangeM: 60,
+  farStateIntervalMs: 200,
+  /** Beyond viewRangeM: the far crowd's positions at most this often. */
+  crowdStateIntervalMs: 1000,
+  /** Mouth frames between near and view range: one in this many. */
+  farMouthDivisor: 3,
 });
 
 /**
@@ -324,30 +335,36 @@ function readExpression(r) {
  * @property {number[]} position [x, y, z] metres
  * @property {number} heading radians, 0 = facing -z, growing counter-clockwise seen from above
  * @property {Expression} expression
+ * @property {string} profileId saved profile whose face and texture peers fetch over HTTP ('' = none)
  */
 
 function writeUser(w, u) {
   w.u32(u.id).str8(u.name);
   writeState(w, u);
   writeExpression(w, u.expression);
+  w.str8(u.profileId ?? '');
 }
 function readUser(r) {
   const id = r.u32('user id');
   const name = r.str8('name');
   const { position, heading } = readState(r, 'user');
   const expression = readExpression(r);
-  return { id, name, position, heading, expression };
+  const profileId = r.str8('profile id');
+  return { id, name, position, heading, expression, profileId };
 }
 
 /**
- * JOIN payload: room (str8), name (str8), initial state (16 B), expression.
- * @param {{room:string, name:string, position:number[], heading:number, expression:Expression}} j
+ * JOIN payload: room (str8), name (str8), initial state (16 B), expression, profileId (str8),
+ * passcode (str8, '' = none), resumeToken (str8, '' = a new seat).
+ * @param {{room:string, name:string, position:number[], heading:number, expression?:Expression,
+ *   profileId?:string, passcode?:string, resumeToken?:string}} j
  */
 export function encodeJoin(j) {
-  const w = new ByteWriter(64);
+  const w = new ByteWriter(96);
   w.str8(j.room).str8(j.name);
   writeState(w, j);
   writeExpression(w, j.expression ?? { emotion: 0, intensity: 0 });
+  w.str8(j.profileId ?? '').str8(j.passcode ?? '').str8(j.resumeToken ?? '');
   return w.finish();
 }
 /** @param {Uint8Array} p */
@@ -357,19 +374,24 @@ export function decodeJoin(p) {
   const name = r.str8('name');
   const { position, heading } = readState(r, 'join');
   const expression = readExpression(r);
+  const profileId = r.str8('profile id');
+  const passcode = r.str8('passcode');
+  const resumeToken = r.str8('resume token');
   r.end('JOIN');
-  return { room, name, position, heading, expression };
+  return { room, name, position, heading, expression, profileId, passcode, resumeToken };
 }
 
 /**
  * WELCOME payload: your id (u32), server time (f64 ms), bundle interval (u16 ms),
- * max users per room (u16), user count (u16), then that many user records (you included).
- * @param {{selfId:number, serverTimeMs:number, bundleIntervalMs:number, maxUsersPerRoom:number, users:UserRecord[]}} m
+ * max users per room (u16), user count (u16), then that many user records (you included),
+ * then the resume token (str8) that re-claims this seat after a lost connection.
+ * @param {{selfId:number, serverTimeMs:number, bundleIntervalMs:number, maxUsersPerRoom:number, users:UserRecord[], resumeToken?:string}} m
  */
 export function encodeWelcome(m) {
   const w = new ByteWriter(64 + m.users.length * 48);
   w.u32(m.selfId).f64(m.serverTimeMs).u16(m.bundleIntervalMs).u16(m.maxUsersPerRoom).u16(m.users.length);
   for (const u of m.users) writeUser(w, u);
+  w.str8(m.resumeToken ?? '');
   return w.finish();
 }
 /** @param {Uint8Array} p */
@@ -382,8 +404,9 @@ export function decodeWelcome(p) {
   const n = r.u16('user count');
   const users = [];
   for (let i = 0; i < n; i++) users.push(readUser(r));
+  const resumeToken = r.str8('resume token');
   r.end('WELCOME');
-  return { selfId, serverTimeMs, bundleIntervalMs, maxUsersPerRoom, users };
+  return { selfId, serverTimeMs, bundleIntervalMs, maxUsersPerRoom, users, resumeToken };
 }
 
 /** PEER_JOINED payload: one user record. @param {UserRecord} u */

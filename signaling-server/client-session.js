@@ -41,9 +41,14 @@ export class ClientSession {
     /** @type {import('./room.js').Room|null} */
     this.room = null;
     this.name = '';
+    this.profileId = '';
     this.position = [0, 0, 0];
     this.heading = 0;
     this.expression = { emotion: 0, intensity: 0, aus: {} };
+    /** Interest management bookkeeping (see Room.relay). */
+    this.lastFarStateMs = -Infinity;
+    this.lastCrowdStateMs = -Infinity;
+    this.mouthSeq = 0;
     /** Messages that must arrive (joins, leaves, expressions). @type {Uint8Array[]} */
     this.control = [];
     /** Messages a backlogged recipient may skip (state, mouth, audio). @type {Uint8Array[]} */
@@ -55,7 +60,7 @@ export class ClientSession {
 
   /** The user record others see. */
   record() {
-    return { id: this.id, name: this.name, position: this.position, heading: this.heading, expression: this.expression };
+    return { id: this.id, name: this.name, position: this.position, heading: this.heading, expression: this.expression, profileId: this.profileId };
   }
 
   /** @param {Uint8Array} msg */
@@ -149,23 +154,23 @@ export class ClientSession {
         this.checkState(s);
         this.position = s.position;
         this.heading = s.heading;
-        this.room.relay(MsgType.STATE, this.id, payload, true);
+        this.room.relay(MsgType.STATE, this, payload, performance.now());
         return;
       }
       case MsgType.EXPRESSION: {
         const e = decodeExpression(payload);
         if (Object.keys(e.aus).length > MAX_EXPRESSION_AUS) throw new ProtocolError('ERR_BAD_PAYLOAD', `more than ${MAX_EXPRESSION_AUS} AU weights`);
         this.expression = e;
-        this.room.relay(MsgType.EXPRESSION, this.id, payload, false);
+        this.room.relay(MsgType.EXPRESSION, this, payload, performance.now());
         return;
       }
       case MsgType.MOUTH:
         if (payload.length === 0 || payload.length > MAX_MOUTH_PAYLOAD) throw new ProtocolError('ERR_BAD_PAYLOAD', `MOUTH payload of ${payload.length} bytes (1..${MAX_MOUTH_PAYLOAD})`);
-        this.room.relay(MsgType.MOUTH, this.id, payload, true);
+        this.room.relay(MsgType.MOUTH, this, payload, performance.now());
         return;
       case MsgType.AUDIO:
         if (payload.length === 0 || payload.length > MAX_AUDIO_PAYLOAD) throw new ProtocolError('ERR_BAD_PAYLOAD', `AUDIO payload of ${payload.length} bytes (1..${MAX_AUDIO_PAYLOAD})`);
-        this.room.relay(MsgType.AUDIO, this.id, payload, true);
+        this.room.relay(MsgType.AUDIO, this, payload, performance.now());
         return;
       default:
         throw new ProtocolError('ERR_UNKNOWN_TYPE', `type 0x${type.toString(16)}`);
@@ -194,6 +199,7 @@ export class ClientSession {
     }
     clearTimeout(this.joinTimer);
     this.name = name;
+    this.profileId = j.profileId;
     this.position = j.position;
     this.heading = j.heading;
     this.expression = j.expression;

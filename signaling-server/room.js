@@ -40,21 +40,55 @@ export class Room {
   }
 
   /**
-   * Relays a client's payload to every other member, prefixed by the sender's id. The message is
-   * encoded once and shared by every recipient's queue.
+   * Relays a client's payload to the other members, prefixed by the sender's id, with interest
+   * management by distance: STATE and MOUTH at full rate within nearRadiusM, reduced within
+   * viewRangeM, positions only at a low rate beyond (the far crowd); AUDIO only within
+   * hearingRadiusM; EXPRESSION to everyone. The message is encoded once and shared by every
+   * recipient's queue.
    * @param {number} type MsgType
-   * @param {number} senderId
+   * @param {import('./client-session.js').ClientSession} sender
    * @param {Uint8Array} payload the sender's payload, already validated
-   * @param {boolean} droppable whether a backlogged recipient may skip it (state, mouth, audio)
+   * @param {number} nowMs
    * @returns {number} recipients
    */
-  relay(type, senderId, payload, droppable) {
-    const msg = encodeRelayed(type, senderId, payload);
+  relay(type, sender, payload, nowMs) {
+    const msg = encodeRelayed(type, sender.id, payload);
+    const lim = sender.limits;
+    if (type === MsgType.EXPRESSION) {
+      for (const other of this.members.values()) if (other !== sender) other.enqueueControl(msg);
+      return this.members.size - 1;
+    }
+    const near2 = lim.nearRadiusM ** 2;
+    const view2 = lim.viewRangeM ** 2;
+    const hear2 = lim.hearingRadiusM ** 2;
+    let far = false;
+    let crowd = false;
+    if (type === MsgType.STATE) {
+      far = nowMs - sender.lastFarStateMs >= lim.farStateIntervalMs;
+      crowd = nowMs - sender.lastCrowdStateMs >= lim.crowdStateIntervalMs;
+      if (far) sender.lastFarStateMs = nowMs;
+      if (crowd) sender.lastCrowdStateMs = nowMs;
+    } else if (type === MsgType.MOUTH) {
+      far = ++sender.mouthSeq % lim.farMouthDivisor === 0;
+    }
+    const [sx, , sz] = sender.position;
     let n = 0;
     for (const other of this.members.values()) {
-      if (other.id === senderId) continue;
-      if (droppable) other.enqueueStream(msg); else other.enqueueControl(msg);
-      n++;
+      if (other === sender) continue;
+      const dx = other.position[0] - sx;
+      const dz = other.position[2] - sz;
+      const d2 = dx * dx + dz * dz;
+      let send;
+      if (type === MsgType.AUDIO) send = d2 <= hear2;
+      else if (d2 <= near2) send = true;
+      else if (d2 <= view2) send = far;
+      else send = type === MsgType.STATE && crowd;
+      if (send) {
+        other.enqueueStream(msg);
+        n++;
+      } else {
+        sender.stats.filteredByInterest++;
+      }
     }
     return n;
   }

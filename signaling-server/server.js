@@ -3,7 +3,9 @@ import { WebSocketServer } from 'ws';
 import { DEFAULT_LIMITS } from '../protocol/wire.js';
 import { ClientSession } from './client-session.js';
 import { RoomRegistry } from './room.js';
-import { serveStatic, sendText } from './static-files.js';
+import { serveStatic, sendText, ROOT } from './static-files.js';
+import { createApi } from './profiles/api.js';
+import path from 'node:path';
 
 /** WebSocket endpoint path. */
 export const WS_PATH = '/ws';
@@ -16,16 +18,32 @@ export const WS_PATH = '/ws';
  * @param {string} [opts.host='0.0.0.0']
  * @param {Partial<typeof DEFAULT_LIMITS>} [opts.limits] overrides of DEFAULT_LIMITS
  * @param {(msg: string) => void} [opts.log=console.log]
+ * @param {string} [opts.profileDbPath] SQLite file of the profile store (default $CYBERSPACE_DB or var/profiles.sqlite)
  * @returns {Promise<{port:number, url:string, close:() => Promise<void>, rooms:RoomRegistry, stats:object, limits:object}>}
  */
-export async function createServer({ port = 8080, host = '0.0.0.0', limits = {}, log = (m) => console.log(`[server] ${m}`) } = {}) {
+export async function createServer({
+  port = 8080, host = '0.0.0.0', limits = {}, log = (m) => console.log(`[server] ${m}`),
+  profileDbPath = process.env.CYBERSPACE_DB ?? path.join(ROOT, 'var/profiles.sqlite'),
+} = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
   const rooms = new RoomRegistry();
-  const stats = { connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, errors: {} };
+  const stats = { connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, errors: {} };
   const sessions = new Set();
   let nextId = 1;
 
+  const api = createApi({ dbPath: profileDbPath, log });
+
   const httpServer = http.createServer((req, res) => {
+    if (req.url.startsWith('/api/')) {
+      api.handle(req, res).catch((err) => {
+        log(`api error ${req.method} ${req.url}: ${err.stack ?? err}`);
+        if (!res.headersSent) {
+          res.writeHead(500, { 'Content-Type': 'application/json; charset=utf-8' });
+          res.end(JSON.stringify({ error: 'ERR_INTERNAL', message: 'internal error' }));
+        } else res.destroy();
+      });
+      return;
+    }
     if (req.method !== 'GET' && req.method !== 'HEAD') return sendText(res, 405, 'method not allowed');
     if (req.url === '/healthz') {
       res.writeHead(200, { 'Content-Type': 'application/json' });
@@ -81,6 +99,7 @@ export async function createServer({ port = 8080, host = '0.0.0.0', limits = {},
     port: actualPort,
     url: `http://localhost:${actualPort}`,
     rooms,
+    api,
     stats,
     limits: lim,
     sessions,
@@ -89,6 +108,7 @@ export async function createServer({ port = 8080, host = '0.0.0.0', limits = {},
       for (const s of sessions) s.ws.terminate();
       await new Promise((resolve) => wss.close(() => resolve()));
       await new Promise((resolve) => httpServer.close(() => resolve()));
+      api.close();
     },
   };
 }

@@ -10,9 +10,10 @@ import {
 const user = (id, name) => ({ id, name, position: [1.5, 0, -2.25], heading: 0.5, expression: { emotion: 3, intensity: 1, aus: {} } });
 
 test('JOIN round-trips, byte layout as documented', () => {
-  const p = encodeJoin({ room: 'r1', name: 'Aiko', position: [1, 2, 3], heading: -1, expression: { emotion: 1, intensity: 0.5 } });
+  const p = encodeJoin({ room: 'r1', name: 'Aiko', position: [1, 2, 3], heading: -1, expression: { emotion: 1, intensity: 0.5 }, profileId: 'p7' });
   // str8 "r1" (3) + str8 "Aiko" (5) + 16 state + emotion, intensity, AU count (3)
-  assert.equal(p.length, 3 + 5 + 16 + 3);
+  // + profileId "p7" (3) + passcode "" (1) + resumeToken "" (1)
+  assert.equal(p.length, 3 + 5 + 16 + 3 + 3 + 1 + 1);
   assert.deepEqual([...p.subarray(0, 3)], [2, 0x72, 0x31]);
   const j = decodeJoin(p);
   assert.equal(j.room, 'r1');
@@ -21,6 +22,9 @@ test('JOIN round-trips, byte layout as documented', () => {
   assert.equal(j.heading, -1);
   assert.equal(j.expression.emotion, 1);
   assert.equal(j.expression.intensity, 128 / 255);
+  assert.equal(j.profileId, 'p7');
+  assert.equal(j.passcode, '');
+  assert.equal(j.resumeToken, '');
 });
 
 test('WELCOME carries every user with name, position, heading and emotion', () => {

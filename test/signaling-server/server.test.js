@@ -199,3 +199,38 @@ test('a reader that stops reading is dropped with ERR_SLOW_CLIENT, memory bounde
     await assertPairHealthy(b, a);
   });
 });
+
+test('interest management: full rate near, reduced far, positions only for the far crowd, audio within hearing', async () => {
+  await withServer({ nearRadiusM: 15, hearingRadiusM: 25, viewRangeM: 60, farStateIntervalMs: 200, crowdStateIntervalMs: 1000, farMouthDivisor: 3 }, async (server) => {
+    const speaker = await clientFor(server);
+    await speaker.join('crowd', 'Speaker', { position: [0, 0, 0], heading: 0 });
+    const at = async (name, x) => { const c = await clientFor(server); await c.join('crowd', name, { position: [x, 0, 0], heading: 0 }); return c; };
+    const near = await at('Near', 5);
+    const hearing = await at('Hearing', 20);
+    const far = await at('Far', 40);
+    const crowd = await at('Crowd', 100);
+    const sends = 30; // 30 states, 30 mouths and 30 audio packets over ~600 ms
+    for (let i = 0; i < sends; i++) {
+      speaker.send(
+        { type: MsgType.STATE, payload: encodeState({ position: [0, 0, i * 0.01], heading: 0 }) },
+        { type: MsgType.MOUTH, payload: new Uint8Array(20) },
+        { type: MsgType.AUDIO, payload: new Uint8Array(60) },
+      );
+      await new Promise((r) => setTimeout(r, 20));
+    }
+    await near.waitFor(() => near.states().filter((s) => s.senderId === speaker.welcome.selfId).length === sends, 3000, 'all states near');
+    await new Promise((r) => setTimeout(r, 100));
+    const count = (c, type) => c.ofType(type).filter((m) => decodeRelayed(m.payload).senderId === speaker.welcome.selfId).length;
+    assert.equal(count(near, MsgType.MOUTH), sends);
+    assert.equal(count(near, MsgType.AUDIO), sends);
+    assert.equal(count(hearing, MsgType.AUDIO), sends, 'audio reaches 20 m (hearing radius 25 m)');
+    assert.equal(count(far, MsgType.AUDIO), 0, 'no audio beyond the hearing radius');
+    const farStates = count(far, MsgType.STATE);
+    assert.ok(farStates >= 2 && farStates <= 5, `far: ${farStates} states in ~600 ms at most every 200 ms`);
+    assert.equal(count(far, MsgType.MOUTH), sends / 3, 'far: one mouth frame in three');
+    const crowdStates = count(crowd, MsgType.STATE);
+    assert.ok(crowdStates >= 1 && crowdStates <= 2, `crowd: ${crowdStates} states in ~600 ms at most every 1 s`);
+    assert.equal(count(crowd, MsgType.MOUTH), 0);
+    assert.equal(count(crowd, MsgType.AUDIO), 0);
+  });
+});

@@ -8,6 +8,8 @@ import { createHud } from '../ui/hud.js';
 
 /** State is sent at this rate while moving (the issue asks 10-20 Hz). */
 const STATE_SEND_HZ = 15;
+/** An idle avatar's state heartbeat. */
+const IDLE_STATE_INTERVAL_MS = 1000;
 
 /**
  * The room page: joins the room from the URL (/r/<room>?name=<name>), runs the frame loop and
@@ -26,7 +28,7 @@ export function startRoomApp() {
   document.title = `${room} · Cyberspace`;
 
   const canvas = document.getElementById('view');
-  const renderer = new SceneRenderer(canvas);
+  const renderer = new SceneRenderer(canvas, { quality: params.get('quality') ?? 'auto' });
   const world = new WorldState();
   world.self.name = name;
   // Everyone starts somewhere on a circle around the fountain, facing it.
@@ -116,7 +118,9 @@ export function startRoomApp() {
       world.self.heading = next.heading;
       unsentMove = true;
     }
-    if (unsentMove && nowMs - lastSentMs >= 1000 / STATE_SEND_HZ) {
+    // Idle avatars still send one state a second, so that viewers far away, who get positions at
+    // a reduced rate (interest management), converge on where everyone stands.
+    if ((unsentMove && nowMs - lastSentMs >= 1000 / STATE_SEND_HZ) || nowMs - lastSentMs >= IDLE_STATE_INTERVAL_MS) {
       // Also sends the final resting state one interval after the last movement.
       if (conn.sendState(world.self)) {
         lastSentMs = nowMs;
@@ -143,7 +147,7 @@ export function startRoomApp() {
     /** Plain-data snapshot of what this client knows and shows (docs/testing.md). */
     state() {
       const r = world.report(performance.now());
-      return { ...r, room, connected: conn.connected, mode, fps };
+      return { ...r, room, connected: conn.connected, mode, fps, quality: renderer.quality, renderSize: renderer.renderSize() };
     },
     setMode,
   };
