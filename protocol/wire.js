@@ -34,9 +34,9 @@ export const MsgType = Object.freeze({
   STATE: 0x05,
   /** C2S: emotion, intensity and optional AU weights. S2C: sender id + the same. */
   EXPRESSION: 0x06,
-  /** Reserved (issue: voice to mouth): capture time + 13 quantised mouth values, vowel, energy. */
+  /** C2S: capture time + 13 quantised mouth values, vowel, level. S2C: sender id + the same. */
   MOUTH: 0x07,
-  /** Reserved (issue: voices through the room): capture time + one Opus packet. */
+  /** C2S: capture time + one Opus packet. S2C: sender id + the same. */
   AUDIO: 0x08,
   /** S2C: error code and message, sent just before the server closes the connection. */
   ERROR: 0x09,
@@ -89,6 +89,8 @@ export const DEFAULT_LIMITS = Object.freeze({
   crowdStateIntervalMs: 1000,
   /** Mouth frames between near and view range: one in this many. */
   farMouthDivisor: 3,
+  /** Test switch: fraction of AUDIO packets the server drops on purpose (0 in production). */
+  testDropAudioFraction: 0,
 });
 
 /**
@@ -475,6 +477,54 @@ export function decodeError(p) {
   const id = r.u16('error code');
   const message = r.str8('error message');
   return { code: ErrorCodeById[id] ?? `ERR_UNKNOWN_${id}`, message };
+}
+
+/** Mouth parameters per MOUTH message (static/models/mouth.json). */
+export const MOUTH_VALUES = 13;
+/** MOUTH payload size: capture sample (u32), 13 values (u8), vowel (u8), level (u8). */
+export const MOUTH_BYTES = 4 + MOUTH_VALUES + 2;
+/** Key shapes in wire order (the vowel byte indexes it). */
+export const VOWELS = Object.freeze(['a', 'i', 'u', 'e', 'o', 'closed']);
+/** Capture timestamps count samples at this rate on the sender's audio clock (u32, wraps after 74 h). */
+export const CAPTURE_CLOCK_HZ = 16000;
+/** Largest Opus packet carried in one AUDIO message. */
+export const MAX_OPUS_BYTES = 1275;
+
+/**
+ * MOUTH payload. Values are already quantised to u8 (see web/voice-chat/mouth-codec.js).
+ * @param {{captureSample:number, values:Uint8Array|number[], vowel:number, level:number}} m
+ */
+export function encodeMouth(m) {
+  if (m.values.length !== MOUTH_VALUES) throw new RangeError(`expected ${MOUTH_VALUES} mouth values, got ${m.values.length}`);
+  const w = new ByteWriter(MOUTH_BYTES).u32(m.captureSample >>> 0);
+  for (const v of m.values) w.u8(v);
+  return w.u8(m.vowel).u8(m.level).finish();
+}
+/** @param {Uint8Array} p */
+export function decodeMouth(p) {
+  if (p.length !== MOUTH_BYTES) throw new ProtocolError('ERR_BAD_PAYLOAD', `MOUTH payload of ${p.length} bytes, expected ${MOUTH_BYTES}`);
+  const r = new ByteReader(p);
+  const captureSample = r.u32('capture sample');
+  const values = r.raw(MOUTH_VALUES, 'mouth values');
+  const vowel = r.u8('vowel');
+  const level = r.u8('level');
+  if (vowel >= VOWELS.length) throw new ProtocolError('ERR_BAD_PAYLOAD', `vowel ${vowel} is not 0..${VOWELS.length - 1}`);
+  return { captureSample, values, vowel, level };
+}
+
+/**
+ * AUDIO payload: capture sample of the packet's first sample (u32), then one Opus packet.
+ * @param {{captureSample:number, opus:Uint8Array}} a
+ */
+export function encodeAudio(a) {
+  if (a.opus.length < 1 || a.opus.length > MAX_OPUS_BYTES) throw new RangeError(`Opus packet of ${a.opus.length} bytes (1..${MAX_OPUS_BYTES})`);
+  return new ByteWriter(4 + a.opus.length).u32(a.captureSample >>> 0).raw(a.opus).finish();
+}
+/** @param {Uint8Array} p */
+export function decodeAudio(p) {
+  if (p.length < 5 || p.length > 4 + MAX_OPUS_BYTES) throw new ProtocolError('ERR_BAD_PAYLOAD', `AUDIO payload of ${p.length} bytes (5..${4 + MAX_OPUS_BYTES})`);
+  const r = new ByteReader(p);
+  return { captureSample: r.u32('capture sample'), opus: r.raw(p.length - 4, 'opus') };
 }
 
 /** PING payload: client clock (f64 ms). */

@@ -1,14 +1,11 @@
 import {
   MsgType, ErrorCode, ProtocolError, EMOTIONS,
-  decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing,
+  decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing, decodeMouth, decodeAudio,
   encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong,
   normaliseName, isValidRoomName,
 } from '../protocol/wire.js';
 import { TokenBucket } from './rate-limiter.js';
 
-/** Largest payloads of the reserved stream types until their issues define exact layouts. */
-export const MAX_MOUTH_PAYLOAD = 64;
-export const MAX_AUDIO_PAYLOAD = 1500;
 /** Most AU weights one expression may carry. */
 export const MAX_EXPRESSION_AUS = 64;
 /** Highest emotion id: the six basic emotions and neutral, then custom ones. */
@@ -165,11 +162,16 @@ export class ClientSession {
         return;
       }
       case MsgType.MOUTH:
-        if (payload.length === 0 || payload.length > MAX_MOUTH_PAYLOAD) throw new ProtocolError('ERR_BAD_PAYLOAD', `MOUTH payload of ${payload.length} bytes (1..${MAX_MOUTH_PAYLOAD})`);
+        decodeMouth(payload);
         this.room.relay(MsgType.MOUTH, this, payload, performance.now());
         return;
       case MsgType.AUDIO:
-        if (payload.length === 0 || payload.length > MAX_AUDIO_PAYLOAD) throw new ProtocolError('ERR_BAD_PAYLOAD', `AUDIO payload of ${payload.length} bytes (1..${MAX_AUDIO_PAYLOAD})`);
+        decodeAudio(payload);
+        // Test switch (limits.testDropAudioFraction): lose some audio packets on purpose.
+        if (this.limits.testDropAudioFraction > 0 && Math.random() < this.limits.testDropAudioFraction) {
+          this.stats.audioDroppedByTest++;
+          return;
+        }
         this.room.relay(MsgType.AUDIO, this, payload, performance.now());
         return;
       default:

@@ -27,7 +27,7 @@ export async function createServer({
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
   const rooms = new RoomRegistry();
-  const stats = { connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, errors: {} };
+  const stats = { connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
   const sessions = new Set();
   let nextId = 1;
 

@@ -29,6 +29,10 @@ const MIME = {
  * or its npm dependencies: no CDN.
  */
 export const MOUNTS = [
+  // face landmarks for the fitting tool (issue 6): @vladmandic/human, its models, tfjs wasm binaries
+  { prefix: '/vendor/human/', dir: path.join(ROOT, 'node_modules/@vladmandic/human/dist') },
+  { prefix: '/vendor/human-models/', dir: path.join(ROOT, 'node_modules/@vladmandic/human/models') },
+  { prefix: '/vendor/tfjs-wasm/', dir: path.join(ROOT, 'node_modules/@tensorflow/tfjs-backend-wasm/dist') },
   { prefix: '/static/', dir: path.join(ROOT, 'static') },
   { prefix: '/protocol/', dir: path.join(ROOT, 'protocol') },
   { prefix: '/vendor/three/build/', dir: path.join(ROOT, 'node_modules/three/build') },

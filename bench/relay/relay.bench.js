@@ -1,12 +1,12 @@
 // Relay benchmark: N simulated clients in one room on loopback, each sending state at 20 Hz,
-// 100 B every 20 ms (audio-sized) and 52 B every 32 ms (mouth-sized) to everyone else.
+// a 100 B AUDIO payload every 20 ms and a MOUTH payload (19 B, its real size) every 32 ms.
 // Measures deliveries per second, one-way latency (p50/p99) and server CPU, with per-recipient
 // bundling and with one frame per message, in the same run. Prints what it measured.
 import { fork } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import WebSocket from 'ws';
-import { MsgType, encodeFrame, encodeMessage, encodeJoin, encodeState, decodeFrame } from '../../protocol/wire.js';
+import { MsgType, MOUTH_BYTES, encodeFrame, encodeMessage, encodeJoin, encodeState, decodeFrame } from '../../protocol/wire.js';
 
 const HERE = fileURLToPath(new URL('.', import.meta.url));
 const clock = () => performance.timeOrigin + performance.now();
@@ -66,7 +66,7 @@ export async function runRelayCase({ n, bundled, measureMs = 4000, warmMs = 1000
     });
     const a = (i / n) * Math.PI * 2;
     ws.send(encodeFrame([encodeMessage(MsgType.JOIN, encodeJoin({ room: 'bench', name: `u${i}`, position: [Math.cos(a) * 5, 0, Math.sin(a) * 5], heading: 0 }))]));
-    clients.push({ ws, a, audio: new Uint8Array(100), mouth: new Uint8Array(52) });
+    clients.push({ ws, a, audio: new Uint8Array(100), mouth: new Uint8Array(MOUTH_BYTES) });
   }
   await new Promise((r) => setTimeout(r, 300));
 

@@ -105,3 +105,19 @@ test('names and room names are validated', () => {
   assert.equal(isValidRoomName('x'.repeat(65)), false);
   assert.equal(isValidRoomName('<script>'), false);
 });
+
+test('MOUTH and AUDIO layouts', async () => {
+  const { encodeMouth, decodeMouth, encodeAudio, decodeAudio, MOUTH_BYTES } = await import('../../protocol/wire.js');
+  const m = encodeMouth({ captureSample: 0xfffffff0, values: Array.from({ length: 13 }, (_, i) => i * 19), vowel: 4, level: 200 });
+  assert.equal(m.length, MOUTH_BYTES);
+  const d = decodeMouth(m);
+  assert.equal(d.captureSample, 0xfffffff0);
+  assert.deepEqual([...d.values], Array.from({ length: 13 }, (_, i) => i * 19));
+  assert.equal(d.vowel, 4);
+  assert.equal(d.level, 200);
+  const a = decodeAudio(encodeAudio({ captureSample: 320, opus: new Uint8Array([1, 2, 3]) }));
+  assert.equal(a.captureSample, 320);
+  assert.deepEqual([...a.opus], [1, 2, 3]);
+  assert.throws(() => decodeAudio(new Uint8Array(4)), /ERR_BAD_PAYLOAD/);
+  assert.throws(() => encodeAudio({ captureSample: 0, opus: new Uint8Array(0) }), RangeError);
+});

@@ -1,7 +1,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { createServer } from '../../signaling-server/server.js';
-import { MsgType, ErrorCode, encodeState, encodeExpression, encodeJoin, encodeFrame, encodeMessage, decodeRelayed, decodeExpression } from '../../protocol/wire.js';
+import { MsgType, ErrorCode, MOUTH_BYTES, encodeState, encodeExpression, encodeJoin, encodeFrame, encodeMessage, encodeMouth, decodeRelayed, decodeExpression } from '../../protocol/wire.js';
 import { clientFor } from '../helpers/wire-client.js';
 
 async function withServer(limits, fn) {
@@ -97,13 +97,16 @@ const violations = [
   ['NaN position', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [NaN, 0, 0], heading: 0 }) }), 'ERR_BAD_VALUE'],
   ['outside the world', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [1e6, 0, 0], heading: 0 }) }), 'ERR_BAD_VALUE'],
   ['second join', (c) => c.send({ type: MsgType.JOIN, payload: encodeJoin({ room: 'calm', name: 'X', position: [0, 0, 0], heading: 0 }) }), 'ERR_ALREADY_JOINED'],
-  ['oversized mouth', (c) => c.send({ type: MsgType.MOUTH, payload: new Uint8Array(65) }), 'ERR_BAD_PAYLOAD'],
-  ['oversized frame', (c) => c.sendRaw(new Uint8Array(2048)), 'ERR_FRAME_TOO_LARGE'],
+  ['mouth of the wrong size', (c) => c.send({ type: MsgType.MOUTH, payload: new Uint8Array(MOUTH_BYTES + 1) }), 'ERR_BAD_PAYLOAD'],
+  ['mouth with a bad vowel', (c) => c.send({ type: MsgType.MOUTH, payload: encodeMouth({ captureSample: 1, values: new Uint8Array(13), vowel: 0, level: 0 }).map((b, i) => (i === MOUTH_BYTES - 2 ? 9 : b)) }), 'ERR_BAD_PAYLOAD'],
+  ['empty audio', (c) => c.send({ type: MsgType.AUDIO, payload: new Uint8Array(4) }), 'ERR_BAD_PAYLOAD'],
+  ['oversized audio', (c) => c.send({ type: MsgType.AUDIO, payload: new Uint8Array(4 + 1276) }), 'ERR_BAD_PAYLOAD'],
+  ['oversized frame', (c) => c.sendRaw(new Uint8Array(4096)), 'ERR_FRAME_TOO_LARGE'],
 ];
 
 for (const [what, send, code] of violations) {
   test(`violation (${what}) closes that client with ${code}; the room carries on`, async () => {
-    await withServer({ maxFrameBytes: 1024 }, async (server) => {
+    await withServer({ maxFrameBytes: 2048 }, async (server) => {
       const [a, b] = await calmPair(server);
       const v = await clientFor(server);
       await v.join('calm', 'Mallory');
@@ -188,7 +191,7 @@ test('a reader that stops reading is dropped with ERR_SLOW_CLIENT, memory bounde
     const slow = await clientFor(server);
     await slow.join('calm', 'Slow');
     slow.ws._socket.pause(); // stop reading: the server's send buffer for it grows
-    const big = new Uint8Array(1400);
+    const big = new Uint8Array(1200);
     const deadline = Date.now() + 8000;
     while (!server.stats.errors.ERR_SLOW_CLIENT && Date.now() < deadline) {
       for (let i = 0; i < 20; i++) a.send({ type: MsgType.AUDIO, payload: big });
@@ -213,7 +216,7 @@ test('interest management: full rate near, reduced far, positions only for the f
     for (let i = 0; i < sends; i++) {
       speaker.send(
         { type: MsgType.STATE, payload: encodeState({ position: [0, 0, i * 0.01], heading: 0 }) },
-        { type: MsgType.MOUTH, payload: new Uint8Array(20) },
+        { type: MsgType.MOUTH, payload: new Uint8Array(MOUTH_BYTES) },
         { type: MsgType.AUDIO, payload: new Uint8Array(60) },
       );
       await new Promise((r) => setTimeout(r, 20));
@@ -232,5 +235,19 @@ test('interest management: full rate near, reduced far, positions only for the f
     assert.ok(crowdStates >= 1 && crowdStates <= 2, `crowd: ${crowdStates} states in ~600 ms at most every 1 s`);
     assert.equal(count(crowd, MsgType.MOUTH), 0);
     assert.equal(count(crowd, MsgType.AUDIO), 0);
+  });
+});
+
+test('test switch testDropAudioFraction drops that share of audio packets, nothing else', async () => {
+  await withServer({ testDropAudioFraction: 0.5 }, async (server) => {
+    const [a, b] = await calmPair(server);
+    for (let i = 0; i < 200; i++) {
+      a.send({ type: MsgType.AUDIO, payload: new Uint8Array(40) });
+      if (i % 50 === 49) await new Promise((r) => setTimeout(r, 30));
+    }
+    await new Promise((r) => setTimeout(r, 150));
+    const got = b.ofType(MsgType.AUDIO).length;
+    assert.equal(got + server.stats.audioDroppedByTest, 200);
+    assert.ok(got > 60 && got < 140, `about half of 200 delivered: ${got}`);
   });
 });

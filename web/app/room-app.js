@@ -5,6 +5,8 @@ import { step, wrapAngle } from '../world/movement.js';
 import { createControls } from '../input/controls.js';
 import { SceneRenderer } from '../render/scene-renderer.js';
 import { createHud } from '../ui/hud.js';
+import { VoiceSession, loadMouthModel } from '../voice-chat/voice-session.js';
+import { createVoiceSetup } from '../ui/voice-setup.js';
 
 /** State is sent at this rate while moving (the issue asks 10-20 Hz). */
 const STATE_SEND_HZ = 15;
@@ -91,6 +93,45 @@ export function startRoomApp() {
   conn.on('error', (e) => console.warn(`server: ${e.message}`));
   conn.connect();
 
+  // Voice: the microphone is asked for at once; playback may wait for a click (autoplay policy).
+  let voice = null;
+  let voiceSetup = null;
+  loadMouthModel().then((mouthModel) => {
+    voice = new VoiceSession({ conn, mouthModel });
+    voiceSetup = createVoiceSetup({
+      root: document.getElementById('hud'),
+      capture: () => (voice.micError ? null : voice.capture),
+      mouthModel,
+      onEnrolled: (result) => { voice.voiceLabel = result.label; },
+    });
+    voice.addEventListener('change', () => hud.setVoice(voiceUi()));
+    hud.setVoice(voiceUi());
+    return voice.start();
+  }).catch((err) => {
+    console.error(`voice unavailable: ${err.message}`);
+    hud.setVoice({ available: false, error: err.message });
+  });
+  const voiceUi = () => ({
+    available: true,
+    muted: voice.muted,
+    pushToTalk: voice.pushToTalk,
+    needsGesture: voice.needsGesture,
+    error: voice.micError,
+    onMute: (m) => voice.setMuted(m),
+    onPushToTalk: (on) => voice.setPushToTalk(on),
+    onEnableAudio: () => voice.resume(),
+    onVoiceSetup: () => voiceSetup.openEnrolment(),
+    onScope: () => voiceSetup.toggleScope(),
+  });
+  window.addEventListener('keydown', (ev) => {
+    if (!voice || ev.target?.tagName === 'INPUT') return;
+    if (ev.code === 'KeyM' && !ev.repeat) voice.setMuted(!voice.muted);
+    if (ev.code === 'KeyV') voice.setTalkKey(true);
+  });
+  window.addEventListener('keyup', (ev) => { if (voice && ev.code === 'KeyV') voice.setTalkKey(false); });
+  // A click anywhere unlocks audio where the browser waited for a gesture.
+  window.addEventListener('pointerdown', () => { if (voice?.needsGesture) voice.resume(); });
+
   const controls = createControls({
     surface: canvas,
     mode: () => mode,
@@ -128,10 +169,17 @@ export function startRoomApp() {
       }
     }
     const nowS = nowMs / 1000;
-    const list = [{ id: world.self.id, state: world.self, pose: world.self.animator.pose(nowS), emotion: world.self.expression.emotion }];
+    const selfMouth = voice?.localFrame && voice.transmitting ? { mouth: voice.localFrame.mouth, speaking: voice.localSpeaking } : null;
+    const list = [{ id: world.self.id, state: world.self, pose: world.self.animator.pose(nowS), emotion: world.self.expression.emotion, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking }];
+    const shown = new Map();
+    const heard = voice?.heardTime();
     for (const p of world.peers.values()) {
-      list.push({ id: p.id, state: p.buffer.sample(nowMs), pose: p.animator.pose(nowS), emotion: p.expression.emotion });
+      const state = p.buffer.sample(nowMs);
+      shown.set(p.id, state);
+      const v = voice?.peerVoice(p.id, heard);
+      list.push({ id: p.id, state, pose: p.animator.pose(nowS), emotion: p.expression.emotion, mouth: v?.mouth, speaking: v?.speaking });
     }
+    voice?.update(world.self, shown);
     renderer.render(list);
     frames++;
     if (nowMs - fpsWindowStart >= 1000) {
@@ -147,7 +195,21 @@ export function startRoomApp() {
     /** Plain-data snapshot of what this client knows and shows (docs/testing.md). */
     state() {
       const r = world.report(performance.now());
-      return { ...r, room, connected: conn.connected, mode, fps, quality: renderer.quality, renderSize: renderer.renderSize() };
+      if (voice) {
+        const heard = voice.heardTime();
+        for (const p of r.peers) {
+          const v = voice.peerVoice(p.id, heard);
+          Object.assign(p, { audible: v.audible, gain: v.gain, mouth: v.mouth, vowel: v.vowel, playoutDelayMs: v.playoutDelayMs, speaking: v.speaking, audioStats: v.stats ?? null });
+        }
+        const f = voice.localFrame;
+        Object.assign(r.self, { mouth: f ? Array.from(f.mouth) : voice.mouthModel.rest.slice(), vowel: f?.vowel ?? 'closed', speaking: voice.localSpeaking, muted: voice.muted });
+      }
+      const audio = voice ? {
+        outputLevelDb: voice.outputLevelDb(), needsGesture: voice.needsGesture, micError: voice.micError,
+        transmitting: voice.transmitting, upstreamKbps: voice.upstreamKbps(), sender: voice.sender ? { ...voice.sender.stats } : null,
+        voiceLabel: voice.voiceLabel ?? null,
+      } : null;
+      return { ...r, room, connected: conn.connected, mode, fps, quality: renderer.quality, renderSize: renderer.renderSize(), audio };
     },
     setMode,
   };

@@ -18,6 +18,16 @@ const faceGeometry = new THREE.SphereGeometry(
 );
 const knotGeometry = new THREE.ConeGeometry(0.07, 0.12, 12);
 const stringGeometry = new THREE.CylinderGeometry(0.008, 0.008, 0.75, 4);
+// The open mouth over the default face: a dark ellipse scaled by the 13 mouth parameters.
+const mouthGeometry = new THREE.CircleGeometry(0.07, 24);
+const mouthMaterial = new THREE.MeshBasicMaterial({ color: 0x3a0d12 });
+/** mouth.json indices used by the default face. */
+const UPPER_INNER_Y = 2;
+const LOWER_INNER_Y = 3;
+const CORNER_R_X = 6;
+const CORNER_L_X = 8;
+const REST_WIDTH_MM = 49.1;
+const speakingMaterial = new THREE.SpriteMaterial({ color: 0x3ddc84, depthWrite: false });
 const shadowGeometry = new THREE.CircleGeometry(0.6, 24).rotateX(-Math.PI / 2);
 let shadowMaterial = null;
 
@@ -72,6 +82,12 @@ export class AvatarView {
     this.face.scale.copy(this.balloon.scale);
     this.body.add(this.face);
 
+    this.mouth = new THREE.Mesh(mouthGeometry, mouthMaterial);
+    this.mouth.position.set(0, -0.212, -0.486);
+    this.mouth.rotation.set(0.36, Math.PI, 0);
+    this.mouth.visible = false;
+    this.body.add(this.mouth);
+
     const knot = new THREE.Mesh(knotGeometry, this.balloonMaterial);
     knot.position.y = -BALLOON_RADIUS * 1.08 - 0.03;
     this.body.add(knot);
@@ -86,6 +102,11 @@ export class AvatarView {
     this.label = makeLabel(isSelf ? `${name} (you)` : name);
     this.label.position.y = BALLOON_CENTRE_Y + 0.95;
     this.root.add(this.label);
+    this.speaking = new THREE.Sprite(speakingMaterial);
+    this.speaking.scale.set(0.14, 0.14, 1);
+    this.speaking.position.y = BALLOON_CENTRE_Y + 1.2;
+    this.speaking.visible = false;
+    this.root.add(this.speaking);
     this.emotion = 'neutral';
     this.tmpColour = new THREE.Color();
   }
@@ -94,8 +115,19 @@ export class AvatarView {
    * @param {{position:number[], heading:number}} s
    * @param {import('../world/balloon-motion.js').BalloonPose} pose
    * @param {string} emotion
+   * @param {ArrayLike<number>} [mouth] the 13 mouth values (mm) to show, when the user has a voice
+   * @param {boolean} [speaking]
    */
-  update(s, pose, emotion) {
+  update(s, pose, emotion, mouth, speaking = false) {
+    this.speaking.visible = speaking;
+    if (mouth) {
+      const openMm = mouth[UPPER_INNER_Y] - mouth[LOWER_INNER_Y];
+      const widthMm = mouth[CORNER_L_X] - mouth[CORNER_R_X];
+      this.mouth.visible = openMm > 0.6;
+      this.mouth.scale.set(widthMm / REST_WIDTH_MM, Math.min(1.6, openMm / 12), 1);
+    } else {
+      this.mouth.visible = false;
+    }
     this.root.position.set(s.position[0], s.position[1], s.position[2]);
     this.root.rotation.y = s.heading;
     this.body.position.set(pose.offset[0], BALLOON_CENTRE_Y + pose.offset[1], pose.offset[2]);

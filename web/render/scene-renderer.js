@@ -107,7 +107,7 @@ export class SceneRenderer {
     for (const a of avatars) {
       const view = this.avatars.get(a.id);
       if (!view) continue;
-      view.update(a.state, a.pose, a.emotion);
+      view.update(a.state, a.pose, a.emotion, a.mouth, a.speaking);
       if (a.id === this.selfId) self = a.state;
     }
     const selfView = this.avatars.get(this.selfId);

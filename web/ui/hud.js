@@ -31,12 +31,23 @@ export function createHud({ root, room, roomLink, onMode }) {
   const walkButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'true', id: 'mode-walk', text: 'Walk Mode', onclick: () => onMode('walk') });
   const flyButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'false', id: 'mode-fly', text: 'Fly Mode', onclick: () => onMode('fly') });
   const helpButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'true', id: 'toggle-help', text: 'Help', onclick: () => toggleHelp() });
+  const muteButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-mute', text: 'Mute (M)' });
+  const pttButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-ptt', text: 'Push-to-talk (V)' });
+  const enableAudio = el('button', { type: 'button', class: 'enable-audio', id: 'enable-audio', text: 'Click to enable audio', hidden: '' });
+  const voiceSetupButton = el('button', { type: 'button', role: 'menuitem', id: 'voice-setup', text: 'Voice setup' });
+  const scopeButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-scope', text: 'Scope' });
+  let voiceHandlers = null;
+  voiceSetupButton.addEventListener('click', () => voiceHandlers?.onVoiceSetup());
+  scopeButton.addEventListener('click', () => scopeButton.setAttribute('aria-checked', String(Boolean(voiceHandlers?.onScope()))));
+  muteButton.addEventListener('click', () => voiceHandlers?.onMute(muteButton.getAttribute('aria-checked') !== 'true'));
+  pttButton.addEventListener('click', () => voiceHandlers?.onPushToTalk(pttButton.getAttribute('aria-checked') !== 'true'));
+  enableAudio.addEventListener('click', () => voiceHandlers?.onEnableAudio());
   const copyButton = el('button', { type: 'button', role: 'menuitem', id: 'copy-link', text: 'Copy room link', onclick: () => copyLink() });
   const roomLabel = el('span', { class: 'room-name', text: `Room: ${room}` });
   const menu = el('nav', { class: 'menubar', role: 'menubar', 'aria-label': 'View' },
     el('span', { class: 'brand', text: 'Cyberspace' }), roomLabel,
     el('span', { class: 'menu-group', role: 'group', 'aria-label': 'View mode' }, walkButton, flyButton),
-    helpButton, copyButton);
+    muteButton, pttButton, voiceSetupButton, scopeButton, helpButton, copyButton);
 
   const modeLine = el('p', { class: 'mode-line', text: 'Walk Mode: you see through your avatar\'s eyes.' });
   const people = el('ul', { class: 'people', 'aria-label': 'People present' });
@@ -46,12 +57,16 @@ export function createHud({ root, room, roomLink, onMode }) {
     el('dt', { text: 'W S / ↑ ↓' }), el('dd', { text: 'forward, back' }),
     el('dt', { text: 'A D / ← →' }), el('dd', { text: 'turn left, right' }),
     el('dt', { text: 'drag' }), el('dd', { text: 'Walk: move and turn · Fly: orbit, wheel: zoom' }),
+    el('dt', { text: 'M / hold V' }), el('dd', { text: 'mute, push-to-talk' }),
     el('dt', { text: 'F1-F7 / 1-6, 0' }), el('dd', { text: EMOTION_HELP.map(([k, e]) => `${k.split(' ')[0]} ${e}`).join(' · ') }));
   const help = el('aside', { class: 'help', id: 'help', 'aria-label': 'Help' },
     keys, modeLine, el('p', { class: 'share' }, 'Share: ', link), peopleTitle, people);
 
   const banner = el('div', { class: 'banner', role: 'status', 'aria-live': 'polite', hidden: '' });
-  root.append(menu, help, banner);
+  const micNotice = el('div', { class: 'mic-notice', role: 'alert', hidden: '' });
+  root.append(menu, help, banner, micNotice, enableAudio);
+  // On a small window the help starts folded away (the Help button brings it back).
+  if (window.innerHeight < 560) toggleHelp(false);
 
   function toggleHelp(show = help.hidden) {
     help.hidden = !show;
@@ -94,6 +109,20 @@ export function createHud({ root, room, roomLink, onMode }) {
       banner.textContent = s.reconnectInMs < 0
         ? `Cannot join: ${s.error}`
         : `Connection lost${s.error ? ` (${s.error})` : ''}. Reconnecting in ${(s.reconnectInMs / 1000).toFixed(1)} s…`;
+    },
+    /**
+     * @param {{available:boolean, muted?:boolean, pushToTalk?:boolean, needsGesture?:boolean, error?:string|null,
+     *   onMute?:Function, onPushToTalk?:Function, onEnableAudio?:Function}} v
+     */
+    setVoice(v) {
+      voiceHandlers = v.available ? v : null;
+      muteButton.hidden = pttButton.hidden = voiceSetupButton.hidden = scopeButton.hidden = !v.available;
+      muteButton.setAttribute('aria-checked', String(Boolean(v.muted)));
+      muteButton.textContent = v.muted ? 'Unmute (M)' : 'Mute (M)';
+      pttButton.setAttribute('aria-checked', String(Boolean(v.pushToTalk)));
+      enableAudio.hidden = !v.needsGesture;
+      micNotice.hidden = !v.error;
+      micNotice.textContent = v.error ? `Voice: ${v.error}` : '';
     },
     toggleHelp,
   };

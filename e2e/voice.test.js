@@ -1,0 +1,133 @@
+// Voices through the room: two users with fake microphones (WAVs made by espeak-ng at test time),
+// one browser process each. A says a, i, u, e, o: at B, A's mouth goes through those vowels in
+// that order while B's output carries A's voice; B walks away: A's gain falls and beyond the
+// hearing radius no audio arrives; with 10% of audio packets dropped the audio goes on.
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { launchUser, screenshot, waitForState } from './helpers/browser.js';
+import { startTestServer } from './helpers/server.js';
+
+const VIEWPORT = { width: 480, height: 300 };
+const VOWELS = ['a', 'i', 'u', 'e', 'o'];
+
+/** a, i, u, e, o sustained ~2 s each with 0.7 s of silence between, then silence. */
+function makeSpeech(dir) {
+  const parts = [];
+  const silence = path.join(dir, 'silence.wav');
+  execFileSync('sox', ['-n', '-r', '16000', '-c', '1', '-b', '16', silence, 'trim', '0', '0.7']);
+  parts.push(silence, silence);
+  for (const v of VOWELS) {
+    const raw = path.join(dir, `${v}-raw.wav`);
+    const wav = path.join(dir, `${v}.wav`);
+    // Phoneme input: one sustained vowel of about 2 s (plain letters are read as separate syllables).
+    execFileSync('espeak-ng', ['-v', 'ja', '-s', '80', '-w', raw, `[[${v}:${v}:${v}:]]`]);
+    execFileSync('sox', [raw, '-r', '16000', '-c', '1', '-b', '16', wav]);
+    parts.push(wav, silence);
+  }
+  for (let i = 0; i < 6; i++) parts.push(silence);
+  const out = path.join(dir, 'speech.wav');
+  execFileSync('sox', [...parts, out]);
+  const quiet = path.join(dir, 'quiet.wav');
+  execFileSync('sox', ['-n', '-r', '16000', '-c', '1', '-b', '16', quiet, 'trim', '0', '30']);
+  return { speech: out, quiet };
+}
+
+const micArgs = (file, loop = false) => ['--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream', `--use-file-for-fake-audio-capture=${file}${loop ? '' : '%noloop'}`];
+
+/** Runs of the same non-closed vowel, at least `minSamples` long, in order of appearance. */
+export function vowelRuns(samples, minSamples = 3) {
+  const runs = [];
+  let cur = null;
+  for (const v of samples) {
+    if (cur && cur.v === v) cur.n++;
+    else { cur = { v, n: 1 }; runs.push(cur); }
+  }
+  const seq = runs.filter((r) => r.v !== 'closed' && r.n >= minSamples).map((r) => r.v);
+  return seq.filter((v, i) => i === 0 || v !== seq[i - 1]);
+}
+
+test('voice: mouth follows the voice in order, distance gain, hearing radius, packet loss', { timeout: 240000 }, async (t) => {
+  const dir = mkdtempSync(path.join(os.tmpdir(), 'cyberspace-voice-'));
+  const wavs = makeSpeech(dir);
+  const server = await startTestServer({ testDropAudioFraction: 0.1 });
+  const users = [];
+  t.after(async () => {
+    for (const u of users) await u.close();
+    await server.close();
+    rmSync(dir, { recursive: true, force: true });
+  });
+  const B = await launchUser({ viewport: VIEWPORT, extraArgs: micArgs(wavs.quiet) });
+  users.push(B);
+  await B.page.goto(`${server.url}/r/voice-room?name=Bob`);
+  await waitForState(B.page, () => window.cyberspace?.state().connected && window.cyberspace.state().audio?.transmitting !== undefined);
+  // A's recording loops, so that A is still talking when B has walked out of range.
+  const A = await launchUser({ viewport: VIEWPORT, extraArgs: micArgs(wavs.speech, true) });
+  users.push(A);
+  await A.page.goto(`${server.url}/r/voice-room?name=Alice`);
+  await waitForState(B.page, () => window.cyberspace.state().peers.some((p) => p.name === 'Alice'));
+
+  // A teaches the avatar its voice first (the paper's five vowels, here in one take), as a new
+  // user would: Voice setup, record, Done after one pass of the recording.
+  await waitForState(A.page, () => window.cyberspace.state().audio?.sender);
+  await A.page.getByRole('menuitem', { name: 'Voice setup' }).click();
+  await A.page.getByRole('button', { name: 'Record all five in one take' }).click();
+  // Wait for the five sustained vowels (~2 s each, 31 frames/s) to have been heard.
+  await A.page.waitForFunction(() => Number(document.querySelector('.voice-take-status')?.textContent.match(/(\d+) voiced frames/)?.[1] ?? 0) >= 250, null, { timeout: 40000, polling: 100 });
+  await A.page.getByRole('button', { name: 'Done' }).click();
+  const label = await waitForState(A.page, () => window.cyberspace.state().audio.voiceLabel !== 'generic' && window.cyberspace.state().audio.voiceLabel, { timeoutMs: 20000 });
+  t.diagnostic(`A enrolled as ${label}`);
+  await screenshot(A.page, '21-alice-enrolled');
+  await A.page.getByRole('button', { name: 'Close' }).click();
+
+  // Follow A's mouth at B, and B's output level, for the length of the speech.
+  const vowels = [];
+  let loudSamples = 0;
+  let maxGain = 0;
+  const t0 = Date.now();
+  while (Date.now() - t0 < 17000) {
+    const s = await B.page.evaluate(() => window.cyberspace.state());
+    const a = s.peers.find((p) => p.name === 'Alice');
+    vowels.push(a.vowel);
+    if (s.audio.outputLevelDb > -60) loudSamples++;
+    maxGain = Math.max(maxGain, a.gain);
+    await new Promise((r) => setTimeout(r, 40));
+  }
+  const seq = vowelRuns(vowels);
+  await screenshot(B.page, '20-bob-hears-alice');
+  const atB = await B.page.evaluate(() => window.cyberspace.state().peers.find((p) => p.name === 'Alice'));
+  t.diagnostic(`vowel runs at B: ${seq.join(' ')}; loud samples ${loudSamples}; audio stats ${JSON.stringify(atB.audioStats)}`);
+  assert.ok(loudSamples >= 10, `B's output carried A's voice (${loudSamples} loud samples)`);
+  assert.ok(atB.audioStats.packets > 50, `audio packets arrived: ${atB.audioStats.packets}`);
+  assert.ok(server.stats.audioDroppedByTest > 0, 'the server dropped some audio packets');
+  assert.ok(atB.audioStats.decoded >= atB.audioStats.packets - 1, 'every packet that arrived was decoded');
+  // In order: the five vowels appear as a subsequence of what B saw.
+  let k = 0;
+  for (const v of seq) if (v === VOWELS[k]) k++;
+  assert.equal(k, VOWELS.length, `A's mouth at B went through a i u e o in order; saw ${seq.join(' ')}`);
+
+  // B walks away from A: A's gain at B falls; beyond the hearing radius no audio arrives.
+  const g0 = atB.gain;
+  await B.page.keyboard.down('KeyS');
+  await waitForState(B.page, () => {
+    const s = window.cyberspace.state();
+    const a = s.peers.find((p) => p.name === 'Alice');
+    return Math.hypot(a.position[0] - s.self.position[0], a.position[2] - s.self.position[2]) > 30;
+  }, { timeoutMs: 30000 });
+  await B.page.keyboard.up('KeyS');
+  const far = await B.page.evaluate(() => window.cyberspace.state().peers.find((p) => p.name === 'Alice'));
+  assert.ok(g0 > 0 && far.gain < g0, `gain fell from ${g0} to ${far.gain}`);
+  assert.equal(far.gain, 0);
+  const before = far.audioStats.packets;
+  await new Promise((r) => setTimeout(r, 2000));
+  const later = await B.page.evaluate(() => window.cyberspace.state().peers.find((p) => p.name === 'Alice'));
+  assert.equal(later.audioStats.packets, before, 'no audio packets from beyond the hearing radius');
+  assert.equal(later.audible, false);
+  const aState = await A.page.evaluate(() => window.cyberspace.state());
+  assert.ok(aState.audio.sender.packets > atB.audioStats.packets, 'A kept talking meanwhile');
+  assert.deepEqual(A.consoleErrors, []);
+  assert.deepEqual(B.consoleErrors, []);
+});

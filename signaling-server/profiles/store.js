@@ -1,0 +1,241 @@
+/**
+ * The profile store: one SQLite table through better-sqlite3, WAL journal, synchronous=FULL (a
+ * transaction is on disk when commit returns, so a crash, even a power cut, loses nothing that was
+ * committed). Every write is one transaction; a rejected write changes nothing. The store trusts
+ * its callers to have validated the data (signaling-server/profiles/api.js does).
+ * @module signaling-server/profiles/store
+ */
+import Database from 'better-sqlite3';
+import { randomBytes, createHash, timingSafeEqual } from 'node:crypto';
+import { mkdirSync } from 'node:fs';
+import path from 'node:path';
+import { ProfileError } from '../../web/fit/profile-format.js';
+
+const SCHEMA_VERSION = 1;
+
+const SCHEMA = `
+CREATE TABLE IF NOT EXISTS profiles (
+  id TEXT PRIMARY KEY,
+  token_hash BLOB NOT NULL,
+  name TEXT NOT NULL,
+  avatar TEXT NOT NULL,
+  face TEXT,
+  texture BLOB,
+  texture_type TEXT,
+  texture_width INTEGER,
+  texture_height INTEGER,
+  expressions TEXT,
+  balloon TEXT,
+  speaker TEXT,
+  version INTEGER NOT NULL,
+  created_at INTEGER NOT NULL,
+  updated_at INTEGER NOT NULL
+) STRICT;
+CREATE INDEX IF NOT EXISTS profiles_updated ON profiles(updated_at DESC);
+`;
+
+const hashToken = (token) => createHash('sha256').update(token).digest();
+/** Profile ids: 16 characters of base64url (96 random bits). */
+export const PROFILE_ID_RE = /^[A-Za-z0-9_-]{16}$/;
+
+/**
+ * @typedef {object} ProfileData fields a create/update may set (already validated)
+ * @property {string} [name]
+ * @property {object} [avatar]
+ * @property {string|null} [face] face JSON text
+ * @property {{bytes: Uint8Array, type: string, width: number, height: number}|null} [texture]
+ * @property {string|null} [expressions] JSON text
+ * @property {string|null} [balloon] JSON text
+ * @property {string|null} [speaker] JSON text
+ */
+
+/** SQLite profile store. */
+export class ProfileStore {
+  /**
+   * @param {string} dbPath file path or ':memory:'
+   * @param {object} [o]
+   * @param {() => number} [o.now=Date.now] clock (ms)
+   */
+  constructor(dbPath, { now = Date.now } = {}) {
+    if (dbPath !== ':memory:') mkdirSync(path.dirname(path.resolve(dbPath)), { recursive: true });
+    this.db = new Database(dbPath);
+    this.now = now;
+    this.db.pragma('journal_mode = WAL');
+    this.db.pragma('synchronous = FULL');
+    this.db.pragma('foreign_keys = ON');
+    this.db.pragma('busy_timeout = 2000');
+    const v = this.db.pragma('user_version', { simple: true });
+    if (v > SCHEMA_VERSION) throw new Error(`profile database schema ${v} is newer than this server (${SCHEMA_VERSION})`);
+    this.db.exec(SCHEMA);
+    this.db.pragma(`user_version = ${SCHEMA_VERSION}`);
+    this.q = {
+      insert: this.db.prepare(`INSERT INTO profiles (id, token_hash, name, avatar, face, texture, texture_type, texture_width,
+        texture_height, expressions, balloon, speaker, version, created_at, updated_at)
+        VALUES (@id, @token_hash, @name, @avatar, @face, @texture, @texture_type, @texture_width, @texture_height,
+        @expressions, @balloon, @speaker, 1, @now, @now)`),
+      meta: this.db.prepare(`SELECT id, name, avatar, version, created_at, updated_at, face IS NOT NULL AS has_face,
+        texture IS NOT NULL AS has_texture, texture_type, texture_width, texture_height, expressions, balloon, speaker
+        FROM profiles WHERE id = ?`),
+      face: this.db.prepare('SELECT face, version FROM profiles WHERE id = ?'),
+      texture: this.db.prepare('SELECT texture, texture_type, version FROM profiles WHERE id = ?'),
+      token: this.db.prepare('SELECT token_hash, version FROM profiles WHERE id = ?'),
+      list: this.db.prepare(`SELECT id, name, avatar, version, updated_at, face IS NOT NULL AS has_face
+        FROM profiles ORDER BY updated_at DESC, id LIMIT ? OFFSET ?`),
+      count: this.db.prepare('SELECT COUNT(*) AS n FROM profiles'),
+      remove: this.db.prepare('DELETE FROM profiles WHERE id = ?'),
+    };
+  }
+
+  /**
+   * Creates a profile.
+   * @param {ProfileData & {name: string, avatar: object}} data
+   * @returns {{id: string, token: string, version: number}} the token is shown once; only its hash is kept
+   */
+  create(data) {
+    const id = randomBytes(12).toString('base64url');
+    const token = randomBytes(32).toString('base64url');
+    this.q.insert.run({
+      id,
+      token_hash: hashToken(token),
+      name: data.name,
+      avatar: JSON.stringify(data.avatar),
+      face: data.face ?? null,
+      texture: data.texture?.bytes ?? null,
+      texture_type: data.texture?.type ?? null,
+      texture_width: data.texture?.width ?? null,
+      texture_height: data.texture?.height ?? null,
+      expressions: data.expressions ?? null,
+      balloon: data.balloon ?? null,
+      speaker: data.speaker ?? null,
+      now: this.now(),
+    });
+    return { id, token, version: 1 };
+  }
+
+  /**
+   * Checks a token against a profile (constant-time compare of hashes).
+   * @param {string} id
+   * @param {string|null} token
+   * @returns {number} the current version
+   * @throws {ProfileError} ERR_NOT_FOUND, ERR_UNAUTHORIZED, ERR_FORBIDDEN
+   */
+  authorise(id, token) {
+    const row = this.q.token.get(id);
+    if (!row) throw new ProfileError('ERR_NOT_FOUND', `profile ${id}`);
+    if (!token) throw new ProfileError('ERR_UNAUTHORIZED');
+    if (!timingSafeEqual(row.token_hash, hashToken(token))) throw new ProfileError('ERR_FORBIDDEN');
+    return row.version;
+  }
+
+  /**
+   * Updates some fields in one transaction (token, version check and write together).
+   * @param {string} id
+   * @param {string} token
+   * @param {ProfileData} data fields to change; `null` clears face/texture/customisations
+   * @param {object} [o]
+   * @param {number} [o.ifVersion] optimistic concurrency: fail unless this is the current version
+   * @param {(meta: object, faceText: string|null) => void} [o.check] called inside the transaction
+   *   after the write with the merged row, to validate cross-field rules; throw to roll back
+   * @returns {{version: number}}
+   */
+  update(id, token, data, { ifVersion, check } = {}) {
+    const run = this.db.transaction(() => {
+      const version = this.authorise(id, token);
+      if (ifVersion !== undefined && ifVersion !== version) {
+        throw new ProfileError('ERR_VERSION_CONFLICT', `current version ${version}, If-Match ${ifVersion}`);
+      }
+      const sets = [];
+      const params = { id, now: this.now() };
+      const put = (col, value) => { sets.push(`${col} = @${col}`); params[col] = value; };
+      if (data.name !== undefined) put('name', data.name);
+      if (data.avatar !== undefined) put('avatar', JSON.stringify(data.avatar));
+      if (data.face !== undefined) put('face', data.face);
+      if (data.texture !== undefined) {
+        put('texture', data.texture?.bytes ?? null);
+        put('texture_type', data.texture?.type ?? null);
+        put('texture_width', data.texture?.width ?? null);
+        put('texture_height', data.texture?.height ?? null);
+      }
+      for (const k of ['expressions', 'balloon', 'speaker']) if (data[k] !== undefined) put(k, data[k]);
+      this.db.prepare(`UPDATE profiles SET ${[...sets, 'version = version + 1', 'updated_at = @now'].join(', ')} WHERE id = @id`).run(params);
+      if (check) check(this.meta(id), this.q.face.get(id).face);
+      return { version: version + 1 };
+    });
+    return run.immediate();
+  }
+
+  /**
+   * Deletes a profile.
+   * @param {string} id
+   * @param {string} token
+   */
+  delete(id, token) {
+    this.db.transaction(() => {
+      this.authorise(id, token);
+      this.q.remove.run(id);
+    }).immediate();
+  }
+
+  /**
+   * Metadata and customisations of a profile (no blobs, no token).
+   * @param {string} id
+   * @returns {object|null}
+   */
+  meta(id) {
+    const r = this.q.meta.get(id);
+    if (!r) return null;
+    return {
+      id: r.id,
+      name: r.name,
+      avatar: JSON.parse(r.avatar),
+      version: r.version,
+      createdAt: r.created_at,
+      updatedAt: r.updated_at,
+      hasFace: r.has_face === 1,
+      texture: r.has_texture ? { type: r.texture_type, width: r.texture_width, height: r.texture_height } : null,
+      expressions: r.expressions ? JSON.parse(r.expressions) : null,
+      balloon: r.balloon ? JSON.parse(r.balloon) : null,
+      speaker: r.speaker ? JSON.parse(r.speaker) : null,
+    };
+  }
+
+  /**
+   * @param {string} id
+   * @returns {{face: string|null, version: number}|null} the stored face JSON text
+   */
+  face(id) {
+    return this.q.face.get(id) ?? null;
+  }
+
+  /**
+   * @param {string} id
+   * @returns {{bytes: Buffer|null, type: string|null, version: number}|null}
+   */
+  texture(id) {
+    const r = this.q.texture.get(id);
+    return r ? { bytes: r.texture, type: r.texture_type, version: r.version } : null;
+  }
+
+  /**
+   * Profiles for the lobby picker, most recently changed first.
+   * @param {{limit?: number, offset?: number}} [o]
+   * @returns {{total: number, profiles: object[]}}
+   */
+  list({ limit = 50, offset = 0 } = {}) {
+    const rows = this.q.list.all(limit, offset);
+    return {
+      total: this.q.count.get().n,
+      profiles: rows.map((r) => ({ id: r.id, name: r.name, avatar: JSON.parse(r.avatar), version: r.version, updatedAt: r.updated_at, hasFace: r.has_face === 1 })),
+    };
+  }
+
+  /** `PRAGMA integrity_check` result ('ok' when healthy). */
+  integrity() {
+    return this.db.pragma('integrity_check', { simple: true });
+  }
+
+  /** Closes the database (checkpoints the WAL). */
+  close() {
+    if (this.db.open) this.db.close();
+  }
+}

@@ -1,0 +1,110 @@
+import { CAPTURE_CLOCK_HZ } from '../../protocol/wire.js';
+
+/** Opus settings (PLATFORM: 24 kbit/s speech is ~61 bytes per 20 ms packet). */
+export const OPUS_CONFIG = Object.freeze({
+  codec: 'opus',
+  sampleRate: 16000,
+  numberOfChannels: 1,
+  bitrate: 24000,
+  // No encoder DTX: Chromium stamps output packets by counting them, so frames it suppresses would
+  // shift every later timestamp. Silence is skipped here instead (SILENCE_DBFS, below).
+  opus: { frameDuration: 20000, application: 'voip' },
+});
+
+/** Chunks quieter than this (dBFS) are not sent once the hangover has passed. */
+export const SILENCE_DBFS = -55;
+/** Keep sending this long after the voice falls silent, so word endings are not clipped. */
+const HANGOVER_CHUNKS = 10;
+
+/**
+ * Encodes the microphone as Opus (WebCodecs, 20 ms packets, DTX) and hands each packet, stamped
+ * with its capture time on the capture AudioContext's clock, to `onPacket`.
+ */
+export class VoiceSender {
+  /**
+   * @param {object} opts
+   * @param {AudioContext} opts.context the capture context (the one the mouth analysis runs in)
+   * @param {AudioNode} opts.source the microphone source node
+   * @param {(captureSample:number, opus:Uint8Array) => void} opts.onPacket
+   * @param {number} [opts.bitrate=24000]
+   */
+  constructor({ context, source, onPacket, bitrate = OPUS_CONFIG.bitrate }) {
+    this.context = context;
+    this.source = source;
+    this.onPacket = onPacket;
+    this.config = { ...OPUS_CONFIG, bitrate };
+    this.transmitting = true;
+    this.stats = { packets: 0, bytes: 0, chunksIn: 0 };
+    this.encoder = null;
+    this.node = null;
+    /** Capture stamps of the chunks inside the encoder, oldest first: one packet per chunk. */
+    this.inFlight = [];
+    this.quietChunks = HANGOVER_CHUNKS;
+  }
+
+  /** Starts encoding. Throws a clear error where WebCodecs Opus is missing. */
+  async start() {
+    if (typeof AudioEncoder === 'undefined') throw new Error('this browser has no WebCodecs AudioEncoder: voice cannot be sent');
+    const support = await AudioEncoder.isConfigSupported(this.config);
+    if (!support.supported) throw new Error('this browser cannot encode Opus with WebCodecs');
+    this.encoder = new AudioEncoder({
+      output: (chunk) => this.encoderOnOutput(chunk),
+      error: (e) => console.error(`Opus encoder: ${e.message}`),
+    });
+    this.encoder.configure(this.config);
+    await this.context.audioWorklet.addModule(new URL('./pcm-tap-worklet.js', import.meta.url));
+    this.node = new AudioWorkletNode(this.context, 'pcm-tap', { numberOfInputs: 1, numberOfOutputs: 0, channelCount: 1, channelCountMode: 'explicit' });
+    this.node.port.onmessage = (ev) => this.tapOnChunk(ev.data);
+    this.source.connect(this.node);
+  }
+
+  /** Mute and push-to-talk gate: nothing is encoded or sent while false. @param {boolean} on */
+  setTransmitting(on) {
+    this.transmitting = on;
+  }
+
+  tapOnChunk({ startFrame, samples }) {
+    if (!this.transmitting || this.encoder?.state !== 'configured') return;
+    this.stats.chunksIn++;
+    const rate = this.context.sampleRate;
+    // The encoder is configured at 16 kHz; a context at another rate would need resampling first.
+    if (rate !== this.config.sampleRate) return;
+    let sum = 0;
+    for (let i = 0; i < samples.length; i++) sum += samples[i] * samples[i];
+    const db = 10 * Math.log10(sum / samples.length + 1e-12);
+    this.quietChunks = db < SILENCE_DBFS ? this.quietChunks + 1 : 0;
+    this.inFlight.push({ captureSample: Math.round((startFrame / rate) * CAPTURE_CLOCK_HZ), send: this.quietChunks <= HANGOVER_CHUNKS });
+    const data = new AudioData({
+      format: 'f32-planar',
+      sampleRate: rate,
+      numberOfFrames: samples.length,
+      numberOfChannels: 1,
+      timestamp: Math.round((startFrame / rate) * 1e6),
+      data: samples,
+    });
+    this.encoder.encode(data);
+    data.close();
+  }
+
+  encoderOnOutput(chunk) {
+    const input = this.inFlight.shift();
+    if (!input) return;
+    if (!input.send) {
+      this.stats.silentSkipped = (this.stats.silentSkipped ?? 0) + 1;
+      return;
+    }
+    const opus = new Uint8Array(chunk.byteLength);
+    chunk.copyTo(opus);
+    const { captureSample } = input;
+    // From the capture of the packet's last sample to here (tap + encoder), ms.
+    this.stats.encodeLatencyMs = (this.context.currentTime - captureSample / CAPTURE_CLOCK_HZ - 0.02) * 1000;
+    this.stats.packets++;
+    this.stats.bytes += opus.length;
+    this.onPacket(captureSample, opus);
+  }
+
+  stop() {
+    this.node?.disconnect();
+    if (this.encoder && this.encoder.state !== 'closed') this.encoder.close();
+  }
+}
