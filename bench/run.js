@@ -5,6 +5,7 @@ import os from 'node:os';
 const BENCHES = {
   relay: async () => (await import('./relay/relay.bench.js')).runRelayBench(),
   render: async () => (await import('./render/render.bench.js')).runRenderBench(),
+  voice: async () => (await import('./voice-chat/voice-latency.bench.js')).runVoiceBench(),
 };
 
 const chosen = (process.env.BENCH ?? Object.keys(BENCHES).join(',')).split(',').filter(Boolean);

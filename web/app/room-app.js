@@ -212,6 +212,8 @@ export function startRoomApp() {
       return { ...r, room, connected: conn.connected, mode, fps, quality: renderer.quality, renderSize: renderer.renderSize(), audio };
     },
     setMode,
+    /** Internals for benchmarks only (bench/voice-chat/): the voice session, or null. */
+    debug: { voice: () => voice },
   };
   setMode('walk');
   refreshPeople();

@@ -1,0 +1,111 @@
+// Voice benchmark: two browsers on loopback, A talking through a fake microphone (espeak-ng),
+// B listening. Measures, on this run:
+//  - capture-to-mouth latency: from the moment A's microphone captured a sound to the frame at B
+//    that shows the mouth for it (p50/p95);
+//  - capture-to-sound latency: from capture to the moment B's output plays it (p50/p95);
+//  - voice-mouth offset at B: |time the frame showing capture t is drawn - time the sound of t is
+//    played| (p95);
+//  - upstream bitrate of A talking and of B silent.
+// Clocks: each page maps its AudioContext clock to the shared wall clock
+// (performance.timeOrigin + performance.now()) with getOutputTimestamp.
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { launchUser, waitForState } from '../../e2e/helpers/browser.js';
+import { startTestServer } from '../../e2e/helpers/server.js';
+
+const MEASURE_MS = Number(process.env.VOICE_MEASURE_MS ?? 12000);
+
+function speechWav(dir) {
+  const parts = [];
+  const sil = path.join(dir, 'sil.wav');
+  execFileSync('sox', ['-n', '-r', '16000', '-c', '1', '-b', '16', sil, 'trim', '0', '0.4']);
+  for (const v of ['a', 'i', 'u', 'e', 'o']) {
+    const raw = path.join(dir, `${v}r.wav`);
+    const wav = path.join(dir, `${v}.wav`);
+    execFileSync('espeak-ng', ['-v', 'ja', '-s', '120', '-w', raw, `[[${v}:${v}:]]`]);
+    execFileSync('sox', [raw, '-r', '16000', '-c', '1', '-b', '16', wav]);
+    parts.push(wav, sil);
+  }
+  const out = path.join(dir, 'talk.wav');
+  execFileSync('sox', [...parts, out]);
+  const quiet = path.join(dir, 'quiet.wav');
+  execFileSync('sox', ['-n', '-r', '16000', '-c', '1', '-b', '16', quiet, 'trim', '0', '60']);
+  return { talk: out, quiet };
+}
+
+const q = (arr, f) => {
+  const s = [...arr].sort((a, b) => a - b);
+  return s.length ? s[Math.min(s.length - 1, Math.floor(s.length * f))] : NaN;
+};
+
+export async function runVoiceBench({ measureMs = MEASURE_MS } = {}) {
+  const dir = mkdtempSync(path.join(os.tmpdir(), 'cyberspace-voicebench-'));
+  const wavs = speechWav(dir);
+  const server = await startTestServer();
+  const mic = (f) => ['--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream', `--use-file-for-fake-audio-capture=${f}`];
+  const A = await launchUser({ viewport: { width: 480, height: 300 }, extraArgs: mic(wavs.talk) });
+  const B = await launchUser({ viewport: { width: 480, height: 300 }, extraArgs: mic(wavs.quiet) });
+  try {
+    await B.page.goto(`${server.url}/r/bench?name=B`);
+    await A.page.goto(`${server.url}/r/bench?name=A`);
+    await waitForState(B.page, () => window.cyberspace?.state().peers.length === 1 && window.cyberspace.debug.voice()?.sender);
+    await waitForState(A.page, () => window.cyberspace.debug.voice()?.sender);
+    // A publishes the mapping of its capture clock to the wall clock.
+    const aMap = await A.page.evaluate(() => {
+      const ctx = window.cyberspace.debug.voice().capture.context;
+      return performance.timeOrigin + performance.now() - ctx.currentTime * 1000;
+    });
+    // At B: every frame, note what is drawn (the capture time of A's mouth) and when its sound plays.
+    const samples = await B.page.evaluate(async ({ ms, aMap }) => {
+      const voice = window.cyberspace.debug.voice();
+      const id = window.cyberspace.state().peers[0].id;
+      const out = [];
+      const t0 = performance.now();
+      await new Promise((resolve) => {
+        const tick = (frameTime) => {
+          const s = voice.speakers.get(id);
+          const ts = voice.playback.getOutputTimestamp();
+          if (s && Number.isFinite(s.clock.offsetS) && ts.contextTime > 0) {
+            const heard = voice.heardTime();
+            const m = s.mouthAt(heard);
+            // Wall time at which playback-context time x reaches the ears.
+            const ctxToWall = (x) => performance.timeOrigin + ts.performanceTime + (x - ts.contextTime) * 1000;
+            const drawnWall = performance.timeOrigin + frameTime + 1000 / 60; // shown at the next vsync
+            const soundWall = ctxToWall(m.captureS + s.clock.offsetS);
+            const captureWall = m.captureS * 1000 + aMap;
+            if (m.level > -50) out.push({ mouthLatency: drawnWall - captureWall, soundLatency: soundWall - captureWall, offset: drawnWall - soundWall });
+          }
+          if (performance.now() - t0 < ms) requestAnimationFrame(tick); else resolve();
+        };
+        requestAnimationFrame(tick);
+      });
+      return out;
+    }, { ms: measureMs, aMap });
+    const jitter = await B.page.evaluate(() => window.cyberspace.state().peers[0]);
+    const a = await A.page.evaluate(() => window.cyberspace.state().audio);
+    const b = await B.page.evaluate(() => window.cyberspace.state().audio);
+    const r = {
+      frames: samples.length,
+      mouthP50: q(samples.map((x) => x.mouthLatency), 0.5),
+      mouthP95: q(samples.map((x) => x.mouthLatency), 0.95),
+      soundP50: q(samples.map((x) => x.soundLatency), 0.5),
+      soundP95: q(samples.map((x) => x.soundLatency), 0.95),
+      offsetP95: q(samples.map((x) => Math.abs(x.offset)), 0.95),
+      talkingKbps: a.upstreamKbps,
+      silentKbps: b.upstreamKbps,
+    };
+    console.log(`voice: capture-to-mouth at B p50 ${r.mouthP50.toFixed(0)} ms p95 ${r.mouthP95.toFixed(0)} ms; capture-to-sound p50 ${r.soundP50.toFixed(0)} ms p95 ${r.soundP95.toFixed(0)} ms; |voice-mouth offset| p95 ${r.offsetP95.toFixed(1)} ms (${r.frames} voiced frames)`);
+    console.log(`voice: at B the jitter buffer held ${jitter.playoutDelayMs?.toFixed(0)} ms beyond the fastest transit; transit spread p50 ${jitter.audioStats.transitP50Ms?.toFixed(0)} ms p95 ${jitter.audioStats.transitP95Ms?.toFixed(0)} ms; A's encoder latency ${a.sender.encodeLatencyMs?.toFixed(0)} ms`);
+    console.log(`voice: upstream talking ${r.talkingKbps.toFixed(1)} kbit/s, silent ${r.silentKbps.toFixed(2)} kbit/s (WebSocket payloads incl. message headers)`);
+    return r;
+  } finally {
+    await A.close();
+    await B.close();
+    await server.close();
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+if (import.meta.url === `file://${process.argv[1]}`) await runVoiceBench();

@@ -1,0 +1,181 @@
+#!/usr/bin/env node
+/**
+ * `npm run eval:lipsync`: frame-level vowel accuracy of the voice core on held-out voices
+ * (bench/voice/corpora.js), with and without speaker adaptation, plus silence/noise -> closed.
+ * Prints Markdown tables and writes bench/artifacts/voice-eval.json.
+ *
+ * Frame labels: a frame (512 samples at 16 kHz, hop 512) whose span lies inside a test vowel,
+ * 30 ms clear of its edges, is labelled with that vowel; one lying entirely in the silence
+ * between vowels, 30 ms clear of them, is labelled closed; the rest (onsets, offsets) is not scored.
+ * Options: --finetune N (default 30), --quick (fewer Peterson & Barney speakers), --hop 256|512.
+ * @module bench/voice/eval
+ */
+import { mkdirSync, writeFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { createCore, enrollFromWav } from '../../tools/lipsync/analysis.js';
+import { ENROLLED_MEAN_WEIGHT, VOWELS } from '../../web/audio/voice-constants.js';
+import { asterisk, asteriskSplit, espeak, peterson } from './corpora.js';
+import { mulberry32 } from './formant-synth.js';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const args = process.argv.slice(2);
+const FINETUNE = args.includes('--finetune') ? Number(args[args.indexOf('--finetune') + 1]) : 30;
+if (!Number.isInteger(FINETUNE) || FINETUNE < 0) throw new Error('--finetune needs a non-negative integer');
+const QUICK = args.includes('--quick');
+const HOP = args.includes('--hop') ? Number(args[args.indexOf('--hop') + 1]) : 512;
+const MARGIN_S = 0.03;
+
+/**
+ * Label of each frame from the vowel spans (null = not scored).
+ * @param {{label:string,start:number,end:number}[]} spans input-sample spans
+ * @param {number} nFrames
+ * @param {number} rateHz
+ * @param {number} [hop=512] hop at 16 kHz
+ * @returns {(string|null)[]}
+ */
+export function frameLabels(spans, nFrames, rateHz, hop = 512) {
+  const k = rateHz / 16000;
+  const m = MARGIN_S * rateHz;
+  const out = [];
+  for (let i = 0; i < nFrames; i++) {
+    const a = i * hop * k;
+    const b = (i * hop + 512) * k;
+    const inside = spans.find((s) => a >= s.start + m && b <= s.end - m);
+    const touches = spans.some((s) => b > s.start - m && a < s.end + m);
+    out.push(inside ? inside.label : touches ? null : 'closed');
+  }
+  return out;
+}
+
+function newConfusion() {
+  return Object.fromEntries(VOWELS.map((t) => [t, Object.fromEntries(VOWELS.map((p) => [p, 0]))]));
+}
+
+/**
+ * Mouth-onset latency per vowel span: from the span's first sample to the end of the first frame
+ * (when its result exists) whose output is not closed, searching from 100 ms before the onset.
+ * @returns {number[]} seconds, one per span whose mouth opened before the span ended
+ */
+export function onsetLatencies(frames, spans, rateHz) {
+  const out = [];
+  for (const s of spans) {
+    const onset = s.start / rateHz;
+    const end = s.end / rateHz;
+    const f = frames.find((fr) => fr.t + 0.016 >= onset - 0.1 && fr.vowel !== 'closed');
+    if (f && f.t - 0.016 < end) out.push(f.t + 0.016 - onset);
+  }
+  return out;
+}
+
+function median(xs) {
+  if (!xs.length) return NaN;
+  const s = [...xs].sort((a, b) => a - b);
+  return s[Math.floor(s.length / 2)];
+}
+
+function score(frames, labels, conf) {
+  const s = { vowelOk: 0, vowelN: 0, closedOk: 0, closedN: 0 };
+  frames.forEach((f, i) => {
+    const t = labels[i];
+    if (!t) return;
+    conf[t][f.vowel]++;
+    if (t === 'closed') { s.closedN++; s.closedOk += f.vowel === 'closed'; } else { s.vowelN++; s.vowelOk += f.vowel === t; }
+  });
+  return s;
+}
+
+const CONDITIONS = [
+  { key: 'generic', title: 'no adaptation (generic set, running cepstral mean)' },
+  { key: 'select', title: 'enrolment: best stored set + enrolment cepstral mean' },
+  { key: 'finetune', title: `enrolment + fine-tune (${FINETUNE} steps)` },
+];
+
+/**
+ * Scores every condition on `items`.
+ * @param {object[]} items corpus items
+ * @param {{weights?: Uint8Array}} [o] weights bank (default the shipped one)
+ */
+export function evaluate(items, { weights } = {}) {
+  const res = Object.fromEntries(CONDITIONS.map((c) => [c.key, { vowelOk: 0, vowelN: 0, closedOk: 0, closedN: 0, conf: newConfusion(), perItem: [], latencies: [] }]));
+  const chosen = [];
+  for (const it of items) {
+    for (const c of CONDITIONS) {
+      let profile;
+      if (c.key !== 'generic') {
+        const e = enrollFromWav({ sampleRateHz: it.rateHz, samples: it.enroll }, { finetuneSteps: c.key === 'finetune' ? FINETUNE : 0, weights });
+        profile = e.profile;
+        if (c.key === 'select') chosen.push(`${it.name}->${e.result.label}`);
+      }
+      const core = createCore(it.rateHz, { weights: profile ?? weights, hop: HOP });
+      if (profile) core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
+      const frames = core.push(it.test);
+      core.destroy();
+      const s = score(frames, frameLabels(it.spans, frames.length, it.rateHz, HOP), res[c.key].conf);
+      res[c.key].latencies.push(...onsetLatencies(frames, it.spans, it.rateHz));
+      for (const k of ['vowelOk', 'vowelN', 'closedOk', 'closedN']) res[c.key][k] += s[k];
+      res[c.key].perItem.push({ name: it.name, vowelAccuracy: s.vowelOk / s.vowelN });
+    }
+  }
+  return { res, chosen };
+}
+
+function silenceTest() {
+  const rand = mulberry32(99);
+  const kinds = {
+    'digital silence': () => 0,
+    'white -60 dBFS': () => (rand() * 2 - 1) * 0.0017,
+    'white -45 dBFS': () => (rand() * 2 - 1) * 0.0097,
+    'hum 50 Hz -40 dBFS': (i) => 0.014 * Math.sin(2 * Math.PI * 50 * i / 48000) + 0.004 * Math.sin(2 * Math.PI * 150 * i / 48000),
+  };
+  const out = {};
+  for (const [name, gen] of Object.entries(kinds)) {
+    const x = new Float32Array(48000 * 10);
+    for (let i = 0; i < x.length; i++) x[i] = gen(i);
+    const core = createCore(48000);
+    const frames = core.push(x);
+    core.destroy();
+    out[name] = frames.filter((f) => f.vowel === 'closed').length / frames.length;
+  }
+  return out;
+}
+
+const pct = (a, b) => (b ? (100 * a / b).toFixed(1) + '%' : '-');
+
+function confusionTable(conf) {
+  const head = `| true \\ out | ${VOWELS.join(' | ')} |\n|---|${VOWELS.map(() => '---').join('|')}|`;
+  const rows = VOWELS.map((t) => `| ${t} | ${VOWELS.map((p) => conf[t][p]).join(' | ')} |`);
+  return [head, ...rows].join('\n');
+}
+
+function main() {
+  const t0 = Date.now();
+  let pb = peterson(path.join(ROOT, 'static/models/voice/pb52.csv'));
+  if (QUICK) pb = pb.filter((_, i) => i % 4 === 0);
+  const corpora = {
+    'Peterson & Barney (synthetic, parallel-formant synth)': pb,
+    'espeak-ng Japanese voices': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']),
+    'real recordings: asterisk es + it letters (enrolment = test tokens)': asterisk(['es', 'it']),
+    'real recordings: asterisk es + it, enrol on 1st half of each token, test on 2nd half': asteriskSplit(['es', 'it']),
+  };
+  const report = { finetuneSteps: FINETUNE, corpora: {}, silence: silenceTest() };
+  let md = `# Voice evaluation (held-out voices), hop ${HOP}\n\nFrame vowel accuracy (a i u e o frames) and silence-between-vowels -> closed.\n\n`;
+  md += `| corpus | items | scored vowel frames | ${CONDITIONS.map((c) => c.key).join(' | ')} | closed (generic / select) | median mouth-onset latency, ms (generic / select) |\n|---|---|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
+  const details = [];
+  for (const [name, items] of Object.entries(corpora)) {
+    if (!items.length) { md += `| ${name} | 0 (not available) | - | ${CONDITIONS.map(() => '-').join(' | ')} | - | - |\n`; continue; }
+    const { res, chosen } = evaluate(items);
+    report.corpora[name] = { items: items.length, chosen, ...Object.fromEntries(Object.entries(res).map(([k, r]) => [k, { vowelAccuracy: r.vowelOk / r.vowelN, closedAccuracy: r.closedOk / r.closedN, frames: r.vowelN, confusion: r.conf, perItem: r.perItem, onsetLatencyMedianS: median(r.latencies), onsetsDetected: r.latencies.length }])) };
+    md += `| ${name} | ${items.length} | ${res.generic.vowelN} | ${CONDITIONS.map((c) => pct(res[c.key].vowelOk, res[c.key].vowelN)).join(' | ')} | ${pct(res.generic.closedOk, res.generic.closedN)} / ${pct(res.select.closedOk, res.select.closedN)} | ${(1000 * median(res.generic.latencies)).toFixed(0)} / ${(1000 * median(res.select.latencies)).toFixed(0)} |\n`;
+    details.push(`\n## ${name}\n\n${CONDITIONS.map((c) => `${c.title}: ${pct(res[c.key].vowelOk, res[c.key].vowelN)} of ${res[c.key].vowelN} frames\n\n${confusionTable(res[c.key].conf)}\n`).join('\n')}`);
+  }
+  md += `\nSilence / ambient noise alone (10 s each, 48 kHz, generic): ${Object.entries(report.silence).map(([k, v]) => `${k} ${(100 * v).toFixed(1)}% closed`).join('; ')}.\n`;
+  md += details.join('\n');
+  md += `\n(${((Date.now() - t0) / 1000).toFixed(1)} s)\n`;
+  process.stdout.write(md);
+  const dir = path.join(ROOT, 'bench/artifacts');
+  mkdirSync(dir, { recursive: true });
+  writeFileSync(path.join(dir, 'voice-eval.json'), JSON.stringify(report, null, 1));
+}
+
+if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) main();

@@ -1,0 +1,104 @@
+#!/usr/bin/env node
+/**
+ * Peers side by side on the same WAVs in one headless Chromium page (bench/voice/peers-page.js):
+ * ours (generic and enrolled), @met4citizen/headaudio@0.1.0 (Oculus visemes, its shipped
+ * model-en-mixed.bin), wawa-lipsync@0.0.2, and a loudness baseline (open = 'a' above -40 dBFS).
+ * wlipsync@1.3.1 needs a uLipSync profile made in Unity, which its package does not ship: it is
+ * listed as not runnable. Visemes map aa->a, I->i, U->u, E->e, O->o, sil/PP->closed, others->other.
+ * Every method is sampled every 10 ms of AudioContext time; a sample is scored like a frame in
+ * eval.js (inside a vowel 30 ms clear of its edges, or in clear silence). Onset latency: first
+ * non-closed sample from 100 ms before a vowel onset, minus the onset.
+ * Usage: node bench/voice/peers.js [--quick]   (PEERS_DIR=.../node_modules if not in the repo's)
+ * @module bench/voice/peers
+ */
+import { createServer } from 'node:http';
+import { existsSync, readFileSync, mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { encodeWav } from '../../tools/lipsync/wav.js';
+import { enrollFromWav } from '../../tools/lipsync/analysis.js';
+import { asterisk, espeak, peterson } from './corpora.js';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const PEERS = process.env.PEERS_DIR ?? path.join(ROOT, 'node_modules');
+const QUICK = process.argv.includes('--quick');
+const METHODS = ['generic', 'enrolled', 'headaudio', 'wawa', 'loudness'];
+const TYPES = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.html': 'text/html' };
+
+function score(samples, spans, rateHz) {
+  const m = 0.03;
+  const r = Object.fromEntries(METHODS.map((k) => [k, { ok: 0, n: 0, cok: 0, cn: 0, lat: [] }]));
+  const sp = spans.map((s) => ({ label: s.label, a: s.start / rateHz, b: s.end / rateHz }));
+  for (const s of samples) {
+    const inside = sp.find((x) => s.t - 0.016 >= x.a + m && s.t + 0.016 <= x.b - m);
+    const touches = sp.some((x) => s.t + 0.016 > x.a - m && s.t - 0.016 < x.b + m);
+    const label = inside ? inside.label : touches ? null : 'closed';
+    if (!label) continue;
+    for (const k of METHODS) {
+      if (label === 'closed') { r[k].cn++; r[k].cok += s[k] === 'closed'; } else { r[k].n++; r[k].ok += s[k] === label; }
+    }
+  }
+  for (const x of sp) {
+    for (const k of METHODS) {
+      const f = samples.find((s) => s.t >= x.a - 0.1 && s[k] !== 'closed');
+      if (f && f.t < x.b) r[k].lat.push(f.t - x.a);
+    }
+  }
+  return r;
+}
+
+async function main() {
+  const { chromium } = await import('playwright-core');
+  let pb = peterson(path.join(ROOT, 'static/models/voice/pb52.csv'));
+  pb = pb.filter((_, i) => i % (QUICK ? 8 : 4) === 0);
+  const corpora = { 'Peterson & Barney (synthetic)': pb, 'espeak-ng Japanese': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']), 'asterisk es + it (real)': asterisk(['es', 'it']) };
+  const wavs = new Map();
+  const items = {};
+  for (const [ci, [name, list]] of Object.entries(corpora).entries()) {
+    items[name] = list.map((it, i) => {
+      const url = `/item/${ci}-${i}.wav`;
+      wavs.set(url, encodeWav(it.test, it.rateHz, { encoding: 'float32' }));
+      const { profile } = enrollFromWav({ sampleRateHz: it.rateHz, samples: it.enroll }, { finetuneSteps: 30 });
+      return { url, profile: Array.from(profile), spans: it.spans, rateHz: it.rateHz };
+    });
+  }
+  const server = createServer((req, res) => {
+    const u = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    if (u === '/') { res.writeHead(200, { 'content-type': 'text/html' }); res.end('<!doctype html><script type="module" src="/bench/voice/peers-page.js"></script>'); return; }
+    if (wavs.has(u)) { res.writeHead(200, { 'content-type': 'audio/wav' }); res.end(wavs.get(u)); return; }
+    const file = u.startsWith('/peers/') ? path.join(PEERS, u.slice(7)) : path.join(ROOT, path.normalize(u));
+    if (!existsSync(file)) { res.writeHead(404); res.end(); return; }
+    res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
+    res.end(readFileSync(file));
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  const userDir = mkdtempSync(path.join(tmpdir(), 'peers-'));
+  const ctx = await chromium.launchPersistentContext(userDir, { executablePath: '/usr/bin/chromium', headless: true, ignoreDefaultArgs: ['--mute-audio'], args: ['--no-sandbox', '--disable-gpu', '--autoplay-policy=no-user-gesture-required', '--disable-background-timer-throttling'] });
+  try {
+    const page = ctx.pages()[0] ?? await ctx.newPage();
+    page.on('pageerror', (e) => console.error('page error:', String(e)));
+    await page.goto(`http://127.0.0.1:${server.address().port}/`);
+    await page.waitForFunction(() => window.peersReady, null, { timeout: 20000 });
+    let md = `| corpus | items | ${METHODS.map((k) => `${k} vowel acc. / closed / median onset`).join(' | ')} |\n|---|---|${METHODS.map(() => '---').join('|')}|\n`;
+    for (const [name, list] of Object.entries(items)) {
+      if (!list.length) continue;
+      const results = await page.evaluate(([l, model]) => window.runPeers(l, model), [list, '/peers/@met4citizen/headaudio/dist/model-en-mixed.bin']);
+      const tot = Object.fromEntries(METHODS.map((k) => [k, { ok: 0, n: 0, cok: 0, cn: 0, lat: [] }]));
+      results.forEach((samples, i) => {
+        const r = score(samples, list[i].spans, list[i].rateHz);
+        for (const k of METHODS) { for (const f of ['ok', 'n', 'cok', 'cn']) tot[k][f] += r[k][f]; tot[k].lat.push(...r[k].lat); }
+      });
+      const med = (xs) => (xs.length ? [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)] : NaN);
+      md += `| ${name} | ${list.length} | ${METHODS.map((k) => `${(100 * tot[k].ok / tot[k].n).toFixed(1)}% / ${(100 * tot[k].cok / tot[k].cn).toFixed(1)}% / ${(1000 * med(tot[k].lat)).toFixed(0)} ms`).join(' | ')} |\n`;
+    }
+    md += '\nwlipsync@1.3.1: not runnable (needs a uLipSync profile made in Unity; none ships in the package).\n';
+    process.stdout.write(md);
+  } finally {
+    await ctx.close();
+    server.close();
+    rmSync(userDir, { recursive: true, force: true });
+  }
+}
+
+main().catch((e) => { console.error(e); process.exitCode = 1; });

@@ -1,0 +1,88 @@
+#!/usr/bin/env node
+/**
+ * Speed of the analysis per 32 ms frame (resample + LPC + cepstrum + network + gate + smoothing):
+ * the wasm build (static/wasm/voice.wasm) in Node against the same Rust code built natively
+ * (wasm-dsp/voice-train `voice-bench`), in one run, on the same deterministic input, at 16, 44.1
+ * and 48 kHz; plus the worklet module size. Prints a Markdown table and one JSON line.
+ * @module bench/voice/speed.bench
+ */
+import { spawnSync } from 'node:child_process';
+import { statSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { createCore, DEFAULTS } from '../../tools/lipsync/analysis.js';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const SECONDS = 20;
+
+/** The bench input; bit-identical to `bench_signal` in wasm-dsp/voice-train/src/bench.rs. */
+export function benchSignal(rate, seconds) {
+  const n = Math.floor(rate * seconds);
+  const out = new Float32Array(n);
+  let s = 22222;
+  for (let i = 0; i < n; i++) {
+    s = (Math.imul(s, 1664525) + 1013904223) >>> 0;
+    const t = i / rate;
+    const saw = (((t * 130) % 1) - 0.5) * 0.2;
+    const env = 0.5 + 0.5 * Math.sin(t * 2 * Math.PI * 0.7);
+    out[i] = saw * env + ((s >>> 8) / 16777216 - 0.5) * 0.01;
+  }
+  return out;
+}
+
+/**
+ * Best-of-5 microseconds per frame in wasm: `raw` calls the exports directly (what the native
+ * bench measures), otherwise through VoiceCore.push, which also builds the per-frame JS objects.
+ */
+function wasmUsPerFrame(rate, raw, hop = 512) {
+  const x = benchSignal(rate, SECONDS);
+  const block = Math.floor((rate * 128) / 16000) * 4;
+  let best = Infinity;
+  let frames = 0;
+  for (let rep = 0; rep < 5; rep++) {
+    const core = createCore(rate, { hop });
+    const ex = core.x;
+    let n = 0;
+    const t = process.hrtime.bigint();
+    for (let i = 0; i < x.length; i += block) {
+      const b = x.subarray(i, i + block);
+      if (raw) {
+        new Float32Array(ex.memory.buffer, ex.voice_input_ptr(core.handle), b.length).set(b);
+        n += ex.voice_push(core.handle, b.length);
+      } else {
+        core.push(b, () => { n++; });
+      }
+    }
+    const us = Number(process.hrtime.bigint() - t) / 1000 / n;
+    core.destroy();
+    best = Math.min(best, us);
+    frames = n;
+  }
+  return { usPerFrame: best, frames };
+}
+
+function main() {
+  const build = spawnSync('cargo', ['build', '--quiet', '--release', '-p', 'voice-train', '--bin', 'voice-bench'], { cwd: path.join(ROOT, 'wasm-dsp'), stdio: 'inherit' });
+  if (build.status !== 0) throw new Error('cargo build of voice-bench failed');
+  const exe = path.join(ROOT, 'wasm-dsp/target/release/voice-bench');
+  const rows = [];
+  for (const rate of [16000, 44100, 48000]) {
+    const w = wasmUsPerFrame(rate, true);
+    const js = wasmUsPerFrame(rate, false);
+    const r = spawnSync(exe, [DEFAULTS.weights, String(rate), String(SECONDS)], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`voice-bench failed: ${r.stderr}`);
+    const nat = JSON.parse(r.stdout.trim());
+    if (nat.frames !== w.frames) throw new Error(`frame counts differ: native ${nat.frames}, wasm ${w.frames}`);
+    rows.push({ rate, frames: w.frames, wasmUs: w.usPerFrame, wasmViaJsUs: js.usPerFrame, nativeUs: nat.usPerFrame, ratio: w.usPerFrame / nat.usPerFrame });
+  }
+  const hop256 = wasmUsPerFrame(48000, true, 256);
+  const size = statSync(DEFAULTS.wasm).size;
+  let md = `| input rate | frames | wasm raw exports (Node ${process.version}) us/frame | wasm via VoiceCore.push us/frame | native us/frame | wasm raw / native |\n|---|---|---|---|---|---|\n`;
+  for (const r of rows) md += `| ${r.rate} Hz | ${r.frames} | ${r.wasmUs.toFixed(2)} | ${r.wasmViaJsUs.toFixed(2)} | ${r.nativeUs.toFixed(2)} | ${r.ratio.toFixed(2)} |\n`;
+  md += `| 48000 Hz, hop 256 (16 ms) | ${hop256.frames} | ${hop256.usPerFrame.toFixed(2)} | - | - | - |\n`;
+  md += `\nstatic/wasm/voice.wasm: ${size} bytes (after wasm-opt). Best of 5 runs of ${SECONDS} s of input, pushed in blocks of 4 render quanta.\n`;
+  process.stdout.write(md);
+  process.stdout.write(JSON.stringify({ bench: 'voice-speed', wasmBytes: size, rows, hop256At48k: hop256 }) + '\n');
+}
+
+main();
