@@ -92,10 +92,10 @@ test('lobby: name and room lead into the room; bad input gets a clear message', 
   await u.page.getByRole('button', { name: 'Join' }).click();
   assert.match(await u.page.getByRole('alert').textContent(), /enter a name/);
   await u.page.getByLabel('Your name').fill('Dana');
-  await u.page.getByLabel('Room').fill('bad room!');
+  await u.page.getByLabel('Room', { exact: true }).fill('bad room!');
   await u.page.getByRole('button', { name: 'Join' }).click();
   assert.match(await u.page.getByRole('alert').textContent(), /Room names use letters/);
-  await u.page.getByLabel('Room').fill('lobby-test');
+  await u.page.getByLabel('Room', { exact: true }).fill('lobby-test');
   await u.page.getByRole('button', { name: 'Join' }).click();
   await u.page.waitForURL(/\/r\/lobby-test\?name=Dana$/);
   const s = await waitForState(u.page, () => window.cyberspace?.state().connected && window.cyberspace.state());

@@ -83,17 +83,17 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   await screenshot(A.page, '21-alice-enrolled');
   await A.page.getByRole('button', { name: 'Close' }).click();
 
-  // Follow A's mouth at B, and B's output level, for the length of the speech.
+  // Follow A's mouth at B, and B's output level, until A's mouth went through a i u e o (the
+  // recording loops, ~16 s a pass: at most two and a half passes).
   const vowels = [];
   let loudSamples = 0;
-  let maxGain = 0;
   const t0 = Date.now();
-  while (Date.now() - t0 < 17000) {
+  const inOrder = (seq) => { let k = 0; for (const v of seq) if (v === VOWELS[k]) k++; return k; };
+  while (Date.now() - t0 < 42000 && inOrder(vowelRuns(vowels)) < VOWELS.length) {
     const s = await B.page.evaluate(() => window.cyberspace.state());
     const a = s.peers.find((p) => p.name === 'Alice');
     vowels.push(a.vowel);
     if (s.audio.outputLevelDb > -60) loudSamples++;
-    maxGain = Math.max(maxGain, a.gain);
     await new Promise((r) => setTimeout(r, 40));
   }
   const seq = vowelRuns(vowels);
@@ -105,9 +105,7 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   assert.ok(server.stats.audioDroppedByTest > 0, 'the server dropped some audio packets');
   assert.ok(atB.audioStats.decoded >= atB.audioStats.packets - 1, 'every packet that arrived was decoded');
   // In order: the five vowels appear as a subsequence of what B saw.
-  let k = 0;
-  for (const v of seq) if (v === VOWELS[k]) k++;
-  assert.equal(k, VOWELS.length, `A's mouth at B went through a i u e o in order; saw ${seq.join(' ')}`);
+  assert.equal(inOrder(seq), VOWELS.length, `A's mouth at B went through a i u e o in order; saw ${seq.join(' ')}`);
 
   // B walks away from A: A's gain at B falls; beyond the hearing radius no audio arrives.
   const g0 = atB.gain;

@@ -89,6 +89,14 @@ export const DEFAULT_LIMITS = Object.freeze({
   crowdStateIntervalMs: 1000,
   /** Mouth frames between near and view range: one in this many. */
   farMouthDivisor: 3,
+  /** A connection lost without a close frame keeps its seat (id, position, emotion) this long. */
+  resumeGraceMs: 15000,
+  /** Concurrent WebSocket connections from one address. */
+  maxConnectionsPerAddress: 64,
+  /** New WebSocket connections per minute from one address (token bucket). */
+  maxConnectsPerMinute: 240,
+  /** Origins allowed to open the WebSocket; null = the page's own origin (Origin host = Host). */
+  allowedOrigins: null,
   /** Test switch: fraction of AUDIO packets the server drops on purpose (0 in production). */
   testDropAudioFraction: 0,
 });
@@ -115,6 +123,7 @@ export const ErrorCode = Object.freeze({
   ERR_SLOW_CLIENT: { id: 14, status: 4014, text: 'client reads too slowly; outbound buffer over hardBufferedBytes' },
   ERR_BAD_VALUE: { id: 15, status: 4015, text: 'value out of range (non-finite or outside the world)' },
   ERR_DIRECTION: { id: 16, status: 4016, text: 'message type may not be sent by a client' },
+  ERR_PASSCODE: { id: 17, status: 4017, text: 'this room is private and the passcode does not match' },
 });
 
 /** Error code name by numeric id. */

@@ -2,7 +2,7 @@
 # Installs whatever is missing on a fresh machine, then returns quickly on later runs:
 #   npm packages (npm ci when the lockfile changed), the wasm32 Rust target, the wasm build
 #   (when wasm-dsp sources changed), and with --test the test tools from Debian
-#   (chromium, espeak-ng, sox, binaryen's wasm-opt).
+#   (chromium, espeak-ng, sox, binaryen's wasm-opt, nats-server).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 want_test=0
@@ -24,6 +24,7 @@ if [ "$want_test" = 1 ]; then
   command -v espeak-ng >/dev/null || missing+=(espeak-ng)
   command -v sox >/dev/null || missing+=(sox)
   command -v wasm-opt >/dev/null || missing+=(binaryen)
+  command -v nats-server >/dev/null || missing+=(nats-server)
   if [ ${#missing[@]} -gt 0 ]; then
     say "installing Debian packages: ${missing[*]} (apt-get)…"
     SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"

@@ -1,9 +1,10 @@
 import {
   MsgType, ErrorCode, ProtocolError, EMOTIONS,
   decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing, decodeMouth, decodeAudio,
-  encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong,
+  encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong, encodeState, encodeExpression,
   normaliseName, isValidRoomName,
 } from '../protocol/wire.js';
+import { randomBytes } from 'node:crypto';
 import { TokenBucket } from './rate-limiter.js';
 
 /** Most AU weights one expression may carry. */
@@ -62,12 +63,14 @@ export class ClientSession {
 
   /** @param {Uint8Array} msg */
   enqueueControl(msg) {
+    if (this.closed) return;
     if (this.limits.bundleIntervalMs === 0) return this.sendNow(msg);
     this.control.push(msg);
   }
 
   /** @param {Uint8Array} msg */
   enqueueStream(msg) {
+    if (this.closed) return;
     if (this.limits.bundleIntervalMs === 0) return this.sendNow(msg);
     this.stream.push(msg);
   }
@@ -194,10 +197,18 @@ export class ClientSession {
     const name = normaliseName(j.name, this.limits.maxNameLength);
     if (name === null) throw new ProtocolError('ERR_NAME_INVALID', `max ${this.limits.maxNameLength} characters`);
     this.checkState(j);
-    const room = this.rooms.getOrCreate(j.room);
-    if (room.size >= this.limits.maxUsersPerRoom) {
-      this.rooms.releaseIfEmpty(room);
-      throw new ProtocolError('ERR_ROOM_FULL', `${room.size} of ${this.limits.maxUsersPerRoom}`);
+    const held = this.rooms.resume(j.resumeToken, j.room);
+    const room = held ? held.room : this.rooms.getOrCreate(j.room);
+    if (!held) {
+      if (room.size === 0) room.setPasscode(j.passcode);
+      if (!room.admits(j.passcode)) {
+        this.rooms.releaseIfEmpty(room);
+        throw new ProtocolError('ERR_PASSCODE', `room ${room.name}`);
+      }
+      if (room.size >= this.limits.maxUsersPerRoom) {
+        this.rooms.releaseIfEmpty(room);
+        throw new ProtocolError('ERR_ROOM_FULL', `${room.size} of ${this.limits.maxUsersPerRoom}`);
+      }
     }
     clearTimeout(this.joinTimer);
     this.name = name;
@@ -205,18 +216,27 @@ export class ClientSession {
     this.position = j.position;
     this.heading = j.heading;
     this.expression = j.expression;
-    room.add(this);
     this.room = room;
+    if (held) {
+      // Same seat: the id the others know, their view updated to where the user is now.
+      this.id = held.id;
+      this.resumeToken = held.resumeToken;
+      room.takeOver(this, encodeState(j), encodeExpression(j.expression));
+    } else {
+      this.resumeToken = randomBytes(12).toString('base64url');
+      room.add(this);
+    }
     const welcome = encodeWelcome({
       selfId: this.id,
       serverTimeMs: Date.now(),
       bundleIntervalMs: this.limits.bundleIntervalMs,
       maxUsersPerRoom: this.limits.maxUsersPerRoom,
       users: room.users(),
+      resumeToken: this.resumeToken,
     });
     // The snapshot goes out at once, ahead of any bundled message that refers to it.
     this.ws.send(encodeFrame([encodeMessage(MsgType.WELCOME, welcome)]), { binary: true });
-    this.log(`join room=${room.name} id=${this.id} name=${JSON.stringify(name)} users=${room.size} emotion=${EMOTIONS[j.expression.emotion] ?? j.expression.emotion}`);
+    this.log(`${held ? 'resume' : 'join'} room=${room.name} id=${this.id} name=${JSON.stringify(name)} users=${room.size} emotion=${EMOTIONS[j.expression.emotion] ?? j.expression.emotion}`);
   }
 
   /**
@@ -241,13 +261,28 @@ export class ClientSession {
     this.leave();
   }
 
-  /** Leaves the room (idempotent); called on close and on failure. */
-  leave() {
+  /**
+   * Leaves the room (idempotent); called on close and on failure.
+   * @param {{hold?:boolean}} [o] hold: the connection was lost without a close frame, so the seat is
+   *   kept for resumeGraceMs and the others keep seeing the avatar meanwhile
+   */
+  leave({ hold = false } = {}) {
     if (this.closed) return;
     this.closed = true;
     clearTimeout(this.joinTimer);
     this.control = [];
     this.stream = [];
+    if (this.room && hold && this.limits.resumeGraceMs > 0 && this.room.members.get(this.id) === this) {
+      this.log(`hold room=${this.room.name} id=${this.id} for ${this.limits.resumeGraceMs} ms`);
+      this.rooms.hold(this.resumeToken, this, this.limits.resumeGraceMs, () => {
+        if (this.room?.members.get(this.id) === this) this.removeFromRoom();
+      });
+      return;
+    }
+    if (this.room && this.room.members.get(this.id) === this) this.removeFromRoom();
+  }
+
+  removeFromRoom() {
     if (this.room) {
       this.room.remove(this.id);
       this.rooms.releaseIfEmpty(this.room);

@@ -1,3 +1,4 @@
+import { timingSafeEqual, createHash } from 'node:crypto';
 import { MsgType, encodeMessage, encodePeerJoined, encodePeerLeft, encodeRelayed } from '../protocol/wire.js';
 
 /**
@@ -10,6 +11,36 @@ export class Room {
     this.name = name;
     /** @type {Map<number, import('./client-session.js').ClientSession>} */
     this.members = new Map();
+    /** SHA-256 of the passcode of a private room (set by its first member), or null. */
+    this.passcodeHash = null;
+  }
+
+  /** Makes the room private with `passcode` ('' leaves it public). */
+  setPasscode(passcode) {
+    this.passcodeHash = passcode ? createHash('sha256').update(passcode).digest() : null;
+  }
+
+  /** Whether `passcode` opens this room (always true for a public room). */
+  admits(passcode) {
+    if (!this.passcodeHash) return true;
+    return timingSafeEqual(this.passcodeHash, createHash('sha256').update(passcode ?? '').digest());
+  }
+
+  /**
+   * Hands a held seat to the session that resumed it: same id, no leave/join for the others,
+   * who get the resumed state and expression instead.
+   * @param {import('./client-session.js').ClientSession} session
+   * @param {Uint8Array} statePayload @param {Uint8Array} expressionPayload
+   */
+  takeOver(session, statePayload, expressionPayload) {
+    this.members.set(session.id, session);
+    const state = encodeRelayed(MsgType.STATE, session.id, statePayload);
+    const expression = encodeRelayed(MsgType.EXPRESSION, session.id, expressionPayload);
+    for (const other of this.members.values()) {
+      if (other === session) continue;
+      other.enqueueControl(state);
+      other.enqueueControl(expression);
+    }
   }
 
   get size() { return this.members.size; }
@@ -101,6 +132,8 @@ export class RoomRegistry {
   constructor() {
     /** @type {Map<string, Room>} */
     this.rooms = new Map();
+    /** Seats of connections lost without a close frame, by resume token. */
+    this.held = new Map();
   }
 
   /** @param {string} name @returns {Room} the room, created on first use */
@@ -111,6 +144,28 @@ export class RoomRegistry {
       this.rooms.set(name, room);
     }
     return room;
+  }
+
+  /**
+   * Keeps a disconnected member's seat for `graceMs`; `expire` runs when nobody resumed it.
+   * @param {string} token @param {object} session @param {number} graceMs @param {() => void} expire
+   */
+  hold(token, session, graceMs, expire) {
+    const timer = setTimeout(() => {
+      this.held.delete(token);
+      expire();
+    }, graceMs);
+    timer.unref?.();
+    this.held.set(token, { session, timer });
+  }
+
+  /** Takes a held seat back (null when the token is unknown or expired). */
+  resume(token, roomName) {
+    const h = token ? this.held.get(token) : null;
+    if (!h || h.session.room?.name !== roomName) return null;
+    clearTimeout(h.timer);
+    this.held.delete(token);
+    return h.session;
   }
 
   /** Drops the room when it is empty. @param {Room} room */

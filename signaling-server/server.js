@@ -2,6 +2,7 @@ import http from 'node:http';
 import { WebSocketServer } from 'ws';
 import { DEFAULT_LIMITS } from '../protocol/wire.js';
 import { ClientSession } from './client-session.js';
+import { TokenBucket } from './rate-limiter.js';
 import { RoomRegistry } from './room.js';
 import { serveStatic, sendText, ROOT } from './static-files.js';
 import { createApi } from './profiles/api.js';
@@ -9,6 +10,23 @@ import path from 'node:path';
 
 /** WebSocket endpoint path. */
 export const WS_PATH = '/ws';
+
+/**
+ * Whether a WebSocket upgrade's Origin may connect. Browsers always send Origin; other clients
+ * (tools, relays) may omit it and are let through.
+ * @param {string|undefined} origin
+ * @param {string|undefined} host the Host header
+ * @param {string[]|null} allowed explicit list, or null for the page's own origin
+ */
+export function originAllowed(origin, host, allowed) {
+  if (!origin) return true;
+  if (allowed) return allowed.includes(origin);
+  try {
+    return new URL(origin).host === host;
+  } catch {
+    return false;
+  }
+}
 
 /**
  * Starts the cyberspace server: static files of web/ and static/, and the relay on WS_PATH, on one
@@ -27,7 +45,7 @@ export async function createServer({
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
   const rooms = new RoomRegistry();
-  const stats = { connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
+  const stats = { refusedUpgrades: {}, connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
   const sessions = new Set();
   let nextId = 1;
 
@@ -58,12 +76,32 @@ export async function createServer({
 
   const wss = new WebSocketServer({ noServer: true, maxPayload: lim.maxFrameBytes, perMessageDeflate: false });
 
+  /** Open connections and connection-rate buckets per remote address. */
+  const perAddress = new Map();
+  const refuse = (socket, status, text) => {
+    stats.refusedUpgrades[status] = (stats.refusedUpgrades[status] ?? 0) + 1;
+    socket.end(`HTTP/1.1 ${status} ${text}\r\nContent-Type: text/plain\r\nConnection: close\r\n\r\n${text}`);
+  };
+
   httpServer.on('upgrade', (req, socket, head) => {
-    if (new URL(req.url, 'http://x').pathname !== WS_PATH) {
-      socket.end('HTTP/1.1 404 Not Found\r\n\r\n');
-      return;
+    if (new URL(req.url, 'http://x').pathname !== WS_PATH) return refuse(socket, 404, 'Not Found');
+    if (!originAllowed(req.headers.origin, req.headers.host, lim.allowedOrigins)) return refuse(socket, 403, 'Forbidden: origin not allowed');
+    const address = req.socket.remoteAddress ?? '?';
+    let entry = perAddress.get(address);
+    if (!entry) {
+      entry = { open: 0, bucket: new TokenBucket(lim.maxConnectsPerMinute / 60, lim.maxConnectsPerMinute) };
+      perAddress.set(address, entry);
     }
-    wss.handleUpgrade(req, socket, head, (ws) => wss.emit('connection', ws, req));
+    if (entry.open >= lim.maxConnectionsPerAddress) return refuse(socket, 429, 'Too Many Requests: too many connections from this address');
+    if (!entry.bucket.take()) return refuse(socket, 429, 'Too Many Requests: connecting too often from this address');
+    entry.open++;
+    wss.handleUpgrade(req, socket, head, (ws) => {
+      ws.once('close', () => {
+        entry.open--;
+        if (entry.open === 0 && entry.bucket.tokens >= entry.bucket.burst - 1) perAddress.delete(address);
+      });
+      wss.emit('connection', ws, req);
+    });
   });
 
   wss.on('connection', (ws) => {
@@ -76,9 +114,12 @@ export async function createServer({
       const code = err.code === 'WS_ERR_UNSUPPORTED_MESSAGE_LENGTH' ? 'ERR_FRAME_TOO_LARGE' : err.code;
       stats.errors[code] = (stats.errors[code] ?? 0) + 1;
       log(`session ${session.id}: ${code} (${err.message})`);
+      session.leave(); // a protocol violation gives up the seat: no resume
+
     });
-    ws.on('close', () => {
-      session.leave();
+    ws.on('close', (code) => {
+      // 1006: lost without a close frame (network, crash): the seat is held for a resume.
+      session.leave({ hold: code === 1006 });
       sessions.delete(session);
     });
   });

@@ -17,6 +17,9 @@ form.addEventListener('submit', (ev) => {
   if (name === null) return showError(`Please enter a name of 1 to ${DEFAULT_LIMITS.maxNameLength} characters.`);
   if (!isValidRoomName(room)) return showError('Room names use letters, digits, _ and - (up to 64).');
   localStorage.setItem('cyberspace.name', name);
+  const passcode = document.getElementById('passcode').value;
+  if (passcode) sessionStorage.setItem(`cyberspace.passcode.${room}`, passcode);
+  else sessionStorage.removeItem(`cyberspace.passcode.${room}`);
   location.href = `/r/${encodeURIComponent(room)}?name=${encodeURIComponent(name)}`;
 });
 

@@ -48,10 +48,14 @@ export function startRoomApp() {
   }
 
   const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
+  // A private room's passcode comes from the lobby (kept for this tab only, never in the URL).
+  const passcode = sessionStorage.getItem(`cyberspace.passcode.${room}`) ?? '';
   const conn = new RoomConnection({
     url: wsUrl,
     room,
     name,
+    passcode,
+    profileId: localStorage.getItem('cyberspace.profileId') ?? '',
     currentState: () => ({
       position: world.self.position,
       heading: world.self.heading,
@@ -92,6 +96,9 @@ export function startRoomApp() {
   conn.on('status', (s) => hud.setStatus(s));
   conn.on('error', (e) => console.warn(`server: ${e.message}`));
   conn.connect();
+  // Leaving the page says goodbye, so the others see you go at once (a lost connection instead
+  // keeps your seat for a while).
+  window.addEventListener('pagehide', () => conn.close());
 
   // Voice: the microphone is asked for at once; playback may wait for a click (autoplay policy).
   let voice = null;

@@ -6,7 +6,7 @@ import {
 } from '../../protocol/wire.js';
 
 /** Close codes after which reconnecting cannot help: the same JOIN would fail the same way. */
-const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_VERSION']);
+const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_VERSION', 'ERR_PASSCODE']);
 
 /**
  * The client end of the relay: joins a room, sends this user's state and expression, and emits
@@ -26,11 +26,17 @@ export class RoomConnection {
    * @param {string} opts.name
    * @param {() => {position:number[], heading:number, expression:object}} opts.currentState
    *   called at every (re)join so the room sees where this user is now
+   * @param {string} [opts.passcode=''] for a private room
+   * @param {string} [opts.profileId='']
    * @param {typeof WebSocket} [opts.WebSocketImpl=globalThis.WebSocket]
    * @param {number} [opts.minBackoffMs=500]
    * @param {number} [opts.maxBackoffMs=8000]
    */
-  constructor({ url, room, name, currentState, WebSocketImpl = globalThis.WebSocket, minBackoffMs = 500, maxBackoffMs = 8000 }) {
+  constructor({ url, room, name, currentState, passcode = '', profileId = '', WebSocketImpl = globalThis.WebSocket, minBackoffMs = 500, maxBackoffMs = 8000 }) {
+    this.passcode = passcode;
+    this.profileId = profileId;
+    /** Re-claims this seat (same id) after a lost connection; from WELCOME. */
+    this.resumeToken = '';
     this.url = url;
     this.room = room;
     this.name = name;
@@ -71,7 +77,10 @@ export class RoomConnection {
     this.ws = ws;
     ws.onopen = () => {
       const s = this.currentState();
-      const join = { room: this.room, name: this.name, ...s, expression: toWireExpression(s.expression) };
+      const join = {
+        room: this.room, name: this.name, ...s, expression: toWireExpression(s.expression),
+        passcode: this.passcode, profileId: this.profileId, resumeToken: this.resumeToken,
+      };
       ws.send(encodeFrame([encodeMessage(MsgType.JOIN, encodeJoin(join))]));
     };
     ws.onmessage = (ev) => this.socketOnMessage(new Uint8Array(ev.data));
@@ -95,6 +104,7 @@ export class RoomConnection {
       case MsgType.WELCOME: {
         const w = decodeWelcome(payload);
         this.selfId = w.selfId;
+        this.resumeToken = w.resumeToken;
         this.connected = true;
         this.attempt = 0;
         this.lastError = null;
