@@ -9,8 +9,12 @@ export class Room {
   /** @param {string} name */
   constructor(name) {
     this.name = name;
-    /** @type {Map<number, import('./client-session.js').ClientSession>} */
+    /** Members connected to this process. @type {Map<number, import('./client-session.js').ClientSession>} */
     this.members = new Map();
+    /** Members connected to other relays of a cluster (signaling-server/cluster/). @type {Map<number, RemoteMember>} */
+    this.remote = new Map();
+    /** Set by a cluster bridge: told of local joins, leaves and relayed messages. */
+    this.bridge = null;
     /** SHA-256 of the passcode of a private room (set by its first member), or null. */
     this.passcodeHash = null;
   }
@@ -41,13 +45,34 @@ export class Room {
       other.enqueueControl(state);
       other.enqueueControl(expression);
     }
+    this.bridge?.localRelay(this, MsgType.STATE, session, statePayload);
+    this.bridge?.localRelay(this, MsgType.EXPRESSION, session, expressionPayload);
   }
 
-  get size() { return this.members.size; }
+  /** Everyone in the room, on this relay and on the others. */
+  get size() { return this.members.size + this.remote.size; }
 
   /** Snapshot of every member, for WELCOME. */
   users() {
-    return [...this.members.values()].map((s) => s.record());
+    return [...this.members.values(), ...this.remote.values()].map((s) => s.record());
+  }
+
+  /**
+   * A member of another relay arrived: the local members are told as for a local join.
+   * @param {RemoteMember} member
+   */
+  addRemote(member) {
+    if (this.remote.has(member.id)) return;
+    this.remote.set(member.id, member);
+    const joined = encodeMessage(MsgType.PEER_JOINED, encodePeerJoined(member.record()));
+    for (const other of this.members.values()) other.enqueueControl(joined);
+  }
+
+  /** @param {number} id */
+  removeRemote(id) {
+    if (!this.remote.delete(id)) return;
+    const left = encodeMessage(MsgType.PEER_LEFT, encodePeerLeft(id));
+    for (const other of this.members.values()) other.enqueueControl(left);
   }
 
   /**
@@ -58,6 +83,7 @@ export class Room {
     const joined = encodeMessage(MsgType.PEER_JOINED, encodePeerJoined(session.record()));
     for (const other of this.members.values()) other.enqueueControl(joined);
     this.members.set(session.id, session);
+    this.bridge?.localJoin(this, session);
   }
 
   /**
@@ -68,6 +94,7 @@ export class Room {
     if (!this.members.delete(id)) return;
     const left = encodeMessage(MsgType.PEER_LEFT, encodePeerLeft(id));
     for (const other of this.members.values()) other.enqueueControl(left);
+    this.bridge?.localLeave(this, id);
   }
 
   /**
@@ -83,11 +110,12 @@ export class Room {
    * @returns {number} recipients
    */
   relay(type, sender, payload, nowMs) {
+    if (this.bridge && !(sender instanceof RemoteMember)) this.bridge.localRelay(this, type, sender, payload);
     const msg = encodeRelayed(type, sender.id, payload);
     const lim = sender.limits;
     if (type === MsgType.EXPRESSION) {
       for (const other of this.members.values()) if (other !== sender) other.enqueueControl(msg);
-      return this.members.size - 1;
+      return this.members.size;
     }
     const near2 = lim.nearRadiusM ** 2;
     const view2 = lim.viewRangeM ** 2;
@@ -126,6 +154,37 @@ export class Room {
 }
 
 /**
+ * A member connected to another relay: what this relay needs to show it and to apply interest
+ * management to its messages. Same shape as a ClientSession where Room.relay reads it.
+ */
+export class RemoteMember {
+  /**
+   * @param {import('../protocol/wire.js').UserRecord} record
+   * @param {number} relayId the relay it is connected to
+   * @param {object} limits this relay's limits (interest radii)
+   * @param {object} stats this relay's counters
+   */
+  constructor(record, relayId, limits, stats) {
+    this.id = record.id;
+    this.name = record.name;
+    this.position = record.position;
+    this.heading = record.heading;
+    this.expression = record.expression;
+    this.profileId = record.profileId;
+    this.relayId = relayId;
+    this.limits = limits;
+    this.stats = stats;
+    this.lastFarStateMs = -Infinity;
+    this.lastCrowdStateMs = -Infinity;
+    this.mouthSeq = 0;
+  }
+
+  record() {
+    return { id: this.id, name: this.name, position: this.position, heading: this.heading, expression: this.expression, profileId: this.profileId };
+  }
+}
+
+/**
  * All rooms of one server process.
  */
 export class RoomRegistry {
@@ -134,6 +193,8 @@ export class RoomRegistry {
     this.rooms = new Map();
     /** Seats of connections lost without a close frame, by resume token. */
     this.held = new Map();
+    /** Cluster bridge (signaling-server/cluster/nats-bridge.js), or null for a single process. */
+    this.bridge = null;
   }
 
   /** @param {string} name @returns {Room} the room, created on first use */
@@ -141,6 +202,7 @@ export class RoomRegistry {
     let room = this.rooms.get(name);
     if (!room) {
       room = new Room(name);
+      room.bridge = this.bridge ?? null;
       this.rooms.set(name, room);
     }
     return room;
@@ -170,6 +232,9 @@ export class RoomRegistry {
 
   /** Drops the room when it is empty. @param {Room} room */
   releaseIfEmpty(room) {
-    if (room.size === 0 && this.rooms.get(room.name) === room) this.rooms.delete(room.name);
+    if (room.members.size === 0 && this.rooms.get(room.name) === room) {
+      this.rooms.delete(room.name);
+      this.bridge?.roomReleased(room);
+    }
   }
 }

@@ -3,6 +3,8 @@ import { WebSocketServer } from 'ws';
 import { DEFAULT_LIMITS } from '../protocol/wire.js';
 import { ClientSession } from './client-session.js';
 import { TokenBucket } from './rate-limiter.js';
+import { createNatsBridge } from './cluster/nats-bridge.js';
+import { randomInt } from 'node:crypto';
 import { RoomRegistry } from './room.js';
 import { serveStatic, sendText, ROOT } from './static-files.js';
 import { createApi } from './profiles/api.js';
@@ -17,10 +19,12 @@ export const WS_PATH = '/ws';
  * @param {string|undefined} origin
  * @param {string|undefined} host the Host header
  * @param {string[]|null} allowed explicit list, or null for the page's own origin
+ * @param {string[]|null} [siblings] origins of the other relays of a cluster (with allowed = null)
  */
-export function originAllowed(origin, host, allowed) {
+export function originAllowed(origin, host, allowed, siblings = null) {
   if (!origin) return true;
   if (allowed) return allowed.includes(origin);
+  if (siblings?.includes(origin)) return true;
   try {
     return new URL(origin).host === host;
   } catch {
@@ -37,17 +41,25 @@ export function originAllowed(origin, host, allowed) {
  * @param {Partial<typeof DEFAULT_LIMITS>} [opts.limits] overrides of DEFAULT_LIMITS
  * @param {(msg: string) => void} [opts.log=console.log]
  * @param {string} [opts.profileDbPath] SQLite file of the profile store (default $CYBERSPACE_DB or var/profiles.sqlite)
+ * @param {string} [opts.nats] NATS server URL: join a cluster of relays (default $CYBERSPACE_NATS; none = one process)
+ * @param {string[]} [opts.clusterUrls] WebSocket URLs of every relay, served at /cluster.json so that
+ *   browsers can move to another relay when theirs is gone (default $CYBERSPACE_CLUSTER_URLS, comma-separated)
  * @returns {Promise<{port:number, url:string, close:() => Promise<void>, rooms:RoomRegistry, stats:object, limits:object}>}
  */
 export async function createServer({
   port = 8080, host = '0.0.0.0', limits = {}, log = (m) => console.log(`[server] ${m}`),
   profileDbPath = process.env.CYBERSPACE_DB ?? path.join(ROOT, 'var/profiles.sqlite'),
+  nats = process.env.CYBERSPACE_NATS || null,
+  clusterUrls = (process.env.CYBERSPACE_CLUSTER_URLS ?? '').split(',').filter(Boolean),
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
   const rooms = new RoomRegistry();
   const stats = { refusedUpgrades: {}, connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
   const sessions = new Set();
-  let nextId = 1;
+  // In a cluster, ids carry the relay id in their top 12 bits, so they are unique across relays.
+  const relayId = nats ? randomInt(1, 4096) : 0;
+  let nextId = ((relayId << 20) >>> 0) + 1;
+  const bridge = nats ? await createNatsBridge({ servers: nats, relayId, rooms, limits: lim, stats, log }) : null;
 
   const api = createApi({ dbPath: profileDbPath, log });
 
@@ -63,6 +75,10 @@ export async function createServer({
       return;
     }
     if (req.method !== 'GET' && req.method !== 'HEAD') return sendText(res, 405, 'method not allowed');
+    if (req.url === '/cluster.json') {
+      res.writeHead(200, { 'Content-Type': 'application/json', 'Cache-Control': 'no-cache' });
+      return res.end(JSON.stringify({ relayId, relays: clusterUrls }));
+    }
     if (req.url === '/healthz') {
       res.writeHead(200, { 'Content-Type': 'application/json' });
       return res.end(JSON.stringify({ ok: true, rooms: rooms.rooms.size, connections: sessions.size, stats }));
@@ -76,6 +92,8 @@ export async function createServer({
 
   const wss = new WebSocketServer({ noServer: true, maxPayload: lim.maxFrameBytes, perMessageDeflate: false });
 
+  // Pages served by the other relays of the cluster may connect here when their relay is gone.
+  const siblingOrigins = clusterUrls.length ? clusterUrls.map((u) => new URL(u.replace(/^ws/, 'http')).origin) : null;
   /** Open connections and connection-rate buckets per remote address. */
   const perAddress = new Map();
   const refuse = (socket, status, text) => {
@@ -85,7 +103,7 @@ export async function createServer({
 
   httpServer.on('upgrade', (req, socket, head) => {
     if (new URL(req.url, 'http://x').pathname !== WS_PATH) return refuse(socket, 404, 'Not Found');
-    if (!originAllowed(req.headers.origin, req.headers.host, lim.allowedOrigins)) return refuse(socket, 403, 'Forbidden: origin not allowed');
+    if (!originAllowed(req.headers.origin, req.headers.host, lim.allowedOrigins, siblingOrigins)) return refuse(socket, 403, 'Forbidden: origin not allowed');
     const address = req.socket.remoteAddress ?? '?';
     let entry = perAddress.get(address);
     if (!entry) {
@@ -141,6 +159,7 @@ export async function createServer({
     url: `http://localhost:${actualPort}`,
     rooms,
     api,
+    relayId,
     stats,
     limits: lim,
     sessions,
@@ -150,6 +169,7 @@ export async function createServer({
       await new Promise((resolve) => wss.close(() => resolve()));
       await new Promise((resolve) => httpServer.close(() => resolve()));
       api.close();
+      await bridge?.close();
     },
   };
 }

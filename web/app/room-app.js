@@ -17,7 +17,7 @@ const IDLE_STATE_INTERVAL_MS = 1000;
  * The room page: joins the room from the URL (/r/<room>?name=<name>), runs the frame loop and
  * exposes `window.cyberspace` for tests (docs/testing.md).
  */
-export function startRoomApp() {
+export async function startRoomApp() {
   const room = decodeURIComponent(location.pathname.split('/')[2] ?? '');
   const params = new URLSearchParams(location.search);
   const name = normaliseName(params.get('name') ?? localStorage.getItem('cyberspace.name') ?? '');
@@ -52,6 +52,7 @@ export function startRoomApp() {
   const passcode = sessionStorage.getItem(`cyberspace.passcode.${room}`) ?? '';
   const conn = new RoomConnection({
     url: wsUrl,
+    alternates: await clusterRelays(),
     room,
     name,
     passcode,
@@ -224,6 +225,16 @@ export function startRoomApp() {
   };
   setMode('walk');
   refreshPeople();
+}
+
+/** WebSocket URLs of the other relays of this deployment (empty for a single server). */
+async function clusterRelays() {
+  try {
+    const r = await fetch('/cluster.json');
+    return r.ok ? (await r.json()).relays : [];
+  } catch {
+    return [];
+  }
 }
 
 function showFatal(text) {

@@ -22,6 +22,8 @@ export class RoomConnection {
   /**
    * @param {object} opts
    * @param {string} opts.url WebSocket URL (ws://host/ws)
+   * @param {string[]} [opts.alternates=[]] other relays of the same cluster, tried in turn when a
+   *   connection attempt fails
    * @param {string} opts.room
    * @param {string} opts.name
    * @param {() => {position:number[], heading:number, expression:object}} opts.currentState
@@ -32,11 +34,13 @@ export class RoomConnection {
    * @param {number} [opts.minBackoffMs=500]
    * @param {number} [opts.maxBackoffMs=8000]
    */
-  constructor({ url, room, name, currentState, passcode = '', profileId = '', WebSocketImpl = globalThis.WebSocket, minBackoffMs = 500, maxBackoffMs = 8000 }) {
+  constructor({ url, alternates = [], room, name, currentState, passcode = '', profileId = '', WebSocketImpl = globalThis.WebSocket, minBackoffMs = 500, maxBackoffMs = 8000 }) {
     this.passcode = passcode;
     this.profileId = profileId;
     /** Re-claims this seat (same id) after a lost connection; from WELCOME. */
     this.resumeToken = '';
+    this.urls = [url, ...alternates.filter((u) => u !== url)];
+    this.urlIndex = 0;
     this.url = url;
     this.room = room;
     this.name = name;
@@ -72,6 +76,8 @@ export class RoomConnection {
   /** Opens the connection (and keeps it open until close()). */
   connect() {
     this.stopped = false;
+    this.welcomed = false;
+    this.url = this.urls[this.urlIndex];
     const ws = new this.WebSocketImpl(this.url);
     ws.binaryType = 'arraybuffer';
     this.ws = ws;
@@ -105,6 +111,7 @@ export class RoomConnection {
         const w = decodeWelcome(payload);
         this.selfId = w.selfId;
         this.resumeToken = w.resumeToken;
+        this.welcomed = true;
         this.connected = true;
         this.attempt = 0;
         this.lastError = null;
@@ -166,6 +173,8 @@ export class RoomConnection {
     clearInterval(this.pingTimer);
     const errorCode = ErrorCodeByStatus[code] ?? (reason || null);
     if (this.stopped) return;
+    // A relay that cannot be reached: try the next one of the cluster.
+    if (!this.welcomed && this.urls.length > 1) this.urlIndex = (this.urlIndex + 1) % this.urls.length;
     if (FATAL.has(errorCode)) {
       this.emit('status', { connected: false, reconnectInMs: -1, error: this.lastError?.message ?? errorCode });
       return;
