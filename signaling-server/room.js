@@ -1,14 +1,20 @@
 import { timingSafeEqual, createHash } from 'node:crypto';
-import { MsgType, encodeMessage, encodePeerJoined, encodePeerLeft, encodeRelayed } from '../protocol/wire.js';
+import { MsgType, DEFAULT_LIMITS, encodeMessage, encodePeerJoined, encodePeerLeft, encodeRelayed } from '../protocol/wire.js';
+import { InterestGrid } from './interest-grid.js';
 
 /**
  * A room: its members and the fan-out of their messages. Rooms are created on first join and
  * dropped when the last member leaves (see RoomRegistry).
  */
 export class Room {
-  /** @param {string} name */
-  constructor(name) {
+  /**
+   * @param {string} name
+   * @param {number} [cellSizeM] interest grid cell (the near radius)
+   */
+  constructor(name, cellSizeM = DEFAULT_LIMITS.nearRadiusM) {
     this.name = name;
+    /** Local members by grid cell, for interest management. */
+    this.grid = new InterestGrid(cellSizeM);
     /** Members connected to this process. @type {Map<number, import('./client-session.js').ClientSession>} */
     this.members = new Map();
     /** Members connected to other relays of a cluster (signaling-server/cluster/). @type {Map<number, RemoteMember>} */
@@ -37,7 +43,10 @@ export class Room {
    * @param {Uint8Array} statePayload @param {Uint8Array} expressionPayload
    */
   takeOver(session, statePayload, expressionPayload) {
+    const old = this.members.get(session.id);
+    if (old) this.grid.remove(old);
     this.members.set(session.id, session);
+    this.grid.place(session);
     const state = encodeRelayed(MsgType.STATE, session.id, statePayload);
     const expression = encodeRelayed(MsgType.EXPRESSION, session.id, expressionPayload);
     for (const other of this.members.values()) {
@@ -83,6 +92,7 @@ export class Room {
     const joined = encodeMessage(MsgType.PEER_JOINED, encodePeerJoined(session.record()));
     for (const other of this.members.values()) other.enqueueControl(joined);
     this.members.set(session.id, session);
+    this.grid.place(session);
     this.bridge?.localJoin(this, session);
   }
 
@@ -91,7 +101,10 @@ export class Room {
    * @param {number} id
    */
   remove(id) {
-    if (!this.members.delete(id)) return;
+    const member = this.members.get(id);
+    if (!member) return;
+    this.members.delete(id);
+    this.grid.remove(member);
     const left = encodeMessage(MsgType.PEER_LEFT, encodePeerLeft(id));
     for (const other of this.members.values()) other.enqueueControl(left);
     this.bridge?.localLeave(this, id);
@@ -131,9 +144,10 @@ export class Room {
       far = ++sender.mouthSeq % lim.farMouthDivisor === 0;
     }
     const [sx, , sz] = sender.position;
+    if (type === MsgType.STATE && this.members.get(sender.id) === sender) this.grid.place(sender);
     let n = 0;
-    for (const other of this.members.values()) {
-      if (other === sender) continue;
+    const consider = (other) => {
+      if (other === sender) return;
       const dx = other.position[0] - sx;
       const dz = other.position[2] - sz;
       const d2 = dx * dx + dz * dz;
@@ -145,10 +159,12 @@ export class Room {
       if (send) {
         other.enqueueStream(msg);
         n++;
-      } else {
-        sender.stats.filteredByInterest++;
       }
-    }
+    };
+    // Only a crowd-rate state goes to the whole room; everything else to the cells in range.
+    if (type === MsgType.STATE && crowd) for (const other of this.members.values()) consider(other);
+    else this.grid.forEachNear(sx, sz, type === MsgType.AUDIO ? lim.hearingRadiusM : lim.viewRangeM, consider);
+    sender.stats.filteredByInterest += this.members.size - (this.members.has(sender.id) ? 1 : 0) - n;
     return n;
   }
 }
@@ -188,7 +204,9 @@ export class RemoteMember {
  * All rooms of one server process.
  */
 export class RoomRegistry {
-  constructor() {
+  /** @param {number} [cellSizeM] interest grid cell size of every room */
+  constructor(cellSizeM = DEFAULT_LIMITS.nearRadiusM) {
+    this.cellSizeM = cellSizeM;
     /** @type {Map<string, Room>} */
     this.rooms = new Map();
     /** Seats of connections lost without a close frame, by resume token. */
@@ -201,7 +219,7 @@ export class RoomRegistry {
   getOrCreate(name) {
     let room = this.rooms.get(name);
     if (!room) {
-      room = new Room(name);
+      room = new Room(name, this.cellSizeM);
       room.bridge = this.bridge ?? null;
       this.rooms.set(name, room);
     }

@@ -53,7 +53,7 @@ export async function createServer({
   clusterUrls = (process.env.CYBERSPACE_CLUSTER_URLS ?? '').split(',').filter(Boolean),
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
-  const rooms = new RoomRegistry();
+  const rooms = new RoomRegistry(lim.nearRadiusM);
   const stats = { refusedUpgrades: {}, connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
   const sessions = new Set();
   // In a cluster, ids carry the relay id in their top 12 bits, so they are unique across relays.

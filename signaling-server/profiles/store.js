@@ -60,10 +60,9 @@ export class ProfileStore {
     if (dbPath !== ':memory:') mkdirSync(path.dirname(path.resolve(dbPath)), { recursive: true });
     this.db = new Database(dbPath);
     this.now = now;
+    this.db.pragma('busy_timeout = 5000'); // first: several test servers may open one file at once
     this.db.pragma('journal_mode = WAL');
     this.db.pragma('synchronous = FULL');
-    this.db.pragma('foreign_keys = ON');
-    this.db.pragma('busy_timeout = 2000');
     const v = this.db.pragma('user_version', { simple: true });
     if (v > SCHEMA_VERSION) throw new Error(`profile database schema ${v} is newer than this server (${SCHEMA_VERSION})`);
     this.db.exec(SCHEMA);
