@@ -44,6 +44,9 @@ export const MOUNTS = [
 function routePage(pathname) {
   if (pathname === '/' || pathname === '/index.html') return path.join(ROOT, 'web/index.html');
   if (/^\/r\/[^/]+\/?$/.test(pathname)) return path.join(ROOT, 'web/room.html');
+  // Pages of the app that live in a folder: /editor/ (AU editor), /fit/ (face fitting).
+  const page = pathname.match(/^\/(editor|fit)\/?$/);
+  if (page) return path.join(ROOT, `web/${page[1]}/index.html`);
   return null;
 }
 

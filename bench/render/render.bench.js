@@ -1,20 +1,20 @@
 // Render benchmark: frames per second of the real room page in headless Chromium at 1280x720,
 // with 1, 4 and 16 avatars in view (the others are scripted clients placed in front of the viewer).
 // Prints what it measured on this run.
-import { launchUser, waitForState } from '../../e2e/helpers/browser.js';
+import { launchUser, waitForState, screenshot } from '../../e2e/helpers/browser.js';
 import { startTestServer } from '../../e2e/helpers/server.js';
 import { clientFor } from '../../test/helpers/wire-client.js';
 
 const COUNTS = (process.env.RENDER_COUNTS ?? '1,4,16').split(',').map(Number);
 const MEASURE_MS = Number(process.env.RENDER_MEASURE_MS ?? 5000);
 
-/** Places n avatars (viewer included) in a fan in front of a viewer at the origin facing -z. */
+/** Places n avatars in rows in front of the viewer (at z = 12 facing -z), all facing the viewer. */
 function placements(n) {
   const out = [];
-  for (let i = 0; i < n - 1; i++) {
+  for (let i = 0; i < n; i++) {
     const row = Math.floor(i / 5);
     const col = (i % 5) - 2;
-    out.push({ position: [col * 1.6, 0, -4 - row * 2.2], heading: 0 });
+    out.push({ position: [col * 1.6 + (row % 2) * 0.8, 0, 8 - row * 2.2], heading: Math.PI });
   }
   return out;
 }
@@ -33,10 +33,13 @@ export async function runRenderBench({ counts = COUNTS, measureMs = MEASURE_MS, 
       }
       const u = await launchUser({ viewport: { width: 1280, height: 720 } });
       try {
-        await u.page.goto(`${server.url}/r/${room}?name=Viewer${query}`);
-        await waitForState(u.page, (k) => window.cyberspace?.state().peers.length === k, { arg: n - 1, timeoutMs: 30000 });
-        // Put the viewer at the origin facing the crowd, in Fly Mode so that its own avatar is drawn too.
-        await u.page.evaluate(() => window.cyberspace.setMode('fly'));
+        // The viewer stands 12 m south of the fountain facing north (-z), the crowd in front of it.
+        await u.page.goto(`${server.url}/r/${room}?name=Viewer&x=0&z=12&heading=0${query}`);
+        await waitForState(u.page, (k) => window.cyberspace?.state().peers.length === k, { arg: n, timeoutMs: 30000 });
+        await waitForState(u.page, () => window.cyberspace.state().faceModel, { timeoutMs: 30000 });
+        await u.page.waitForTimeout(4000); // the resolution governor settles
+        const inView = await u.page.evaluate(() => window.cyberspace.debug.avatarsInView());
+        if (process.env.RENDER_SCREENSHOTS) await screenshot(u.page, `render-${n}`);
         await u.page.waitForTimeout(4000); // the resolution governor settles
         const frames = await u.page.evaluate((ms) => new Promise((resolve) => {
           let count = 0;
@@ -50,8 +53,8 @@ export async function runRenderBench({ counts = COUNTS, measureMs = MEASURE_MS, 
         }), measureMs);
         const fps = (frames.count * 1000) / frames.elapsed;
         const { renderSize } = await u.page.evaluate(() => window.cyberspace.state());
-        results.push({ avatars: n, fps, renderSize });
-        console.log(`render: ${String(n).padStart(2)} avatars in view, 1280x720 page: ${fps.toFixed(1)} fps (${frames.count} frames in ${(frames.elapsed / 1000).toFixed(1)} s), internal resolution ${renderSize.width}x${renderSize.height}`);
+        results.push({ avatars: n, fps, renderSize, inView });
+        console.log(`render: ${String(n).padStart(2)} avatars in view, 1280x720 page: ${fps.toFixed(1)} fps (${frames.count} frames in ${(frames.elapsed / 1000).toFixed(1)} s), internal resolution ${renderSize.width}x${renderSize.height}, ${inView} avatars inside the camera frustum`);
       } finally {
         await u.close();
         for (const b of bots) await b.close();

@@ -7,6 +7,7 @@ import { SceneRenderer } from '../render/scene-renderer.js';
 import { createHud } from '../ui/hud.js';
 import { VoiceSession, loadMouthModel } from '../voice-chat/voice-session.js';
 import { createVoiceSetup } from '../ui/voice-setup.js';
+import { loadStandardFace } from '../render/face/face-fields.js';
 
 /** State is sent at this rate while moving (the issue asks 10-20 Hz). */
 const STATE_SEND_HZ = 15;
@@ -33,10 +34,16 @@ export async function startRoomApp() {
   const renderer = new SceneRenderer(canvas, { quality: params.get('quality') ?? 'auto' });
   const world = new WorldState();
   world.self.name = name;
-  // Everyone starts somewhere on a circle around the fountain, facing it.
+  // Everyone starts somewhere on a circle around the fountain, facing it, unless the link says
+  // where (?x=&z=&heading=, e.g. "meet me by the tower").
   const a = Math.random() * Math.PI * 2;
   world.self.position = [Math.sin(a) * 6, 0, Math.cos(a) * 6];
   world.self.heading = wrapAngle(a);
+  const at = ['x', 'z', 'heading'].map((k) => Number(params.get(k)));
+  if (params.has('x') && params.has('z') && at.slice(0, 2).every(Number.isFinite)) {
+    world.self.position = [at[0], 0, at[1]];
+    world.self.heading = Number.isFinite(at[2]) ? wrapAngle(at[2]) : 0;
+  }
 
   const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
   const hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode });
@@ -100,6 +107,9 @@ export async function startRoomApp() {
   // Leaving the page says goodbye, so the others see you go at once (a lost connection instead
   // keeps your seat for a while).
   window.addEventListener('pagehide', () => conn.close());
+
+  // The standard face model (FACS AUs + mouth shapes) replaces the painted faces once loaded.
+  loadStandardFace().then((face) => renderer.setFaceModel(face)).catch((err) => console.error(`face model unavailable: ${err.message}`));
 
   // Voice: the microphone is asked for at once; playback may wait for a click (autoplay policy).
   let voice = null;
@@ -217,11 +227,19 @@ export async function startRoomApp() {
         transmitting: voice.transmitting, upstreamKbps: voice.upstreamKbps(), sender: voice.sender ? { ...voice.sender.stats } : null,
         voiceLabel: voice.voiceLabel ?? null,
       } : null;
-      return { ...r, room, connected: conn.connected, mode, fps, quality: renderer.quality, renderSize: renderer.renderSize(), audio };
+      const selfFace = renderer.shownFace(world.self.id);
+      r.self.aus = selfFace?.aus ?? {};
+      if (selfFace) r.self.mouth = Array.from(selfFace.mouth);
+      for (const p of r.peers) {
+        const shown = renderer.shownFace(p.id);
+        p.aus = shown?.aus ?? {};
+        if (shown) p.mouthShown = Array.from(shown.mouth);
+      }
+      return { ...r, room, connected: conn.connected, mode, fps, faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
     },
     setMode,
     /** Internals for benchmarks only (bench/voice-chat/): the voice session, or null. */
-    debug: { voice: () => voice },
+    debug: { voice: () => voice, avatarsInView: () => renderer.avatarsInView() },
   };
   setMode('walk');
   refreshPeople();

@@ -1,5 +1,9 @@
 import * as THREE from 'three';
 import { defaultFaceTexture } from './default-face.js';
+import { AvatarFace } from './face/avatar-face.js';
+
+/** Cartoon styles handed out by user id to avatars without a photo (web/render/face/face-texture.js). */
+const FACE_STYLES = ['neutral', 'cartoon', 'cartoon-blue', 'cartoon-clown'];
 
 /** Balloon radius and the height of its centre above the ground, metres. */
 export const BALLOON_RADIUS = 0.55;
@@ -118,9 +122,13 @@ export class AvatarView {
    * @param {ArrayLike<number>} [mouth] the 13 mouth values (mm) to show, when the user has a voice
    * @param {boolean} [speaking]
    */
-  update(s, pose, emotion, mouth, speaking = false) {
+  update(s, pose, emotion, mouth, speaking = false, nowS = performance.now() / 1000) {
     this.speaking.visible = speaking;
-    if (mouth) {
+    if (this.faceModel) {
+      if (emotion !== this.faceModel.emotion) this.faceModel.setEmotion(emotion, nowS);
+      this.shown = this.faceModel.update(nowS, { mouth });
+      this.mouth.visible = false;
+    } else if (mouth) {
       const openMm = mouth[UPPER_INNER_Y] - mouth[LOWER_INNER_Y];
       const widthMm = mouth[CORNER_L_X] - mouth[CORNER_R_X];
       this.mouth.visible = openMm > 0.6;
@@ -141,6 +149,7 @@ export class AvatarView {
     const tint = this.tmpColour.setRGB(pose.tint[0], pose.tint[1], pose.tint[2]);
     this.balloonMaterial.color.copy(this.baseColour).lerp(tint, a);
     this.faceMaterial.color.setRGB(1, 1, 1).lerp(tint, a * 0.6);
+    this.faceModel?.setTint(pose.tint, a * 0.6);
     if (emotion !== this.emotion) {
       this.emotion = emotion;
       this.faceMaterial.map = defaultFaceTexture(emotion);
@@ -148,7 +157,27 @@ export class AvatarView {
     }
   }
 
+  /**
+   * Replaces the painted default face by the deforming standard face model (FACS AUs + mouth).
+   * @param {object} face from loadStandardFace()
+   * @param {THREE.WebGLRenderer} renderer
+   * @param {{texture?: THREE.Texture}} [o] a photo texture (profiles), else a painted style by id
+   */
+  attachFace(face, renderer, { texture } = {}) {
+    this.faceModel?.dispose();
+    if (this.faceModel) this.body.remove(this.faceModel.object);
+    this.faceModel = new AvatarFace({
+      THREE, face, renderer, texture, seed: this.id,
+      style: FACE_STYLES[this.id % FACE_STYLES.length],
+      balloon: { radiusM: BALLOON_RADIUS, scale: [0.92, 1.08, 0.92], front: '-z' },
+    });
+    this.body.add(this.faceModel.object);
+    this.face.visible = false;
+    this.faceModel.setEmotion(this.emotion, performance.now() / 1000);
+  }
+
   dispose() {
+    this.faceModel?.dispose();
     this.balloonMaterial.dispose();
     this.faceMaterial.dispose();
     this.label.material.map.dispose();

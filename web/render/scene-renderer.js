@@ -61,10 +61,38 @@ export class SceneRenderer {
     this.camera.updateProjectionMatrix();
   }
 
+  /**
+   * Puts the standard face model on every avatar, now and from now on.
+   * @param {object} face from loadStandardFace() (web/render/face/face-fields.js)
+   */
+  setFaceModel(face) {
+    this.faceModel = face;
+    for (const view of this.avatars.values()) view.attachFace(face, this.renderer);
+  }
+
+  /** How many avatars (yours included in Fly Mode) are inside the camera's view now. */
+  avatarsInView() {
+    const frustum = new THREE.Frustum().setFromProjectionMatrix(new THREE.Matrix4().multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse));
+    let n = 0;
+    for (const v of this.avatars.values()) {
+      if (!v.root.visible) continue;
+      const p = new THREE.Vector3();
+      v.body.getWorldPosition(p);
+      if (frustum.containsPoint(p)) n++;
+    }
+    return n;
+  }
+
+  /** What an avatar's face shows now: {aus, mouth}, or null before the face model loaded. */
+  shownFace(id) {
+    return this.avatars.get(id)?.shown ?? null;
+  }
+
   /** @param {number} id @param {string} name @param {boolean} isSelf */
   addAvatar(id, name, isSelf) {
     this.removeAvatar(id);
     const view = new AvatarView({ id, name, isSelf });
+    if (this.faceModel) view.attachFace(this.faceModel, this.renderer);
     this.avatars.set(id, view);
     this.scene.add(view.root);
     if (isSelf) this.selfId = id;
@@ -103,11 +131,12 @@ export class SceneRenderer {
    * @param {{id:number, state:{position:number[], heading:number}, pose:object, emotion:string}[]} avatars
    */
   render(avatars) {
+    const nowS = performance.now() / 1000;
     let self = null;
     for (const a of avatars) {
       const view = this.avatars.get(a.id);
       if (!view) continue;
-      view.update(a.state, a.pose, a.emotion, a.mouth, a.speaking);
+      view.update(a.state, a.pose, a.emotion, a.mouth, a.speaking, nowS);
       if (a.id === this.selfId) self = a.state;
     }
     const selfView = this.avatars.get(this.selfId);
