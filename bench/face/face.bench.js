@@ -11,6 +11,7 @@ import { loadFaceWasm } from '../../web/render/face/face-wasm.js';
 import { computeFaceFields } from '../../web/render/face/face-fields.js';
 import { createFaceAvatar, buildFaceGeometry } from '../../web/render/face/face-avatar.js';
 import { ExpressionTimeline, blendWithSpeech, mouthFromKeyShapes, mouthOpenness } from '../../web/render/face/expression.js';
+import { AvatarFace } from '../../web/render/face/avatar-face.js';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const load = (f) => JSON.parse(readFileSync(join(ROOT, 'static/models', f), 'utf8'));
@@ -67,6 +68,14 @@ function perFrame(deform) {
 }
 const gpu = perFrame('gpu');
 const cpu = perFrame('cpu');
+// the facade the room uses: timeline + blink + speech blend + sanitise + gaze + CPU deformation
+const facade = new AvatarFace({ THREE, face: { model, mouth, emotions, fields }, texture: new THREE.Texture(), deform: 'cpu' });
+const facadeFrame = time((i) => {
+  const now = i / 60;
+  if (i % 120 === 0) facade.setEmotion(i % 360 === 240 ? 'neutral' : names[(i / 120) % names.length], now);
+  facade.update(now, { mouth: mouthFromKeyShapes({ a: 0.5 + 0.5 * Math.sin(i * 0.3), o: 0.3 }, mouth), viewerInHead: [0.2, 0, 1] });
+}, FRAMES);
+facade.dispose();
 const frame = gpu.r;
 
 const result = {
@@ -79,6 +88,7 @@ const result = {
   geometryWithMorphsMs: { median: +geometryMs.median.toFixed(3), p90: +geometryMs.p90.toFixed(3) },
   perFrameCpuMsPerAvatar: { median: +frame.median.toFixed(5), p90: +frame.p90.toFixed(5), frames: FRAMES, targetMs: 0.1 },
   perFrameCpuMsPerAvatarCpuDeform: { median: +cpu.r.median.toFixed(5), p90: +cpu.r.p90.toFixed(5), frames: FRAMES },
+  perFrameCpuMsAvatarFace: { median: +facadeFrame.median.toFixed(5), p90: +facadeFrame.p90.toFixed(5), frames: FRAMES },
 };
 if (process.argv.includes('--json')) console.log(JSON.stringify(result));
 else {
@@ -89,5 +99,6 @@ else {
   console.log(`  morph set-up, three.js geometry + morph attributes: median ${geometryMs.median.toFixed(2)} ms (p90 ${geometryMs.p90.toFixed(2)})`);
   console.log(`  per-frame CPU per avatar, deform 'gpu' (timeline + speech blend + ${result.model.morphTargets} influences): median ${(frame.median * 1000).toFixed(2)} us, p90 ${(frame.p90 * 1000).toFixed(2)} us (target <= 100 us)`);
   console.log(`  per-frame CPU per avatar, deform 'cpu' (the same + sparse sum of fields into positions): median ${(cpu.r.median * 1000).toFixed(2)} us, p90 ${(cpu.r.p90 * 1000).toFixed(2)} us`);
+  console.log(`  per-frame CPU per avatar, AvatarFace.update (+ blink, sanitise, gaze; 'cpu'): median ${(facadeFrame.median * 1000).toFixed(2)} us, p90 ${(facadeFrame.p90 * 1000).toFixed(2)} us`);
 }
 if (!Number.isFinite(sink)) process.exit(1);

@@ -1,0 +1,110 @@
+/**
+ * Contact sheet of the default face: the six basic emotions at their apex and the six mouth key
+ * shapes, one labelled cell each, on one canvas. Used by e2e/face/contact-sheet.test.js (screenshot
+ * against a committed reference) and handy for eyeballing the AU and mouth data.
+ * Query: ?style=neutral|cartoon|cartoon-blue|cartoon-clown  ?cell=256 (pixels)  ?drop=AU12
+ *   ?cells=anger,/a/ (only these cells)  ?deform=gpu|cpu
+ * Exposes window.contactSheet = {ready, cells, png(), compare(url, {threshold})}.
+ */
+import * as THREE from 'three';
+import { loadStandardFace } from '../render/face/face-fields.js';
+import { createFaceAvatar } from '../render/face/face-avatar.js';
+import { createFaceTexture } from '../render/face/face-texture.js';
+import { createFaceStage } from '../render/face/face-preview.js';
+
+const EMOTIONS = ['anger', 'sadness', 'happiness', 'disgust', 'surprise', 'fear'];
+const VOWELS = ['a', 'i', 'u', 'e', 'o', 'closed'];
+const COLS = 4;
+
+const params = new URLSearchParams(location.search);
+const style = params.get('style') ?? 'neutral';
+const cell = Number(params.get('cell') ?? 256);
+// ?drop=AU12 removes an AU from every emotion (used to prove the screenshot test can fail)
+const drop = params.get('drop');
+
+async function main() {
+  const face = await loadStandardFace();
+  const cells = [
+    ...EMOTIONS.map((e) => {
+      const aus = { ...face.emotions.emotions[e].aus };
+      if (drop) delete aus[drop];
+      return { label: e, aus, mouth: face.mouth.keyShapes.closed };
+    }),
+    ...VOWELS.map((v) => ({ label: `/${v}/`, aus: {}, mouth: face.mouth.keyShapes[v] })),
+  ];
+  const only = params.get('cells')?.split(',');
+  if (only) cells.splice(0, cells.length, ...cells.filter((c) => only.includes(c.label)));
+  const rows = Math.ceil(cells.length / COLS);
+  const gl = document.createElement('canvas');
+  const renderer = new THREE.WebGLRenderer({ canvas: gl, antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  renderer.setSize(cell, cell, false);
+  const { scene, camera } = createFaceStage({ aspect: 1 });
+  const texture = createFaceTexture(THREE, face.model, { style });
+  const avatar = createFaceAvatar({ model: face.model, fields: face.fields, mouth: face.mouth, texture, shading: 'standard', deform: params.get('deform') ?? 'gpu' });
+  scene.add(avatar.object);
+
+  const sheet = document.getElementById('sheet');
+  sheet.width = COLS * cell;
+  sheet.height = rows * cell;
+  const g = sheet.getContext('2d', { willReadFrequently: true });
+  g.fillStyle = '#111';
+  g.fillRect(0, 0, sheet.width, sheet.height);
+  cells.forEach((c, i) => {
+    avatar.setExpression({ aus: c.aus, mouth: c.mouth });
+    renderer.render(scene, camera);
+    const x = (i % COLS) * cell;
+    const y = Math.floor(i / COLS) * cell;
+    g.drawImage(gl, x, y);
+    g.fillStyle = 'rgba(0,0,0,0.55)';
+    g.fillRect(x, y + cell - 24, cell, 24);
+    g.fillStyle = '#fff';
+    g.font = '16px sans-serif';
+    g.textAlign = 'center';
+    g.fillText(c.label, x + cell / 2, y + cell - 7);
+  });
+  return { cells: cells.map((c) => c.label), setupMs: face.setupMs };
+}
+
+/**
+ * Counts pixels whose largest channel difference from the image at `url` exceeds `threshold`, in
+ * total and per cell (a wrong expression is local to one cell, so budgets apply per cell).
+ * @param {string} url reference PNG
+ * @param {{threshold?: number}} [o]
+ * @returns {Promise<{width:number, height:number, differing:number, total:number, sameSize:boolean,
+ *   cells:number[], cellPixels:number}>}
+ */
+async function compare(url, { threshold = 40 } = {}) {
+  const img = new Image();
+  img.src = url;
+  await img.decode();
+  const sheet = document.getElementById('sheet');
+  const total = sheet.width * sheet.height;
+  const cols = sheet.width / cell;
+  const cells = new Array(cols * (sheet.height / cell)).fill(0);
+  if (img.width !== sheet.width || img.height !== sheet.height) {
+    return { width: img.width, height: img.height, differing: total, total, sameSize: false, cells, cellPixels: cell * cell };
+  }
+  const ref = new OffscreenCanvas(img.width, img.height).getContext('2d');
+  ref.drawImage(img, 0, 0);
+  const a = ref.getImageData(0, 0, img.width, img.height).data;
+  const b = sheet.getContext('2d').getImageData(0, 0, sheet.width, sheet.height).data;
+  let differing = 0;
+  for (let i = 0; i < a.length; i += 4) {
+    const d = Math.max(Math.abs(a[i] - b[i]), Math.abs(a[i + 1] - b[i + 1]), Math.abs(a[i + 2] - b[i + 2]));
+    if (d > threshold) {
+      differing++;
+      const p = i / 4;
+      cells[Math.floor(p / sheet.width / cell) * cols + Math.floor((p % sheet.width) / cell)]++;
+    }
+  }
+  return { width: img.width, height: img.height, differing, total, sameSize: true, cells, cellPixels: cell * cell };
+}
+
+const ready = main();
+window.contactSheet = {
+  ready,
+  png: () => document.getElementById('sheet').toDataURL('image/png'),
+  compare,
+};
+ready.catch((e) => console.error('contact sheet failed:', e));

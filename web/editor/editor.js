@@ -1,0 +1,211 @@
+/**
+ * The AU editor page (/editor/): a slider per Action Unit on a live 3D preview of the face, mouth
+ * key-shape sliders to check that expressions blend with speech, the balloon reaction parameters,
+ * and a store of named emotions (redefine the six, add custom ones, bind keys, reset to standard).
+ * Exposes window.auEditor = {ready, state()} for tests.
+ */
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { loadStandardFace } from '../render/face/face-fields.js';
+import { createFaceAvatar } from '../render/face/face-avatar.js';
+import { createFaceTexture, FACE_TEXTURE_STYLES } from '../render/face/face-texture.js';
+import { createFaceStage } from '../render/face/face-preview.js';
+import { envelope, mouthFromKeyShapes, blendWithSpeech, mouthOpenness, addAus, createBlinker } from '../render/face/expression.js';
+import { balloonPose } from '../render/face/balloon-reaction.js';
+import { placeFaceOnBalloon } from '../render/face/balloon-face.js';
+import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, BINDABLE_KEYS } from './emotion-store.js';
+
+const $ = (id) => document.getElementById(id);
+const VOWELS = ['a', 'i', 'u', 'e', 'o'];
+
+function slider({ name, title, min = 0, max = 1, step = 0.01, value = 0, onInput }) {
+  const label = document.createElement('label');
+  const span = document.createElement('span');
+  span.className = 'name';
+  span.textContent = title;
+  const input = document.createElement('input');
+  Object.assign(input, { type: 'range', min, max, step, value });
+  input.setAttribute('aria-label', title);
+  input.dataset.name = name;
+  const out = document.createElement('output');
+  out.value = Number(value).toFixed(2);
+  input.addEventListener('input', () => { out.value = Number(input.value).toFixed(2); onInput(Number(input.value)); });
+  label.append(span, input, out);
+  return { label, input, set(v) { input.value = v; out.value = Number(v).toFixed(2); } };
+}
+
+async function main() {
+  const face = await loadStandardFace();
+  const { model, au, mouth, emotions } = face;
+  let { set, warning } = loadEmotionSet(localStorage, emotions, au);
+  const status = (msg) => { $('status').textContent = msg; };
+  if (warning) status(warning);
+
+  // 3D preview: the face on a small balloon, orbitable
+  const host = $('preview');
+  const renderer = new THREE.WebGLRenderer({ antialias: true });
+  renderer.setPixelRatio(Math.min(2, devicePixelRatio));
+  host.appendChild(renderer.domElement);
+  const { scene, camera } = createFaceStage({ aspect: 1 });
+  camera.position.set(0, -0.06, 0.95);
+  const controls = new OrbitControls(camera, renderer.domElement);
+  controls.target.set(0, -0.06, 0);
+  controls.update();
+  const rig = new THREE.Group();
+  scene.add(rig);
+  const balloonMat = new THREE.MeshLambertMaterial({ color: 0xf0f0f0 });
+  const balloon = new THREE.Mesh(new THREE.SphereGeometry(0.13, 32, 24), balloonMat);
+  balloon.position.set(0, -0.2, -0.07);
+  rig.add(balloon);
+  let texture = createFaceTexture(THREE, model, { style: 'neutral' });
+  const avatar = createFaceAvatar({ model, fields: face.fields, mouth, texture, shading: 'standard' });
+  rig.add(avatar.object);
+  // two views: the face at life size over a small balloon, or the whole avatar as others see it
+  const faceHome = { position: avatar.object.position.clone(), scale: avatar.object.scale.clone(), rotation: avatar.object.rotation.clone() };
+  function setView(view) {
+    if (view === 'avatar') {
+      balloon.scale.set(0.55 / 0.13 * 0.92, 0.55 / 0.13 * 1.08, 0.55 / 0.13 * 0.92);
+      balloon.position.set(0, 0, 0);
+      placeFaceOnBalloon(avatar.object, { radiusM: 0.55, scale: [0.92, 1.08, 0.92], front: '+z' });
+      camera.position.set(0, 0.1, 4.4);
+      controls.target.set(0, 0, 0);
+    } else {
+      balloon.scale.setScalar(1);
+      balloon.position.set(0, -0.2, -0.07);
+      avatar.object.position.copy(faceHome.position);
+      avatar.object.scale.copy(faceHome.scale);
+      avatar.object.rotation.copy(faceHome.rotation);
+      camera.position.set(0, -0.06, 0.95);
+      controls.target.set(0, -0.06, 0);
+    }
+    controls.update();
+  }
+  const resize = () => {
+    const w = host.clientWidth; const h = host.clientHeight;
+    renderer.setSize(w, h, false);
+    camera.aspect = w / h;
+    camera.updateProjectionMatrix();
+  };
+  addEventListener('resize', resize);
+  resize();
+
+  // editor state
+  const current = { emotion: 'happiness', aus: {}, vowels: {}, balloon: {}, key: null };
+  const auSliders = {};
+  for (const [name, def] of Object.entries(au.actionUnits)) {
+    const s = slider({ name, title: `${name} ${def.name}`, onInput: (v) => { current.aus[name] = v; playing = null; } });
+    s.label.title = `${def.muscle}: ${def.description}`;
+    auSliders[name] = s;
+    $('aus').append(s.label);
+  }
+  const vowelSliders = {};
+  for (const v of VOWELS) {
+    const s = slider({ name: v, title: `/${v}/`, onInput: (x) => { current.vowels[v] = x; } });
+    vowelSliders[v] = s;
+    $('mouth').append(s.label);
+  }
+  const balloonInputs = {};
+  for (const [p, help] of Object.entries(emotions.balloonParameters)) {
+    const label = document.createElement('label');
+    const span = document.createElement('span');
+    span.className = 'name';
+    span.textContent = p;
+    label.title = help;
+    const input = document.createElement('input');
+    input.type = p === 'tint' ? 'color' : 'number';
+    if (p !== 'tint') input.step = '0.01';
+    input.setAttribute('aria-label', `balloon ${p}`);
+    input.addEventListener('input', () => { current.balloon[p] = p === 'tint' ? input.value : Number(input.value); });
+    label.append(span, input);
+    balloonInputs[p] = input;
+    $('balloon').append(label);
+  }
+  for (const k of ['none', ...BINDABLE_KEYS]) $('key').append(new Option(k, k));
+  for (const s of FACE_TEXTURE_STYLES) $('style').append(new Option(s, s));
+
+  function refreshEmotionList() {
+    const sel = $('emotion');
+    sel.replaceChildren(...Object.keys(set.emotions).map((n) => new Option(`${n}${set.emotions[n].key ? ` (${set.emotions[n].key})` : ''}`, n)));
+    sel.value = current.emotion;
+  }
+  function selectEmotion(name) {
+    const def = set.emotions[name];
+    current.emotion = name;
+    current.aus = { ...def.aus };
+    current.balloon = { ...emotions.emotions.happiness.balloon, ...def.balloon };
+    current.key = def.key;
+    for (const [n, s] of Object.entries(auSliders)) s.set(current.aus[n] ?? 0);
+    for (const [p, input] of Object.entries(balloonInputs)) input.value = current.balloon[p] ?? 0;
+    $('key').value = def.key ?? 'none';
+    refreshEmotionList();
+  }
+  const commit = (name) => {
+    set = defineEmotion(set, name, { key: current.key, aus: current.aus, balloon: current.balloon }, au);
+    saveEmotionSet(localStorage, set);
+    current.emotion = name;
+    refreshEmotionList();
+  };
+  const guard = (fn) => () => { try { fn(); } catch (e) { status(e.message); } };
+  $('emotion').addEventListener('change', () => selectEmotion($('emotion').value));
+  $('key').addEventListener('change', () => { current.key = $('key').value === 'none' ? null : $('key').value; });
+  $('save').addEventListener('click', guard(() => { commit(current.emotion); status(`saved ${current.emotion}`); }));
+  $('save-as').addEventListener('click', guard(() => { const n = $('new-name').value.trim(); commit(n); status(`saved new emotion ${n}`); }));
+  $('remove').addEventListener('click', guard(() => {
+    set = removeEmotion(set, current.emotion, emotions);
+    saveEmotionSet(localStorage, set);
+    const name = set.emotions[current.emotion] ? current.emotion : 'happiness';
+    status(name === current.emotion ? `reset ${name} to standard` : `deleted ${current.emotion}`);
+    selectEmotion(name);
+  }));
+  $('reset-all').addEventListener('click', () => { set = standardSet(emotions); saveEmotionSet(localStorage, set); selectEmotion('happiness'); status('all emotions reset to standard'); });
+  $('view').addEventListener('change', () => setView($('view').value));
+  $('style').addEventListener('change', () => { const old = texture; texture = createFaceTexture(THREE, model, { style: $('style').value }); avatar.setTexture(texture); old.dispose(); });
+  let playing = null;
+  $('play').addEventListener('click', () => { playing = { start: performance.now() / 1000 }; });
+  addEventListener('keydown', (e) => {
+    const name = emotionForKey(set, e.key);
+    if (!name || e.target instanceof HTMLInputElement) return;
+    e.preventDefault();
+    selectEmotion(name);
+    playing = { start: performance.now() / 1000 };
+  });
+  selectEmotion(current.emotion);
+
+  const timing = emotions.timing;
+  // blinking keeps the preview alive; off while the AU43 slider itself is being edited
+  const blink = createBlinker({ seed: 1 });
+  function frame() {
+    const now = performance.now() / 1000;
+    let level = 1;
+    let t = 10;
+    if (playing) {
+      t = now - playing.start;
+      level = envelope(t, timing);
+      if (t > timing.onsetS + timing.apexS + timing.offsetS) playing = null;
+    }
+    const m = mouthFromKeyShapes(current.vowels, mouth);
+    const aus = blendWithSpeech(Object.fromEntries(Object.entries(current.aus).map(([k, w]) => [k, w * level])), mouthOpenness(m, mouth));
+    avatar.setExpression({ aus: current.aus.AU43 ? aus : addAus(aus, { AU43: blink(now) }), mouth: m });
+    const pose = balloonPose({ ...emotions.emotions.happiness.balloon, ...current.balloon }, t, playing ? level : 0);
+    // the whole body swells, face included, as on the room's avatars
+    rig.scale.setScalar(pose.scale);
+    rig.position.set(pose.offsetX, pose.offsetY, 0);
+    rig.rotation.set(pose.pitchRad, pose.yawRad, pose.rollRad);
+    balloonMat.color.setRGB(1, 1, 1).lerp(new THREE.Color().setRGB(...pose.tint), pose.tintAmount);
+    avatar.setTint(pose.tint, pose.tintAmount * 0.6);
+    controls.update();
+    renderer.render(scene, camera);
+    requestAnimationFrame(frame);
+  }
+  requestAnimationFrame(frame);
+  window.auEditor.state = () => ({ emotion: current.emotion, key: current.key, ...avatar.getExpression(), saved: set });
+  return { setupMs: face.setupMs };
+}
+
+window.auEditor = {
+  ready: main(),
+  /** Replaced once the editor is up: what the preview shows and the saved set. */
+  state: () => null,
+};
+const ready = window.auEditor.ready;
+ready.catch((e) => { console.error('AU editor failed:', e); document.getElementById('status').textContent = `failed: ${e.message}`; });

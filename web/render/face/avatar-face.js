@@ -1,0 +1,93 @@
+/**
+ * Everything one avatar's face needs per frame, behind one object: the deforming face mesh, the
+ * emotion timeline (smooth onset and release), blinking, the speech/expression blend, mouth
+ * sanitising and gaze. The room client owns one per avatar: it calls setEmotion() when the avatar's
+ * emotion changes and update() every frame with the current mouth values.
+ * @module web/render/face/avatar-face
+ */
+import { createFaceAvatar, preferredDeform } from './face-avatar.js';
+import { createFaceTexture } from './face-texture.js';
+import { placeFaceOnBalloon } from './balloon-face.js';
+import { ExpressionTimeline, blendWithSpeech, mouthOpenness, sanitizeMouth, addAus, scaleAus, createBlinker, gazeAt } from './expression.js';
+
+/** One avatar's face. */
+export class AvatarFace {
+  /**
+   * @param {object} o
+   * @param {typeof import('three')} o.THREE the three.js namespace (for the default texture)
+   * @param {{model: object, mouth: object, emotions: object, fields: object}} o.face from loadStandardFace()
+   * @param {import('three').Texture} [o.texture] face texture; default painted `style`
+   * @param {string} [o.style='neutral'] default texture style
+   * @param {import('three').WebGLRenderer} [o.renderer] picks the deformation path (preferredDeform)
+   * @param {'cpu'|'gpu'} [o.deform] explicit deformation path (overrides `renderer`)
+   * @param {number} [o.seed=1] blink pattern (e.g. the user id)
+   * @param {{radiusM: number, scale?: number[], front?: '-z'|'+z'}} [o.balloon] put the face on a balloon
+   * @param {ArrayLike<number>} [o.positions] personal model positions (fields must match)
+   * @param {ArrayLike<number>} [o.uvs] personal texture coordinates
+   */
+  constructor({ THREE, face, texture, style = 'neutral', renderer, deform, seed = 1, balloon, positions, uvs }) {
+    this.face = face;
+    this.ownTexture = texture ? null : createFaceTexture(THREE, face.model, { style });
+    this.avatar = createFaceAvatar({
+      model: face.model, fields: face.fields, mouth: face.mouth, texture: texture ?? this.ownTexture,
+      positions, uvs, deform: deform ?? (renderer ? preferredDeform(renderer) : 'cpu'),
+    });
+    if (balloon) placeFaceOnBalloon(this.avatar.object, { standardHeightMm: face.model.rig.standardSize.heightMm, ...balloon });
+    this.timeline = new ExpressionTimeline(face.emotions.timing);
+    this.blink = createBlinker({ seed });
+    this.emotion = 'neutral';
+    this.shown = { aus: {}, mouth: face.mouth.keyShapes.closed.slice() };
+  }
+
+  /** The three.js object to add to the body. @returns {import('three').Object3D} */
+  get object() {
+    return this.avatar.object;
+  }
+
+  /**
+   * Changes the emotion: the face rises into it (and out of the previous one) smoothly and holds it
+   * until the next change; 'neutral' (or null) releases it.
+   * @param {string|null} name an emotion of emotions.json, a custom one (give `aus`), or neutral
+   * @param {number} nowS
+   * @param {{aus?: Record<string, number>, intensity?: number}} [o] custom or redefined AU weights
+   *   (e.g. from the wire), scaled by `intensity` (0..1, default 1)
+   */
+  setEmotion(name, nowS, { aus, intensity = 1 } = {}) {
+    const key = name ?? 'neutral';
+    const base = aus ?? this.face.emotions.emotions[key]?.aus;
+    if (key === 'neutral' || !base) {
+      this.timeline.release(nowS);
+    } else {
+      this.timeline.trigger(scaleAus(base, intensity), nowS, { apexS: Infinity });
+    }
+    this.emotion = key;
+  }
+
+  /**
+   * Draws the face for this frame.
+   * @param {number} nowS
+   * @param {object} [o]
+   * @param {ArrayLike<number>} [o.mouth] 13 mouth values (mm) from the voice network or the wire
+   * @param {ArrayLike<number>} [o.viewerInHead] viewer position in the head's frame (x right, y up,
+   *   z out of the face) for eye contact; eyes look ahead when absent
+   * @returns {{aus: Record<string, number>, mouth: number[]}} what is shown (for state())
+   */
+  update(nowS, { mouth, viewerInHead } = {}) {
+    const m = sanitizeMouth(mouth ?? this.face.mouth.keyShapes.closed, this.face.mouth);
+    const aus = addAus(blendWithSpeech(this.timeline.sample(nowS), mouthOpenness(m, this.face.mouth)), { AU43: this.blink(nowS) });
+    this.avatar.setExpression({ aus, mouth: m, gaze: viewerInHead ? gazeAt(viewerInHead) : { yawDeg: 0, pitchDeg: 0 } });
+    this.shown = this.avatar.getExpression();
+    return this.shown;
+  }
+
+  /** Tints the face (e.g. the body's emotion colour at 0.6x). @param {number[]} rgb @param {number} amount */
+  setTint(rgb, amount) {
+    this.avatar.setTint(rgb, amount);
+  }
+
+  /** Frees GPU resources. */
+  dispose() {
+    this.avatar.dispose();
+    this.ownTexture?.dispose();
+  }
+}

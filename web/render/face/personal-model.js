@@ -1,0 +1,100 @@
+/**
+ * A personal face model from one frontal photo: the 468 face-mesh landmarks of the photo (MediaPipe
+ * indices, e.g. from @vladmandic/human's facemesh) give the skin's x/y shape and its texture
+ * coordinates; depth comes from the standard face; the authored parts follow the eyes and mouth.
+ * This is the automatic first fit; the drag tool refines the result vertex by vertex.
+ * Plain data, no three.js.
+ * @module web/render/face/personal-model
+ */
+import { RINGS, closeLips } from './face-topology.js';
+
+const SKIN = 468;
+
+/**
+ * Least-squares 2D similarity (rotation, uniform scale, translation) mapping points a onto b
+ * (Umeyama without reflection).
+ * @param {number[][]} a source points [x, y]
+ * @param {number[][]} b target points [x, y]
+ * @returns {{scale: number, cos: number, sin: number, tx: number, ty: number, apply: (p: number[]) => number[]}}
+ */
+export function fitSimilarity(a, b) {
+  const n = a.length;
+  let [ax, ay, bx, by] = [0, 0, 0, 0];
+  for (let i = 0; i < n; i++) { ax += a[i][0]; ay += a[i][1]; bx += b[i][0]; by += b[i][1]; }
+  ax /= n; ay /= n; bx /= n; by /= n;
+  let sxx = 0; let sxy = 0; let va = 0;
+  for (let i = 0; i < n; i++) {
+    const [px, py] = [a[i][0] - ax, a[i][1] - ay];
+    const [qx, qy] = [b[i][0] - bx, b[i][1] - by];
+    sxx += px * qx + py * qy; // cos part
+    sxy += px * qy - py * qx; // sin part
+    va += px * px + py * py;
+  }
+  const norm = Math.hypot(sxx, sxy);
+  const cos = sxx / norm;
+  const sin = sxy / norm;
+  const scale = norm / va;
+  const tx = bx - scale * (cos * ax - sin * ay);
+  const ty = by - scale * (sin * ax + cos * ay);
+  return { scale, cos, sin, tx, ty, apply: ([x, y]) => [scale * (cos * x - sin * y) + tx, scale * (sin * x + cos * y) + ty] };
+}
+
+function centroid(P, verts) {
+  const c = [0, 0, 0];
+  for (const v of verts) for (let k = 0; k < 3; k++) c[k] += P[v * 3 + k] / verts.length;
+  return c;
+}
+
+/**
+ * Fits the standard model to a photo's landmarks.
+ * @param {object} model static/models/face-model.json
+ * @param {ArrayLike<ArrayLike<number>>} landmarks 468 (or 478) points [x, y, ...] in image pixels, y down
+ * @param {{imageWidth: number, imageHeight: number}} image
+ * @returns {{positions: Float64Array, uvs: Float32Array, pixelsPerMm: number, rollDeg: number}}
+ *   positions (mm, the model's frame: rotation removed, scaled to the standard face's overall size)
+ *   and texture coordinates into the photo (v up) for createFaceAvatar({positions, uvs, texture})
+ * @throws {RangeError} with fewer than 468 landmarks or a degenerate fit
+ */
+export function fitPersonalModel(model, landmarks, { imageWidth, imageHeight }) {
+  if (!landmarks || landmarks.length < SKIN) throw new RangeError(`need ${SKIN} landmarks, got ${landmarks?.length ?? 0}`);
+  const std = model.positions;
+  const img = Array.from({ length: SKIN }, (_, i) => [landmarks[i][0], -landmarks[i][1]]);
+  const ref = Array.from({ length: SKIN }, (_, i) => [std[i * 3], std[i * 3 + 1]]);
+  const sim = fitSimilarity(img, ref);
+  if (!(sim.scale > 0) || !Number.isFinite(sim.scale)) throw new RangeError('landmarks do not span a face');
+  const n = model.counts.vertices;
+  const P = Float64Array.from(std);
+  for (let i = 0; i < SKIN; i++) {
+    const [x, y] = sim.apply(img[i]);
+    P[i * 3] = x;
+    P[i * 3 + 1] = y;
+  }
+  // depth: the standard face's, stretched with the face's width
+  const s = model.rig.sizeLandmarks;
+  const widthRatio = (P[s.left * 3] - P[s.right * 3]) / (std[s.left * 3] - std[s.right * 3]);
+  for (let i = 0; i < SKIN; i++) P[i * 3 + 2] = std[i * 3 + 2] * widthRatio;
+  closeLips(P, SKIN);
+  // authored parts follow their anchors: eyeballs the eye rings, mouth parts the inner lip loop
+  const mouthRing = [...RINGS.innerUpper, ...RINGS.innerLower];
+  const anchors = { eyeball_r: RINGS.eyeR, eyeball_l: RINGS.eyeL, teeth_upper: mouthRing, teeth_lower: mouthRing, tongue: mouthRing, cavity: mouthRing };
+  const mouthWidth = (Q) => Q[291 * 3] - Q[61 * 3];
+  const kx = mouthWidth(P) / mouthWidth(std);
+  for (const part of model.parts) {
+    const ring = anchors[part.name];
+    if (!ring) continue;
+    const c0 = centroid(std, ring);
+    const c1 = centroid(P, ring);
+    const sx = part.name.startsWith('eyeball') ? 1 : kx;
+    for (let v = part.vertexStart; v < part.vertexStart + part.vertexCount; v++) {
+      P[v * 3] = c1[0] + (std[v * 3] - c0[0]) * sx;
+      P[v * 3 + 1] = std[v * 3 + 1] + (c1[1] - c0[1]);
+      P[v * 3 + 2] = std[v * 3 + 2] + (c1[2] - c0[2]);
+    }
+  }
+  const uvs = new Float32Array(n * 2);
+  for (let i = 0; i < SKIN; i++) {
+    uvs[i * 2] = landmarks[i][0] / imageWidth;
+    uvs[i * 2 + 1] = 1 - landmarks[i][1] / imageHeight;
+  }
+  return { positions: P, uvs, pixelsPerMm: 1 / sim.scale, rollDeg: (Math.atan2(sim.sin, sim.cos) * 180) / Math.PI };
+}
