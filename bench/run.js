@@ -6,6 +6,7 @@ const BENCHES = {
   relay: async () => (await import('./relay/relay.bench.js')).runRelayBench(),
   render: async () => (await import('./render/render.bench.js')).runRenderBench(),
   voice: async () => (await import('./voice-chat/voice-latency.bench.js')).runVoiceBench(),
+  crowd: async () => (await import('./relay/crowd.bench.js')).runCrowdBench(),
 };
 
 const chosen = (process.env.BENCH ?? Object.keys(BENCHES).join(',')).split(',').filter(Boolean);
