@@ -7,6 +7,7 @@ const BENCHES = {
   render: async () => (await import('./render/render.bench.js')).runRenderBench(),
   voice: async () => (await import('./voice-chat/voice-latency.bench.js')).runVoiceBench(),
   crowd: async () => (await import('./relay/crowd.bench.js')).runCrowdBench(),
+  fit: async () => (await import('./fit/fit.bench.js')).runFitBench(),
 };
 
 const chosen = (process.env.BENCH ?? Object.keys(BENCHES).join(',')).split(',').filter(Boolean);

@@ -11,6 +11,11 @@ run() {
   "$@" || { echo "=== FAILED: $*"; status=1; }
 }
 run "Rust unit tests (wasm-dsp)" bash -c 'cd wasm-dsp && cargo test --release --workspace --quiet'
-run "Node unit tests (test/)" node --test --test-concurrency=2 test/
-run "End-to-end tests (e2e/, headless Chromium)" node --test --test-concurrency=1 --test-timeout=240000 e2e/
+# Only *.test.js files are tests (test/ also holds helpers and child-process scripts).
+mapfile -t unit < <(find test -name '*.test.js' | sort)
+mapfile -t e2e < <(find e2e -name '*.test.js' | sort)
+run "Node unit tests (test/)" node --test --test-concurrency=2 "${unit[@]}"
+run "End-to-end tests (e2e/, headless Chromium)" node --test --test-concurrency=1 --test-timeout=240000 "${e2e[@]}"
+echo
+if [ $status = 0 ]; then echo "=== all test groups passed"; else echo "=== some test group FAILED"; fi
 exit $status

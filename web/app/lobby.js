@@ -1,4 +1,8 @@
 import { normaliseName, isValidRoomName, DEFAULT_LIMITS } from '../../protocol/wire.js';
+import { mountProfilePicker } from '../fit/lobby-picker.js';
+
+// Returning users pick their saved profile (face, customisations); the room sends its id in JOIN.
+mountProfilePicker(document.getElementById('profile-picker')).catch((err) => console.warn(`profiles: ${err.message}`));
 
 const form = document.getElementById('join-form');
 const nameInput = document.getElementById('name');

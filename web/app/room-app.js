@@ -8,6 +8,9 @@ import { createHud } from '../ui/hud.js';
 import { VoiceSession, loadMouthModel } from '../voice-chat/voice-session.js';
 import { createVoiceSetup } from '../ui/voice-setup.js';
 import { loadStandardFace } from '../render/face/face-fields.js';
+import { loadProfileFaceParts } from '../fit/profile-avatar.js';
+import { loadEmotionSet, standardSet } from '../editor/emotion-store.js';
+import { EmotionId } from '../../protocol/wire.js';
 
 /** State is sent at this rate while moving (the issue asks 10-20 Hz). */
 const STATE_SEND_HZ = 15;
@@ -82,13 +85,18 @@ export async function startRoomApp() {
     for (const id of removed) renderer.removeAvatar(id);
     for (const id of [...renderer.avatars.keys()]) if (id !== w.selfId) renderer.removeAvatar(id);
     renderer.addAvatar(w.selfId, name, true);
-    for (const p of world.peers.values()) renderer.addAvatar(p.id, p.name, false);
+    loadProfile(w.selfId, conn.profileId);
+    for (const p of world.peers.values()) {
+      renderer.addAvatar(p.id, p.name, false);
+      loadProfile(p.id, w.users.find((u) => u.id === p.id)?.profileId);
+    }
     refreshPeople();
   });
   conn.on('peerJoined', (u) => {
     if (u.id === world.self.id) return;
     world.addPeer(u, performance.now());
     renderer.addAvatar(u.id, u.name, false);
+    loadProfile(u.id, u.profileId);
     refreshPeople();
   });
   conn.on('peerLeft', (id) => {
@@ -109,7 +117,23 @@ export async function startRoomApp() {
   window.addEventListener('pagehide', () => conn.close());
 
   // The standard face model (FACS AUs + mouth shapes) replaces the painted faces once loaded.
-  loadStandardFace().then((face) => renderer.setFaceModel(face)).catch((err) => console.error(`face model unavailable: ${err.message}`));
+  // The user's emotion set (AU editor, /editor/): redefined and custom emotions travel as AU weights.
+  let emotionSet = null;
+  const facePromise = loadStandardFace();
+  /** Fetches a user's own face from their profile (falls back to the painted faces on error). */
+  const loadProfile = (id, profileId) => {
+    if (!profileId) return;
+    facePromise.then((standard) => loadProfileFaceParts({ THREE: renderer.THREE, standard, profileId }))
+      .then((parts) => { if (renderer.avatars.has(id)) renderer.setProfileFace(id, parts); })
+      .catch((err) => console.warn(`profile ${profileId} of user ${id}: ${err.message}; showing the standard face`));
+  };
+  facePromise.then(async (face) => {
+    renderer.setFaceModel(face);
+    const auJson = await (await fetch('/static/models/au.json')).json();
+    const loaded = loadEmotionSet(localStorage, face.emotions, auJson);
+    if (loaded.warning) console.warn(loaded.warning);
+    emotionSet = { set: loaded.set, standard: standardSet(face.emotions) };
+  }).catch((err) => console.error(`face model unavailable: ${err.message}`));
 
   // Voice: the microphone is asked for at once; playback may wait for a click (autoplay policy).
   let voice = null;
@@ -154,9 +178,11 @@ export async function startRoomApp() {
     surface: canvas,
     mode: () => mode,
     onOrbit: (dy, dp, z) => renderer.adjustOrbit(dy, dp, z),
-    onEmotion: (emotion) => {
-      world.setSelfEmotion(emotion, performance.now());
-      conn.sendExpression({ emotion, intensity: 1 });
+    onEmotion: (standardEmotion, keyCode) => {
+      const e = resolveEmotion(standardEmotion, keyCode, emotionSet);
+      if (!e) return;
+      world.setSelfEmotion(e.name, performance.now(), 1, e.aus);
+      conn.sendExpression({ emotion: e.id, intensity: 1, aus: e.aus });
       refreshPeople();
     },
   });
@@ -188,14 +214,14 @@ export async function startRoomApp() {
     }
     const nowS = nowMs / 1000;
     const selfMouth = voice?.localFrame && voice.transmitting ? { mouth: voice.localFrame.mouth, speaking: voice.localSpeaking } : null;
-    const list = [{ id: world.self.id, state: world.self, pose: world.self.animator.pose(nowS), emotion: world.self.expression.emotion, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking }];
+    const list = [{ id: world.self.id, state: world.self, pose: world.self.animator.pose(nowS), emotion: world.self.expression.emotion, aus: world.self.expression.aus, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking }];
     const shown = new Map();
     const heard = voice?.heardTime();
     for (const p of world.peers.values()) {
       const state = p.buffer.sample(nowMs);
       shown.set(p.id, state);
       const v = voice?.peerVoice(p.id, heard);
-      list.push({ id: p.id, state, pose: p.animator.pose(nowS), emotion: p.expression.emotion, mouth: v?.mouth, speaking: v?.speaking });
+      list.push({ id: p.id, state, pose: p.animator.pose(nowS), emotion: p.expression.emotion, aus: p.expression.aus, mouth: v?.mouth, speaking: v?.speaking });
     }
     voice?.update(world.self, shown);
     renderer.render(list);
@@ -243,6 +269,27 @@ export async function startRoomApp() {
   };
   setMode('walk');
   refreshPeople();
+}
+
+/** Wire id of the first custom emotion (ids 0-6 are neutral and the six basic emotions). */
+const CUSTOM_EMOTION_ID = 7;
+
+/**
+ * The emotion a key stands for: the user's binding when the AU editor has one, else the standard.
+ * AU weights are sent only when they differ from the standard definition (redefined or custom),
+ * so that the others see exactly this user's expression.
+ * @returns {{name:string, id:number, aus:Record<string, number>}|null}
+ */
+function resolveEmotion(standardEmotion, keyCode, emotionSet) {
+  const bound = emotionSet && Object.entries(emotionSet.set.emotions).find(([, d]) => d.key === keyCode);
+  const name = bound?.[0] ?? standardEmotion;
+  if (!name) return null;
+  if (name === 'neutral') return { name, id: 0, aus: {} };
+  const id = EmotionId[name] ?? CUSTOM_EMOTION_ID;
+  const def = bound?.[1];
+  const standard = emotionSet?.standard.emotions[name];
+  const same = def && standard && JSON.stringify(def.aus) === JSON.stringify(standard.aus);
+  return { name: id === CUSTOM_EMOTION_ID ? `custom${id}` : name, id, aus: def && !same ? { ...def.aus } : {} };
 }
 
 /** WebSocket URLs of the other relays of this deployment (empty for a single server). */

@@ -21,7 +21,8 @@ const DRAG_FULL_SPEED_PX = 120;
 /**
  * @param {object} opts
  * @param {HTMLElement} opts.surface the element that receives drags and wheel (the canvas)
- * @param {(emotion:string) => void} opts.onEmotion
+ * @param {(emotion:string|null, keyCode:string) => void} opts.onEmotion the standard emotion of
+ *   the key (null for F8-F12) and the key, for the user's own bindings
  * @param {() => 'walk'|'fly'} opts.mode current view mode
  * @param {(dYaw:number, dPitch:number, zoom:number) => void} opts.onOrbit Fly Mode camera
  * @param {Window|HTMLElement} [opts.keyTarget=window]
@@ -38,9 +39,11 @@ export function createControls({ surface, onEmotion, mode, onOrbit, keyTarget = 
   const windowOnKeyDown = (ev) => {
     if (typing(ev)) return;
     const emotion = EMOTION_KEYS[ev.code];
-    if (emotion && !ev.ctrlKey && !ev.metaKey && !ev.altKey) {
+    // F8-F12 carry the user's own emotions, bound in the AU editor.
+    const custom = !emotion && /^F([89]|1[012])$/.test(ev.code);
+    if ((emotion || custom) && !ev.ctrlKey && !ev.metaKey && !ev.altKey) {
       ev.preventDefault(); // F1 would open help, F5 reload
-      if (!ev.repeat) onEmotion(emotion);
+      if (!ev.repeat) onEmotion(emotion ?? null, ev.code);
       return;
     }
     if (FORWARD.has(ev.code) || BACK.has(ev.code) || LEFT.has(ev.code) || RIGHT.has(ev.code)) {

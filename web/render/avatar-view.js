@@ -122,10 +122,15 @@ export class AvatarView {
    * @param {ArrayLike<number>} [mouth] the 13 mouth values (mm) to show, when the user has a voice
    * @param {boolean} [speaking]
    */
-  update(s, pose, emotion, mouth, speaking = false, nowS = performance.now() / 1000) {
+  update(s, pose, emotion, mouth, speaking = false, nowS = performance.now() / 1000, aus = null) {
     this.speaking.visible = speaking;
     if (this.faceModel) {
-      if (emotion !== this.faceModel.emotion) this.faceModel.setEmotion(emotion, nowS);
+      // Custom or redefined emotions come with their own AU weights.
+      const ausKey = aus && Object.keys(aus).length ? JSON.stringify(aus) : '';
+      if (emotion !== this.faceModel.emotion || ausKey !== this.ausKey) {
+        this.faceModel.setEmotion(emotion, nowS, ausKey ? { aus } : {});
+        this.ausKey = ausKey;
+      }
       this.shown = this.faceModel.update(nowS, { mouth });
       this.mouth.visible = false;
     } else if (mouth) {
@@ -161,14 +166,16 @@ export class AvatarView {
    * Replaces the painted default face by the deforming standard face model (FACS AUs + mouth).
    * @param {object} face from loadStandardFace()
    * @param {THREE.WebGLRenderer} renderer
-   * @param {{texture?: THREE.Texture}} [o] a photo texture (profiles), else a painted style by id
+   * @param {{texture?: THREE.Texture, style?: string, positions?: Float32Array, uvs?: Float32Array, fields?: object}} [o]
+   *   a profile's face (web/fit/profile-avatar.js loadProfileFaceParts); else a painted style by id
    */
-  attachFace(face, renderer, { texture } = {}) {
+  attachFace(face, renderer, { texture, style, positions, uvs, fields } = {}) {
     this.faceModel?.dispose();
     if (this.faceModel) this.body.remove(this.faceModel.object);
     this.faceModel = new AvatarFace({
-      THREE, face, renderer, texture, seed: this.id,
-      style: FACE_STYLES[this.id % FACE_STYLES.length],
+      THREE, face: fields ? { ...face, fields } : face, renderer, texture, seed: this.id,
+      positions: positions ?? undefined, uvs: uvs ?? undefined,
+      style: style ?? FACE_STYLES[this.id % FACE_STYLES.length],
       balloon: { radiusM: BALLOON_RADIUS, scale: [0.92, 1.08, 0.92], front: '-z' },
     });
     this.body.add(this.faceModel.object);

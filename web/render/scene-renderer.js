@@ -35,6 +35,8 @@ export class SceneRenderer {
     this.canvas = canvas;
     this.quality = quality === 'auto' ? (isSoftwareRenderer() ? 'low' : 'high') : quality;
     const high = this.quality === 'high';
+    /** The three.js namespace, for modules outside web/render/ that build textures (profiles). */
+    this.THREE = THREE;
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: high, powerPreference: 'high-performance' });
     this.basePixelRatio = high ? Math.min(window.devicePixelRatio, 2) : 1;
     this.governor = new ResolutionGovernor();
@@ -44,6 +46,8 @@ export class SceneRenderer {
     this.camera = new THREE.PerspectiveCamera(60, 1, 0.05, 400);
     /** @type {Map<number, AvatarView>} */
     this.avatars = new Map();
+    /** Profile faces by avatar id (loadProfileFaceParts results). */
+    this.profileFaces = new Map();
     this.selfId = 0;
     this.mode = ViewMode.WALK;
     /** Fly Mode orbit around your avatar: yaw and pitch in radians, distance in metres. */
@@ -67,7 +71,18 @@ export class SceneRenderer {
    */
   setFaceModel(face) {
     this.faceModel = face;
-    for (const view of this.avatars.values()) view.attachFace(face, this.renderer);
+    for (const view of this.avatars.values()) view.attachFace(face, this.renderer, this.profileFaces.get(view.id));
+  }
+
+  /**
+   * Gives an avatar its user's own face (photo or chosen cartoon) from their profile.
+   * @param {number} id
+   * @param {object} parts from web/fit/profile-avatar.js loadProfileFaceParts
+   */
+  setProfileFace(id, parts) {
+    this.profileFaces.set(id, parts);
+    const view = this.avatars.get(id);
+    if (view && this.faceModel) view.attachFace(this.faceModel, this.renderer, parts);
   }
 
   /** How many avatars (yours included in Fly Mode) are inside the camera's view now. */
@@ -92,7 +107,7 @@ export class SceneRenderer {
   addAvatar(id, name, isSelf) {
     this.removeAvatar(id);
     const view = new AvatarView({ id, name, isSelf });
-    if (this.faceModel) view.attachFace(this.faceModel, this.renderer);
+    if (this.faceModel) view.attachFace(this.faceModel, this.renderer, this.profileFaces.get(id));
     this.avatars.set(id, view);
     this.scene.add(view.root);
     if (isSelf) this.selfId = id;
@@ -101,6 +116,7 @@ export class SceneRenderer {
 
   /** @param {number} id */
   removeAvatar(id) {
+    this.profileFaces.delete(id);
     const view = this.avatars.get(id);
     if (!view) return;
     this.scene.remove(view.root);
@@ -136,7 +152,7 @@ export class SceneRenderer {
     for (const a of avatars) {
       const view = this.avatars.get(a.id);
       if (!view) continue;
-      view.update(a.state, a.pose, a.emotion, a.mouth, a.speaking, nowS);
+      view.update(a.state, a.pose, a.emotion, a.mouth, a.speaking, nowS, a.aus);
       if (a.id === this.selfId) self = a.state;
     }
     const selfView = this.avatars.get(this.selfId);

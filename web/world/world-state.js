@@ -71,8 +71,8 @@ export class WorldState {
   }
 
   /** @param {string} emotion @param {number} nowMs */
-  setSelfEmotion(emotion, nowMs, intensity = 1) {
-    this.self.expression = { emotion, intensity, aus: {} };
+  setSelfEmotion(emotion, nowMs, intensity = 1, aus = {}) {
+    this.self.expression = { emotion, intensity, aus };
     this.self.animator.set(emotion, intensity, nowMs / 1000);
   }
 

@@ -1,0 +1,100 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { ProfileStore, PROFILE_ID_RE } from '../../signaling-server/profiles/store.js';
+import { ProfileError } from '../../web/fit/profile-format.js';
+
+const code = (c) => (e) => e instanceof ProfileError && e.code === c;
+const tmp = () => mkdtempSync(path.join(os.tmpdir(), 'profiles-'));
+
+test('WAL journal and FULL sync on a file database', () => {
+  const dir = tmp();
+  const store = new ProfileStore(path.join(dir, 'sub/p.sqlite'));
+  assert.equal(store.db.pragma('journal_mode', { simple: true }), 'wal');
+  assert.equal(store.db.pragma('synchronous', { simple: true }), 2);
+  store.close();
+  rmSync(dir, { recursive: true, force: true });
+});
+
+test('create, read, update with the token, delete', () => {
+  let t = 1000;
+  const store = new ProfileStore(':memory:', { now: () => t++ });
+  const { id, token, version } = store.create({ name: 'Aiko', avatar: { kind: 'cartoon', style: 'cartoon' }, speaker: '{"weightSet":12}' });
+  assert.match(id, PROFILE_ID_RE);
+  assert.equal(version, 1);
+  assert.equal(token.length, 43);
+  const meta = store.meta(id);
+  assert.deepEqual({ ...meta }, { id, name: 'Aiko', avatar: { kind: 'cartoon', style: 'cartoon' }, version: 1, createdAt: 1000, updatedAt: 1000, hasFace: false, texture: null, expressions: null, balloon: null, speaker: { weightSet: 12 } });
+  assert.deepEqual(store.update(id, token, { name: 'Aiko 2', balloon: '{"x":1}' }), { version: 2 });
+  assert.equal(store.meta(id).name, 'Aiko 2');
+  assert.deepEqual(store.meta(id).balloon, { x: 1 });
+  assert.equal(store.meta(id).updatedAt, 1001);
+  assert.throws(() => store.update(id, 'wrong-token-wrong-token', { name: 'x' }), code('ERR_FORBIDDEN'));
+  assert.throws(() => store.update(id, null, { name: 'x' }), code('ERR_UNAUTHORIZED'));
+  assert.throws(() => store.update(id, token, { name: 'x' }, { ifVersion: 1 }), code('ERR_VERSION_CONFLICT'));
+  assert.equal(store.meta(id).name, 'Aiko 2', 'a refused update changes nothing');
+  store.delete(id, token);
+  assert.equal(store.meta(id), null);
+  assert.throws(() => store.delete(id, token), code('ERR_NOT_FOUND'));
+  store.close();
+});
+
+test('a failing cross-field check rolls the whole update back', () => {
+  const store = new ProfileStore(':memory:');
+  const { id, token } = store.create({ name: 'A', avatar: { kind: 'photo' } });
+  assert.throws(() => store.update(id, token, { name: 'B', face: '{}' }, { check() { throw new ProfileError('ERR_FACE_MISSING'); } }), code('ERR_FACE_MISSING'));
+  const m = store.meta(id);
+  assert.equal(m.name, 'A');
+  assert.equal(m.hasFace, false);
+  assert.equal(m.version, 1);
+  store.close();
+});
+
+test('list: most recent first, paginated, with the total', () => {
+  let t = 0;
+  const store = new ProfileStore(':memory:', { now: () => t++ });
+  const ids = ['a', 'b', 'c'].map((n) => store.create({ name: n, avatar: { kind: 'cartoon', style: 'cartoon' } }).id);
+  const { total, profiles } = store.list({ limit: 2 });
+  assert.equal(total, 3);
+  assert.deepEqual(profiles.map((p) => p.id), [ids[2], ids[1]]);
+  assert.deepEqual(store.list({ limit: 2, offset: 2 }).profiles.map((p) => p.name), ['a']);
+  store.close();
+});
+
+test('crash safety: SIGKILL during a stream of writes loses no committed profile', async () => {
+  const dir = tmp();
+  const db = path.join(dir, 'crash.sqlite');
+  const writer = path.join(path.dirname(fileURLToPath(import.meta.url)), 'crash-writer.js');
+  const child = spawn(process.execPath, [writer, db], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const committed = [];
+  let buf = '';
+  await new Promise((resolve, reject) => {
+    child.on('error', reject);
+    child.on('exit', resolve);
+    child.stdout.on('data', (d) => {
+      buf += d;
+      const lines = buf.split('\n');
+      buf = lines.pop();
+      for (const l of lines) committed.push(l.split(' ')[0]);
+      if (committed.length >= 40 && !child.killed) child.kill('SIGKILL');
+    });
+  });
+  assert.ok(committed.length >= 40, `writer committed ${committed.length} profiles before the kill`);
+  const store = new ProfileStore(db);
+  assert.equal(store.integrity(), 'ok');
+  for (const id of committed) {
+    const m = store.meta(id);
+    assert.ok(m, `committed profile ${id} survived`);
+    assert.match(m.name, /renamed$/, 'its committed update survived too');
+    assert.equal(store.texture(id).bytes.length > 200 * 1024, true);
+  }
+  const total = store.list({ limit: 1 }).total;
+  // the one being written at the kill may or may not have committed; nothing else is there
+  assert.ok(total >= committed.length && total <= committed.length + 1, `total ${total}, committed ${committed.length}`);
+  store.close();
+  rmSync(dir, { recursive: true, force: true });
+});

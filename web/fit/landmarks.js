@@ -1,0 +1,77 @@
+/**
+ * Automatic first fit: @vladmandic/human facemesh (468 points with the canonical mesh's indices),
+ * run in the browser on the tfjs wasm backend. Everything is served by our server (no CDN):
+ * the library from /vendor/human/, its models from /vendor/human-models/, the tfjs wasm binaries
+ * from /vendor/tfjs-wasm/.
+ * @module web/fit/landmarks
+ */
+
+/** Where the server mounts the library, its models and the wasm binaries. */
+export const HUMAN_URLS = {
+  library: '/vendor/human/human.esm.js',
+  models: '/vendor/human-models/',
+  wasm: '/vendor/tfjs-wasm/',
+};
+
+const CONFIG = {
+  backend: 'wasm',
+  wasmPath: HUMAN_URLS.wasm,
+  wasmPlatformFetch: false,
+  modelBasePath: HUMAN_URLS.models,
+  cacheModels: false,
+  debug: false,
+  warmup: 'none',
+  async: true,
+  filter: { enabled: false },
+  face: {
+    enabled: true,
+    detector: { enabled: true, rotation: true, maxDetected: 1, minConfidence: 0.3, return: false },
+    mesh: { enabled: true },
+    iris: { enabled: false },
+    emotion: { enabled: false },
+    description: { enabled: false },
+    antispoof: { enabled: false },
+    liveness: { enabled: false },
+    attention: { enabled: false },
+  },
+  body: { enabled: false },
+  hand: { enabled: false },
+  object: { enabled: false },
+  gesture: { enabled: false },
+  segmentation: { enabled: false },
+};
+
+let humanPromise = null;
+
+/**
+ * Loads the landmark model once (library, backend, blazeface + facemesh weights).
+ * @returns {Promise<{human: object, loadMs: number}>}
+ */
+export function loadLandmarker() {
+  humanPromise ??= (async () => {
+    const t0 = performance.now();
+    const { Human } = await import(HUMAN_URLS.library);
+    const human = new Human(CONFIG);
+    await human.load();
+    await human.tf.ready();
+    return { human, loadMs: performance.now() - t0 };
+  })();
+  return humanPromise;
+}
+
+/**
+ * Finds the face in an image and returns its 468 mesh points in image pixels.
+ * @param {HTMLCanvasElement|HTMLImageElement|ImageBitmap} image
+ * @returns {Promise<{points: number[][]|null, score: number, detectMs: number, backend: string}>}
+ *   points is null when no face is found
+ */
+export async function detectFace(image) {
+  const { human } = await loadLandmarker();
+  const t0 = performance.now();
+  const result = await human.detect(image);
+  const detectMs = performance.now() - t0;
+  const face = result.face?.[0];
+  const backend = human.tf.getBackend();
+  if (!face || !face.mesh || face.mesh.length < 468) return { points: null, score: face?.score ?? 0, detectMs, backend };
+  return { points: face.mesh.slice(0, 468).map((p) => [p[0], p[1]]), score: face.faceScore ?? face.score ?? 0, detectMs, backend };
+}
