@@ -255,10 +255,12 @@ export async function startRoomApp() {
       } : null;
       const selfFace = renderer.shownFace(world.self.id);
       r.self.aus = selfFace?.aus ?? {};
+      r.self.face = renderer.profileFaces.get(world.self.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
       if (selfFace) r.self.mouth = Array.from(selfFace.mouth);
       for (const p of r.peers) {
         const shown = renderer.shownFace(p.id);
         p.aus = shown?.aus ?? {};
+        p.face = renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
         if (shown) p.mouthShown = Array.from(shown.mouth);
       }
       return { ...r, room, connected: conn.connected, mode, fps, faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
