@@ -39,6 +39,7 @@ export async function runRenderBench({ counts = COUNTS, measureMs = MEASURE_MS, 
         await waitForState(u.page, () => window.cyberspace.state().faceModel, { timeoutMs: 30000 });
         await u.page.waitForTimeout(4000); // the resolution governor settles
         const inView = await u.page.evaluate(() => window.cyberspace.debug.avatarsInView());
+        const frameStats = await u.page.evaluate(() => window.cyberspace.debug.frameStats());
         if (process.env.RENDER_SCREENSHOTS) await screenshot(u.page, `render-${n}`);
         await u.page.waitForTimeout(4000); // the resolution governor settles
         const frames = await u.page.evaluate((ms) => new Promise((resolve) => {
@@ -53,8 +54,8 @@ export async function runRenderBench({ counts = COUNTS, measureMs = MEASURE_MS, 
         }), measureMs);
         const fps = (frames.count * 1000) / frames.elapsed;
         const { renderSize } = await u.page.evaluate(() => window.cyberspace.state());
-        results.push({ avatars: n, fps, renderSize, inView });
-        console.log(`render: ${String(n).padStart(2)} avatars in view, 1280x720 page: ${fps.toFixed(1)} fps (${frames.count} frames in ${(frames.elapsed / 1000).toFixed(1)} s), internal resolution ${renderSize.width}x${renderSize.height}, ${inView} avatars inside the camera frustum`);
+        results.push({ avatars: n, fps, renderSize, inView, ...frameStats });
+        console.log(`render: ${String(n).padStart(2)} avatars in view, 1280x720 page: ${fps.toFixed(1)} fps (${frames.count} frames in ${(frames.elapsed / 1000).toFixed(1)} s), internal resolution ${renderSize.width}x${renderSize.height}, ${inView} avatars inside the camera frustum, ${frameStats.drawCalls} draw calls, ${frameStats.triangles} triangles a frame`);
       } finally {
         await u.close();
         for (const b of bots) await b.close();

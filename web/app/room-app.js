@@ -267,7 +267,7 @@ export async function startRoomApp() {
     },
     setMode,
     /** Internals for benchmarks only (bench/voice-chat/): the voice session, or null. */
-    debug: { voice: () => voice, avatarsInView: () => renderer.avatarsInView() },
+    debug: { renderer: () => renderer, voice: () => voice, avatarsInView: () => renderer.avatarsInView(), frameStats: () => renderer.frameStats() },
   };
   setMode('walk');
   refreshPeople();

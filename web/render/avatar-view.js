@@ -1,4 +1,5 @@
 import * as THREE from 'three';
+import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import { defaultFaceTexture } from './default-face.js';
 import { AvatarFace } from './face/avatar-face.js';
 
@@ -11,7 +12,8 @@ export const BALLOON_CENTRE_Y = 1.35;
 /** Eye height for Walk Mode. */
 export const EYE_HEIGHT = 1.55;
 
-const balloonGeometry = new THREE.SphereGeometry(BALLOON_RADIUS, 40, 28);
+// 28 x 18 segments: smooth under Phong shading at avatar distances, a third of the triangles of 40 x 28.
+const balloonGeometry = new THREE.SphereGeometry(BALLOON_RADIUS, 28, 18);
 // The face: a cap of a slightly larger sphere over the front (-z) of the balloon.
 const FACE_WIDTH_RAD = 1.7;
 const FACE_HEIGHT_RAD = 1.5;
@@ -20,8 +22,12 @@ const faceGeometry = new THREE.SphereGeometry(
   1.5 * Math.PI - FACE_WIDTH_RAD / 2, FACE_WIDTH_RAD,
   Math.PI / 2 - FACE_HEIGHT_RAD / 2, FACE_HEIGHT_RAD,
 );
-const knotGeometry = new THREE.ConeGeometry(0.07, 0.12, 12);
-const stringGeometry = new THREE.CylinderGeometry(0.008, 0.008, 0.75, 4);
+// Knot and string in one geometry (one draw call): the knot at the bottom of the balloon, the
+// string hanging below it.
+const knotAndStringGeometry = mergeGeometries([
+  new THREE.ConeGeometry(0.07, 0.12, 12).translate(0, -BALLOON_RADIUS * 1.08 - 0.03, 0),
+  new THREE.CylinderGeometry(0.008, 0.008, 0.75, 4).translate(0, -BALLOON_RADIUS * 1.08 - 0.45, 0),
+]);
 // The open mouth over the default face: a dark ellipse scaled by the 13 mouth parameters.
 const mouthGeometry = new THREE.CircleGeometry(0.07, 24);
 const mouthMaterial = new THREE.MeshBasicMaterial({ color: 0x3a0d12 });
@@ -92,12 +98,7 @@ export class AvatarView {
     this.mouth.visible = false;
     this.body.add(this.mouth);
 
-    const knot = new THREE.Mesh(knotGeometry, this.balloonMaterial);
-    knot.position.y = -BALLOON_RADIUS * 1.08 - 0.03;
-    this.body.add(knot);
-    const string = new THREE.Mesh(stringGeometry, new THREE.MeshBasicMaterial({ color: 0x555555 }));
-    string.position.y = -BALLOON_RADIUS * 1.08 - 0.45;
-    this.body.add(string);
+    this.body.add(new THREE.Mesh(knotAndStringGeometry, this.balloonMaterial));
 
     this.shadow = new THREE.Mesh(shadowGeometry, getShadowMaterial());
     this.shadow.position.y = 0.01;

@@ -162,6 +162,12 @@ export class SceneRenderer {
     if (this.governor.frame(performance.now())) this.resize();
   }
 
+  /** Draw calls and triangles of the last frame (three.js renderer.info). */
+  frameStats() {
+    const r = this.renderer.info.render;
+    return { drawCalls: r.calls, triangles: r.triangles };
+  }
+
   /** Internal render size in pixels, and the governor's scale (1 = full resolution). */
   renderSize() {
     const size = this.renderer.getDrawingBufferSize(new THREE.Vector2());
