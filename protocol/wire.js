@@ -315,7 +315,44 @@ function readState(r, what) {
  * @property {number} emotion emotion id (index into EMOTIONS; ids above 6 are custom emotions)
  * @property {number} intensity 0..1
  * @property {Object<string, number>} [aus] AU weights 0..1 keyed 'AU12'; carried for custom emotions
+ * @property {object|null} [balloon] the user's own balloon reaction (emotions.json `balloon`
+ *   fields), carried when it differs from the standard one
  */
+
+/**
+ * The balloon reaction parameters on the wire, in order, with their allowed ranges (the fields of
+ * static/models/emotions.json `balloon`; the tint travels as three 0..1 components).
+ */
+export const BALLOON_PARAMS = Object.freeze([
+  ['scale', 0.2, 5], ['scaleTimeS', 0, 60], ['tintR', 0, 1], ['tintG', 0, 1], ['tintB', 0, 1], ['tintAmount', 0, 1],
+  ['bounceAmplitudeM', 0, 5], ['bounceHz', 0, 30], ['swayPitchDeg', -90, 90], ['swayRollDeg', -90, 90], ['swayHz', 0, 30],
+  ['tiltForwardDeg', -90, 90], ['yawAwayDeg', -180, 180], ['shiverAmplitudeM', 0, 2], ['shiverHz', 0, 60], ['sinkM', -5, 5],
+]);
+
+const hex2 = (v) => Math.round(Math.max(0, Math.min(1, v)) * 255).toString(16).padStart(2, '0');
+
+function writeBalloon(w, b) {
+  if (!b) return w.u8(0);
+  const tint = /^#([0-9a-f]{6})$/i.exec(b.tint ?? '#ffffff')?.[1] ?? 'ffffff';
+  const rgb = [0, 2, 4].map((i) => parseInt(tint.slice(i, i + 2), 16) / 255);
+  const value = { ...b, tintR: rgb[0], tintG: rgb[1], tintB: rgb[2] };
+  w.u8(BALLOON_PARAMS.length);
+  for (const [name] of BALLOON_PARAMS) w.f32(value[name] ?? 0);
+}
+
+function readBalloon(r) {
+  const n = r.u8('balloon parameter count');
+  if (n === 0) return null;
+  if (n !== BALLOON_PARAMS.length) throw new ProtocolError('ERR_BAD_PAYLOAD', `balloon block of ${n} parameters, expected 0 or ${BALLOON_PARAMS.length}`);
+  const v = {};
+  for (const [name, lo, hi] of BALLOON_PARAMS) {
+    const x = r.f32(`balloon ${name}`);
+    if (!(x >= lo && x <= hi)) throw new ProtocolError('ERR_BAD_VALUE', `balloon ${name} = ${x}, allowed ${lo}..${hi}`);
+    v[name] = x;
+  }
+  const { tintR, tintG, tintB, ...rest } = v;
+  return { ...rest, tint: `#${hex2(tintR)}${hex2(tintG)}${hex2(tintB)}` };
+}
 
 function writeExpression(w, e) {
   w.u8(e.emotion).u8(quantUnit(e.intensity ?? 1));
@@ -326,6 +363,7 @@ function writeExpression(w, e) {
     if (!Number.isInteger(n) || n < 0 || n > 255) throw new RangeError(`bad AU key ${key}`);
     w.u8(n).u8(quantUnit(weight));
   }
+  writeBalloon(w, e.balloon);
 }
 function readExpression(r) {
   const emotion = r.u8('emotion');
@@ -336,7 +374,8 @@ function readExpression(r) {
     const n = r.u8('AU number');
     aus[`AU${n}`] = r.u8('AU weight') / 255;
   }
-  return { emotion, intensity, aus };
+  const balloon = readBalloon(r);
+  return { emotion, intensity, aus, balloon };
 }
 
 /**

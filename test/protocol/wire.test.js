@@ -11,9 +11,9 @@ const user = (id, name) => ({ id, name, position: [1.5, 0, -2.25], heading: 0.5,
 
 test('JOIN round-trips, byte layout as documented', () => {
   const p = encodeJoin({ room: 'r1', name: 'Aiko', position: [1, 2, 3], heading: -1, expression: { emotion: 1, intensity: 0.5 }, profileId: 'p7' });
-  // str8 "r1" (3) + str8 "Aiko" (5) + 16 state + emotion, intensity, AU count (3)
+  // str8 "r1" (3) + str8 "Aiko" (5) + 16 state + emotion, intensity, AU count, balloon count (4)
   // + profileId "p7" (3) + passcode "" (1) + resumeToken "" (1)
-  assert.equal(p.length, 3 + 5 + 16 + 3 + 3 + 1 + 1);
+  assert.equal(p.length, 3 + 5 + 16 + 4 + 3 + 1 + 1);
   assert.deepEqual([...p.subarray(0, 3)], [2, 0x72, 0x31]);
   const j = decodeJoin(p);
   assert.equal(j.room, 'r1');
@@ -120,4 +120,14 @@ test('MOUTH and AUDIO layouts', async () => {
   assert.deepEqual([...a.opus], [1, 2, 3]);
   assert.throws(() => decodeAudio(new Uint8Array(4)), /ERR_BAD_PAYLOAD/);
   assert.throws(() => encodeAudio({ captureSample: 0, opus: new Uint8Array(0) }), RangeError);
+});
+
+test('EXPRESSION carries a custom balloon reaction, range-checked', async () => {
+  const { encodeExpression, decodeExpression, ProtocolError: PE } = await import('../../protocol/wire.js');
+  const balloon = { scale: 1.5, scaleTimeS: 2, tint: '#e01e1e', tintAmount: 0.8, bounceAmplitudeM: 0.3, bounceHz: 2, swayPitchDeg: 10, swayRollDeg: 5, swayHz: 1, tiltForwardDeg: -4, yawAwayDeg: 20, shiverAmplitudeM: 0.01, shiverHz: 9, sinkM: 0.1 };
+  const e = decodeExpression(encodeExpression({ emotion: 7, intensity: 1, aus: { AU12: 1 }, balloon }));
+  assert.equal(e.balloon.tint, '#e01e1e');
+  for (const [k, v] of Object.entries(balloon)) if (k !== 'tint') assert.ok(Math.abs(e.balloon[k] - v) < 1e-5, k);
+  assert.equal(decodeExpression(encodeExpression({ emotion: 1, intensity: 1 })).balloon, null);
+  assert.throws(() => decodeExpression(encodeExpression({ emotion: 1, intensity: 1, balloon: { ...balloon, scale: 50 } })), (err) => err instanceof PE && err.code === 'ERR_BAD_VALUE');
 });

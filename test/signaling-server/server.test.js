@@ -70,9 +70,10 @@ test('a client cannot speak for another id: the server writes the sender id', as
   await withServer({}, async (server) => {
     const [a, b] = await calmPair(server);
     // A tries to smuggle B's id in front of an expression: the payload no longer matches its layout.
-    const fake = new Uint8Array(4 + 3);
+    const expression = encodeExpression({ emotion: 1, intensity: 1 });
+    const fake = new Uint8Array(4 + expression.length);
     new DataView(fake.buffer).setUint32(0, b.welcome.selfId, true);
-    fake.set(encodeExpression({ emotion: 1, intensity: 1 }), 4);
+    fake.set(expression, 4);
     a.send({ type: MsgType.EXPRESSION, payload: fake });
     await expectClosedWith(a, 'ERR_BAD_PAYLOAD');
     // A proper expression is relayed with the sender's own id.
@@ -150,7 +151,7 @@ test('rate limit: a flood is closed with ERR_RATE_LIMITED, others unaffected', a
     const v = await clientFor(server);
     await v.join('calm', 'Flood');
     const state = encodeState({ position: [0, 0, 0], heading: 0 });
-    for (let i = 0; i < 40; i++) v.send({ type: MsgType.STATE, payload: state });
+    for (let i = 0; i < 200; i++) v.send({ type: MsgType.STATE, payload: state }); // 10x the burst, faster than any refill
     await expectClosedWith(v, 'ERR_RATE_LIMITED');
     await assertPairHealthy(a, b);
   });

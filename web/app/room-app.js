@@ -130,6 +130,7 @@ export async function startRoomApp() {
   facePromise.then(async (face) => {
     renderer.setFaceModel(face);
     const auJson = await (await fetch('/static/models/au.json')).json();
+    world.balloonReactions = Object.fromEntries(Object.entries(face.emotions.emotions).map(([name, e]) => [name, e.balloon]));
     const loaded = loadEmotionSet(localStorage, face.emotions, auJson);
     if (loaded.warning) console.warn(loaded.warning);
     emotionSet = { set: loaded.set, standard: standardSet(face.emotions) };
@@ -181,8 +182,8 @@ export async function startRoomApp() {
     onEmotion: (standardEmotion, keyCode) => {
       const e = resolveEmotion(standardEmotion, keyCode, emotionSet);
       if (!e) return;
-      world.setSelfEmotion(e.name, performance.now(), 1, e.aus);
-      conn.sendExpression({ emotion: e.id, intensity: 1, aus: e.aus });
+      world.setSelfEmotion(e.name, performance.now(), 1, e.aus, e.balloon);
+      conn.sendExpression({ emotion: e.id, intensity: 1, aus: e.aus, balloon: e.balloon });
       refreshPeople();
     },
   });
@@ -278,8 +279,8 @@ const CUSTOM_EMOTION_ID = 7;
 
 /**
  * The emotion a key stands for: the user's binding when the AU editor has one, else the standard.
- * AU weights are sent only when they differ from the standard definition (redefined or custom),
- * so that the others see exactly this user's expression.
+ * AU weights and the balloon reaction are sent only when they differ from the standard definition
+ * (redefined or custom), so that the others see exactly this user's expression.
  * @returns {{name:string, id:number, aus:Record<string, number>}|null}
  */
 function resolveEmotion(standardEmotion, keyCode, emotionSet) {
@@ -291,7 +292,13 @@ function resolveEmotion(standardEmotion, keyCode, emotionSet) {
   const def = bound?.[1];
   const standard = emotionSet?.standard.emotions[name];
   const same = def && standard && JSON.stringify(def.aus) === JSON.stringify(standard.aus);
-  return { name: id === CUSTOM_EMOTION_ID ? `custom${id}` : name, id, aus: def && !same ? { ...def.aus } : {} };
+  const sameBalloon = def && standard && JSON.stringify(def.balloon) === JSON.stringify(standard.balloon);
+  return {
+    name: id === CUSTOM_EMOTION_ID ? `custom${id}` : name,
+    id,
+    aus: def && !same ? { ...def.aus } : {},
+    balloon: def?.balloon && !sameBalloon ? { ...standard?.balloon, ...def.balloon } : null,
+  };
 }
 
 /** WebSocket URLs of the other relays of this deployment (empty for a single server). */

@@ -11,7 +11,7 @@ import { createFaceAvatar } from '../render/face/face-avatar.js';
 import { createFaceTexture, FACE_TEXTURE_STYLES } from '../render/face/face-texture.js';
 import { createFaceStage } from '../render/face/face-preview.js';
 import { envelope, mouthFromKeyShapes, blendWithSpeech, mouthOpenness, addAus, createBlinker } from '../render/face/expression.js';
-import { balloonPose } from '../render/face/balloon-reaction.js';
+import { balloonPose } from '../world/balloon-reaction.js';
 import { placeFaceOnBalloon } from '../render/face/balloon-face.js';
 import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, BINDABLE_KEYS } from './emotion-store.js';
 

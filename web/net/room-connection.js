@@ -220,5 +220,5 @@ export class RoomConnection {
 export function toWireExpression(e = { emotion: 'neutral' }) {
   const emotion = typeof e.emotion === 'string' ? EmotionId[e.emotion] : e.emotion;
   if (!Number.isInteger(emotion)) throw new RangeError(`unknown emotion ${e.emotion}`);
-  return { emotion, intensity: e.intensity ?? 1, aus: e.aus ?? {} };
+  return { emotion, intensity: e.intensity ?? 1, aus: e.aus ?? {}, balloon: e.balloon ?? null };
 }

@@ -11,13 +11,17 @@ export class WorldState {
   /** @param {{interpolationDelayMs?:number}} [opts] */
   constructor({ interpolationDelayMs = 100 } = {}) {
     this.interpolationDelayMs = interpolationDelayMs;
+    /** Standard balloon reactions by emotion (emotions.json), set once it has loaded. */
+    this.balloonReactions = {};
+    const reactions = () => this.balloonReactions;
+    this.newAnimator = () => new BalloonAnimator(reactions);
     this.self = {
       id: 0,
       name: '',
       position: [0, 0, 0],
       heading: 0,
       expression: { emotion: 'neutral', intensity: 1, aus: {} },
-      animator: new BalloonAnimator(),
+      animator: this.newAnimator(),
     };
     /** @type {Map<number, {id:number, name:string, buffer:SnapshotBuffer, expression:object, animator:BalloonAnimator}>} */
     this.peers = new Map();
@@ -46,8 +50,8 @@ export class WorldState {
   addPeer(u, nowMs) {
     const buffer = new SnapshotBuffer({ delayMs: this.interpolationDelayMs });
     buffer.reset(nowMs, u.position, u.heading);
-    const peer = { id: u.id, name: u.name, buffer, expression: wireExpression(u.expression), animator: new BalloonAnimator() };
-    peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000);
+    const peer = { id: u.id, name: u.name, buffer, expression: wireExpression(u.expression), animator: this.newAnimator() };
+    peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000, peer.expression.balloon);
     this.peers.set(u.id, peer);
     return peer;
   }
@@ -67,13 +71,13 @@ export class WorldState {
     const peer = this.peers.get(e.id);
     if (!peer) return;
     peer.expression = wireExpression(e);
-    peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000);
+    peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000, peer.expression.balloon);
   }
 
   /** @param {string} emotion @param {number} nowMs */
-  setSelfEmotion(emotion, nowMs, intensity = 1, aus = {}) {
-    this.self.expression = { emotion, intensity, aus };
-    this.self.animator.set(emotion, intensity, nowMs / 1000);
+  setSelfEmotion(emotion, nowMs, intensity = 1, aus = {}, balloon = null) {
+    this.self.expression = { emotion, intensity, aus, balloon };
+    this.self.animator.set(emotion, intensity, nowMs / 1000, balloon);
   }
 
   /**
@@ -104,5 +108,5 @@ export class WorldState {
 
 /** Wire expression (numeric emotion id) to app expression (emotion name). */
 function wireExpression(e) {
-  return { emotion: EMOTIONS[e.emotion] ?? `custom${e.emotion}`, intensity: e.intensity, aus: e.aus ?? {} };
+  return { emotion: EMOTIONS[e.emotion] ?? `custom${e.emotion}`, intensity: e.intensity, aus: e.aus ?? {}, balloon: e.balloon ?? null };
 }

@@ -2,7 +2,7 @@
  * Balloon-body reactions to emotions as a pure function of time (no three.js): the renderer applies
  * the returned pose to the balloon. Parameters come from static/models/emotions.json (`balloon` of
  * each emotion), can be customised in the AU editor and are small enough to send on the wire.
- * @module web/render/face/balloon-reaction
+ * @module web/world/balloon-reaction
  */
 
 /**

@@ -4,9 +4,9 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
-import { balloonPose, hexToRgb } from '../../web/render/face/balloon-reaction.js';
+import { balloonPose, hexToRgb } from '../../../web/world/balloon-reaction.js';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..', '..');
 const { emotions } = JSON.parse(readFileSync(join(ROOT, 'static/models/emotions.json'), 'utf8'));
 
 test('anger swells slowly and turns red', () => {
