@@ -103,7 +103,9 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   assert.ok(loudSamples >= 10, `B's output carried A's voice (${loudSamples} loud samples)`);
   assert.ok(atB.audioStats.packets > 50, `audio packets arrived: ${atB.audioStats.packets}`);
   assert.ok(server.stats.audioDroppedByTest > 0, 'the server dropped some audio packets');
-  assert.ok(atB.audioStats.decoded >= atB.audioStats.packets - 1, 'every packet that arrived was decoded');
+  assert.equal(atB.audioStats.decodeErrors, 0, 'no decoder errors');
+  // A few packets may still be inside the decoder at the moment of reading.
+  assert.ok(atB.audioStats.decoded >= atB.audioStats.packets * 0.95, `packets decoded: ${atB.audioStats.decoded} of ${atB.audioStats.packets}`);
   // In order: the five vowels appear as a subsequence of what B saw.
   assert.equal(inOrder(seq), VOWELS.length, `A's mouth at B went through a i u e o in order; saw ${seq.join(' ')}`);
 

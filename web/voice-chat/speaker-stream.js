@@ -36,7 +36,7 @@ export class SpeakerStream {
     /** Capture times of packets inside the decoder, oldest first. */
     this.inFlight = [];
     this.lastBuffer = null;
-    this.stats = { packets: 0, late: 0, concealed: 0, decoded: 0 };
+    this.stats = { packets: 0, late: 0, concealed: 0, decoded: 0, decodeErrors: 0 };
     this.lastAudioArrivalS = -Infinity;
     this.distanceGain = 0;
   }
@@ -47,6 +47,7 @@ export class SpeakerStream {
       output: (data) => this.decoderOnOutput(data),
       error: (e) => {
         console.warn(`Opus decoder: ${e.message}`);
+        this.stats.decodeErrors++;
         this.inFlight = [];
       },
     });
