@@ -9,21 +9,11 @@ import {
   encodeMouth, encodeAudio, encodePing,
 } from '../../protocol/wire.js';
 import { clientFor } from '../helpers/wire-client.js';
+import { seededRandom as rng } from '../../web/world/seeded-random.js';
 
 const ITERATIONS = Number(process.env.FUZZ_ITERATIONS ?? 400);
 const TIME_BUDGET_MS = 25000;
 
-/** Small deterministic PRNG (mulberry32) so a failure can be replayed with FUZZ_SEED. */
-function rng(seed) {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 function validMessages(rand) {
   const pick = Math.floor(rand() * 6);

@@ -3,22 +3,13 @@
  * mode, people present) and the connection banner. Plain DOM; every user-supplied string goes
  * through textContent, never innerHTML.
  */
+import { el } from './dom.js';
 
 const EMOTION_HELP = [
   ['F1 / 1', 'anger'], ['F2 / 2', 'sadness'], ['F3 / 3', 'happiness'], ['F4 / 4', 'disgust'],
   ['F5 / 5', 'surprise'], ['F6 / 6', 'fear'], ['F7 / 0', 'neutral'],
 ];
 
-function el(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'text') e.textContent = v;
-    else if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
-    else e.setAttribute(k, v);
-  }
-  for (const c of children) e.append(c);
-  return e;
-}
 
 /**
  * @param {object} opts

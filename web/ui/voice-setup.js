@@ -2,19 +2,10 @@
  * The voice menu of the room page: voice enrolment (the paper's five vowels, vowel by vowel or in
  * one take) and the live scope. Plain DOM around the panels of web/audio/.
  */
+import { el } from './dom.js';
 import { EnrolmentPanel, saveProfile } from '../audio/enrolment-panel.js';
 import { ScopePanel } from '../audio/scope-panel.js';
 
-function el(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'text') e.textContent = v;
-    else if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
-    else e.setAttribute(k, v);
-  }
-  e.append(...children);
-  return e;
-}
 
 /**
  * @param {object} opts

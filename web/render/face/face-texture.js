@@ -5,6 +5,7 @@
  * OffscreenCanvas).
  * @module web/render/face/face-texture
  */
+import { seededRandom } from '../../world/seeded-random.js';
 
 /** Styles this module paints. */
 export const FACE_TEXTURE_STYLES = ['neutral', 'cartoon', 'cartoon-blue', 'cartoon-clown'];
@@ -30,16 +31,7 @@ const PALETTES = {
   'cartoon-clown': { skin: '#f6f2ee', skinLight: '#ffffff', skinDark: '#e0dad4', blush: 'rgba(255,60,60,0.6)', brow: '#202020', lip: '#e01818', lipDark: '#901010', lash: '#101010', outline: '#303030' },
 };
 
-function rng(seed) {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+const rng = seededRandom;
 
 /**
  * Paints a face texture.
