@@ -12,15 +12,17 @@ const toVowel = (v) => OCULUS[v] ?? 'other';
 async function runItem(ctx, item, peers) {
   const buf = await ctx.decodeAudioData(await (await fetch(item.url)).arrayBuffer());
   const src = new AudioBufferSourceNode(ctx, { buffer: buf });
-  const dest = ctx.createMediaStreamDestination();
-  src.connect(dest);
+  src.connect(peers.tap);
   src.connect(peers.head);
   src.connect(peers.wawa.analyser);
   src.connect(peers.loud);
   if (item.profile) peers.enrolled.loadProfile(new Uint8Array(item.profile).buffer);
   else peers.enrolled.selectSet(0);
-  // Our captures read the same signal through a MediaStream (as from a microphone).
-  for (const c of [peers.generic, peers.enrolled]) c.source.disconnect(), (c.source = ctx.createMediaStreamSource(dest.stream)).connect(c.node);
+  peers.generic.reset();
+  peers.enrolled.reset();
+  peers.generic.latest = null;
+  peers.enrolled.latest = null;
+  await new Promise((r) => setTimeout(r, 50));
   const samples = [];
   const t0 = ctx.currentTime + 0.2;
   src.start(t0);
@@ -54,7 +56,7 @@ async function runItem(ctx, item, peers) {
   return samples;
 }
 
-window.runPeers = async (items, headModelUrl) => {
+window.runPeers = async (items, headModelUrl, hop = 512) => {
   const ctx = new AudioContext({ sampleRate: 48000 });
   await ctx.resume();
   const { HeadAudio } = await import('/peers/@met4citizen/headaudio/dist/headaudio.min.mjs');
@@ -75,12 +77,13 @@ window.runPeers = async (items, headModelUrl) => {
   wawa.binWidth = ctx.sampleRate / 2048;
   const loud = ctx.createAnalyser();
   loud.fftSize = 1024;
-  const silent = ctx.createMediaStreamDestination();
-  const generic = new VoiceCapture({ audioContext: ctx });
-  const enrolled = new VoiceCapture({ audioContext: ctx });
-  await generic.start({ stream: silent.stream });
-  await enrolled.start({ stream: silent.stream });
-  const peers = { head, headaudio: head, headValues, wawa, loud, generic, enrolled };
+  // Our two analysers take the signal straight from a gain node, as the peers do.
+  const tap = new GainNode(ctx);
+  const generic = new VoiceCapture({ audioContext: ctx, hop });
+  const enrolled = new VoiceCapture({ audioContext: ctx, hop });
+  await generic.start({ sourceNode: tap });
+  await enrolled.start({ sourceNode: tap });
+  const peers = { head, headaudio: head, headValues, wawa, loud, generic, enrolled, tap };
   const out = [];
   for (const item of items) out.push(await runItem(ctx, item, peers));
   return out;

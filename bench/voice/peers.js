@@ -8,7 +8,7 @@
  * Every method is sampled every 10 ms of AudioContext time; a sample is scored like a frame in
  * eval.js (inside a vowel 30 ms clear of its edges, or in clear silence). Onset latency: first
  * non-closed sample from 100 ms before a vowel onset, minus the onset.
- * Usage: node bench/voice/peers.js [--quick]   (PEERS_DIR=.../node_modules if not in the repo's)
+ * Usage: node bench/voice/peers.js [--quick] [--hop 256]   (our hop; PEERS_DIR overrides node_modules)
  * @module bench/voice/peers
  */
 import { createServer } from 'node:http';
@@ -23,6 +23,7 @@ import { asterisk, espeak, peterson } from './corpora.js';
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const PEERS = process.env.PEERS_DIR ?? path.join(ROOT, 'node_modules');
 const QUICK = process.argv.includes('--quick');
+const HOP = process.argv.includes('--hop') ? Number(process.argv[process.argv.indexOf('--hop') + 1]) : 512;
 const METHODS = ['generic', 'enrolled', 'headaudio', 'wawa', 'loudness'];
 const TYPES = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.html': 'text/html' };
 
@@ -80,10 +81,10 @@ async function main() {
     page.on('pageerror', (e) => console.error('page error:', String(e)));
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.peersReady, null, { timeout: 20000 });
-    let md = `| corpus | items | ${METHODS.map((k) => `${k} vowel acc. / closed / median onset`).join(' | ')} |\n|---|---|${METHODS.map(() => '---').join('|')}|\n`;
+    let md = `Our hop: ${HOP} samples at 16 kHz.\n\n| corpus | items | ${METHODS.map((k) => `${k} vowel acc. / closed / median onset`).join(' | ')} |\n|---|---|${METHODS.map(() => '---').join('|')}|\n`;
     for (const [name, list] of Object.entries(items)) {
       if (!list.length) continue;
-      const results = await page.evaluate(([l, model]) => window.runPeers(l, model), [list, '/peers/@met4citizen/headaudio/dist/model-en-mixed.bin']);
+      const results = await page.evaluate(([l, model, hop]) => window.runPeers(l, model, hop), [list, '/peers/@met4citizen/headaudio/dist/model-en-mixed.bin', HOP]);
       const tot = Object.fromEntries(METHODS.map((k) => [k, { ok: 0, n: 0, cok: 0, cn: 0, lat: [] }]));
       results.forEach((samples, i) => {
         const r = score(samples, list[i].spans, list[i].rateHz);

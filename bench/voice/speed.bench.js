@@ -43,11 +43,18 @@ function wasmUsPerFrame(rate, raw, hop = 512) {
     const core = createCore(rate, { hop });
     const ex = core.x;
     let n = 0;
+    // The input view is re-created only when memory grows (which detaches it).
+    let buffer = null;
+    let view = null;
     const t = process.hrtime.bigint();
     for (let i = 0; i < x.length; i += block) {
       const b = x.subarray(i, i + block);
       if (raw) {
-        new Float32Array(ex.memory.buffer, ex.voice_input_ptr(core.handle), b.length).set(b);
+        if (ex.memory.buffer !== buffer) {
+          buffer = ex.memory.buffer;
+          view = new Float32Array(buffer, ex.voice_input_ptr(core.handle), 8192);
+        }
+        view.set(b);
         n += ex.voice_push(core.handle, b.length);
       } else {
         core.push(b, () => { n++; });

@@ -3,15 +3,17 @@ import * as THREE from 'three';
 /**
  * The space everyone shares: a gradient sky, a textured ground and a few landmarks so that
  * movement is visible from any view.
+ * @param {{anisotropy?: number}} [o] ground texture filtering; anisotropic filtering is the most
+ *   expensive thing in the scene on software WebGL (measured: 4x cost a 4-avatar room half its fps)
  * @returns {THREE.Scene}
  */
-export function createWorldScene() {
+export function createWorldScene({ anisotropy = 1 } = {}) {
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0x9cc7ee);
   scene.fog = new THREE.Fog(0xbcd7f0, 40, 120);
 
   scene.add(createSky());
-  scene.add(createGround());
+  scene.add(createGround(anisotropy));
 
   const hemi = new THREE.HemisphereLight(0xdfefff, 0x5a6b3a, 1.4);
   scene.add(hemi);
@@ -42,7 +44,7 @@ function createSky() {
   return sky;
 }
 
-function createGround() {
+function createGround(anisotropy) {
   const size = 256;
   const canvas = document.createElement('canvas');
   canvas.width = canvas.height = size;
@@ -59,7 +61,7 @@ function createGround() {
   const texture = new THREE.CanvasTexture(canvas);
   texture.wrapS = texture.wrapT = THREE.RepeatWrapping;
   texture.repeat.set(60, 60);
-  texture.anisotropy = 4;
+  texture.anisotropy = anisotropy;
   texture.colorSpace = THREE.SRGBColorSpace;
   const ground = new THREE.Mesh(
     new THREE.PlaneGeometry(240, 240),

@@ -74,8 +74,13 @@ export function buildFaceGeometry(model, fields, positions = model.positions, { 
   geometry.setAttribute('uv', new THREE.Float32BufferAttribute(Float32Array.from(uvs), 2));
   geometry.setAttribute('color', new THREE.Float32BufferAttribute(Float32Array.from(model.colors), 3));
   geometry.setIndex(model.triangles);
+  // One draw group per run of parts sharing a material (both eyeballs, both rows of teeth, ...):
+  // on software WebGL each draw call has a noticeable fixed cost.
   for (const part of model.parts) {
-    geometry.addGroup(part.triangleStart * 3, part.triangleCount * 3, MATERIAL_ORDER.indexOf(part.material));
+    const material = MATERIAL_ORDER.indexOf(part.material);
+    const last = geometry.groups[geometry.groups.length - 1];
+    if (last && last.materialIndex === material && last.start + last.count === part.triangleStart * 3) last.count += part.triangleCount * 3;
+    else geometry.addGroup(part.triangleStart * 3, part.triangleCount * 3, material);
   }
   geometry.computeVertexNormals();
   const gaze = gazeFields(model);

@@ -1,0 +1,101 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { encodeWav } from '../../tools/lipsync/wav.js';
+import { ROOT, ENROLL_WAV, noise } from '../voice/helpers.js';
+
+const CLI = path.join(ROOT, 'tools/lipsync/cli.js');
+const dir = mkdtempSync(path.join(tmpdir(), 'lipsync-'));
+const run = (...args) => spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8' });
+const file = (name, bytes) => { const p = path.join(dir, name); writeFileSync(p, bytes); return p; };
+
+/** Majority vowel of each run of >= 5 non-closed frames. */
+function segmentMajorities(v) {
+  const out = [];
+  let seg = [];
+  for (const x of [...v, 'closed']) {
+    if (x !== 'closed') { seg.push(x); continue; }
+    if (seg.length >= 5) {
+      const count = {};
+      seg.forEach((s) => { count[s] = (count[s] ?? 0) + 1; });
+      out.push(Object.entries(count).sort((a, b) => b[1] - a[1])[0][0]);
+    }
+    seg = [];
+  }
+  return out;
+}
+
+test('analyze prints one JSON object per 32 ms frame', () => {
+  const r = run('analyze', ENROLL_WAV);
+  assert.equal(r.status, 0, r.stderr);
+  const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
+  // 5.3 s at 16 kHz = 84800 samples -> floor((84800 - 512) / 512) + 1 = 165 frames.
+  assert.equal(lines.length, 165);
+  lines.forEach((o, i) => {
+    assert.deepEqual(Object.keys(o), ['t', 'vowel', 'mouth', 'rms']);
+    assert.equal(o.t, Number(((i * 512 + 256) / 16000).toFixed(4)));
+    assert.ok(['a', 'i', 'u', 'e', 'o', 'closed'].includes(o.vowel));
+    assert.equal(o.mouth.length, 13);
+    assert.ok(o.rms >= 0);
+  });
+  assert.equal(lines[0].vowel, 'closed', 'leading silence');
+});
+
+test('analyze --enroll follows the enrolled vowels in order', () => {
+  const r = run('analyze', '--enroll', ENROLL_WAV, ENROLL_WAV);
+  assert.equal(r.status, 0, r.stderr);
+  const v = r.stdout.trim().split('\n').map((l) => JSON.parse(l).vowel);
+  assert.deepEqual(segmentMajorities(v), ['a', 'i', 'u', 'e', 'o'], v.map((x) => x[0]).join(''));
+});
+
+test('silence and quiet noise at 44.1 kHz stereo float are all closed', () => {
+  const x = new Float32Array(44100 * 2);
+  x.set(noise(44100, 0.001, 5), 44100);
+  const p = file('quiet.wav', encodeWav(x, 44100, { encoding: 'float32', channels: 2 }));
+  const r = run('analyze', p);
+  assert.equal(r.status, 0, r.stderr);
+  const v = r.stdout.trim().split('\n').map((l) => JSON.parse(l).vowel);
+  assert.ok(v.length > 55);
+  assert.deepEqual([...new Set(v)], ['closed']);
+});
+
+test('enroll prints the chosen speaker and per-vowel fit', () => {
+  const r = run('enroll', ENROLL_WAV);
+  assert.equal(r.status, 0, r.stderr);
+  const o = JSON.parse(r.stdout);
+  assert.match(o.speaker, /^(generic|pols-[mf]-\d\d)$/);
+  assert.deepEqual(o.perVowel.map((p) => p.vowel), ['a', 'i', 'u', 'e', 'o']);
+  assert.ok(o.perVowel.every((p) => p.frames >= 4));
+});
+
+test('unsupported or broken input: clear error, exit 1', () => {
+  const eight = encodeWav([0, 0], 16000);
+  new DataView(eight.buffer).setUint16(34, 8, true);
+  const cases = [
+    [file('eight.wav', eight), /ERR_WAV_BITS: 8-bit PCM is not supported/],
+    [file('text.wav', 'hello, not audio'), /ERR_WAV_NOT_RIFF/],
+    [path.join(dir, 'missing.wav'), /cannot read \(ENOENT\)/],
+    [file('rate.wav', encodeWav(new Float32Array(100), 44057)), /ERR_RATE_UNSUPPORTED/],
+  ];
+  for (const [p, re] of cases) {
+    const r = run('analyze', p);
+    assert.equal(r.status, 1, p);
+    assert.match(r.stderr, re);
+    assert.equal(r.stdout, '');
+  }
+  const noVowels = file('silence.wav', encodeWav(new Float32Array(16000), 16000));
+  const r = run('enroll', noVowels);
+  assert.equal(r.status, 1);
+  assert.match(r.stderr, /ERR_ENROL_SEGMENTS: expected 5 voiced segments/);
+});
+
+test('usage errors exit 2', () => {
+  for (const args of [[], ['frobnicate', 'x.wav'], ['analyze'], ['analyze', '--hop', '100', 'x.wav'], ['analyze', '--bogus', 'x.wav']]) {
+    const r = run(...args);
+    assert.equal(r.status, 2, args.join(' '));
+    assert.match(r.stderr, /usage: lipsync analyze/);
+  }
+});

@@ -1,0 +1,113 @@
+#!/usr/bin/env node
+/**
+ * lipsync CLI (issue 3), using the same wasm core as the browser:
+ *   lipsync analyze [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] INPUT.wav
+ *       one JSON object per frame: {"t": s, "vowel": "a"|"i"|"u"|"e"|"o"|"closed", "mouth": [13], "rms": n}
+ *   lipsync enroll [--finetune N] ENROLL.wav
+ *       one JSON object: chosen speaker set and the per-vowel fit
+ * Exit status: 0 success, 1 unreadable/unsupported input, 2 usage error.
+ * @module tools/lipsync/cli
+ */
+import { readFileSync } from 'node:fs';
+import { parseWav } from './wav.js';
+import { analyzeWav, enrollFromWav, loadKeyShapes, nearestKey, DEFAULTS } from './analysis.js';
+import { VOWELS } from '../../web/audio/voice-constants.js';
+
+const USAGE = `usage: lipsync analyze [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] INPUT.wav
+       lipsync enroll [--finetune N] ENROLL.wav`;
+
+class UsageError extends Error {}
+
+function parseArgs(argv) {
+  const [command, ...rest] = argv;
+  if (command !== 'analyze' && command !== 'enroll') throw new UsageError(command ? `unknown command "${command}"` : 'no command');
+  const opts = { command, finetune: 0, hop: 512, files: [] };
+  for (let i = 0; i < rest.length; i++) {
+    const a = rest[i];
+    const value = () => {
+      if (i + 1 >= rest.length) throw new UsageError(`${a} needs a value`);
+      return rest[++i];
+    };
+    if (a === '--enroll' && command === 'analyze') opts.enroll = value();
+    else if (a === '--finetune') opts.finetune = Number(value());
+    else if (a === '--hop' && command === 'analyze') opts.hop = Number(value());
+    else if (a.startsWith('--')) throw new UsageError(`unknown option ${a}`);
+    else opts.files.push(a);
+  }
+  if (opts.files.length !== 1) throw new UsageError(`expected one WAV file, got ${opts.files.length}`);
+  if (!Number.isInteger(opts.finetune) || opts.finetune < 0) throw new UsageError('--finetune must be a non-negative integer');
+  if (opts.hop !== 512 && opts.hop !== 256) throw new UsageError('--hop must be 512 or 256');
+  return opts;
+}
+
+function readWav(file) {
+  let bytes;
+  try {
+    bytes = readFileSync(file);
+  } catch (e) {
+    throw new Error(`${file}: cannot read (${e.code})`);
+  }
+  try {
+    return parseWav(new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength));
+  } catch (e) {
+    e.message = `${file}: ${e.message}`;
+    throw e;
+  }
+}
+
+const round = (v, d) => Number(v.toFixed(d));
+
+/**
+ * Runs the CLI.
+ * @param {string[]} argv arguments after the script name
+ * @param {{stdout: {write(s:string):void}, stderr: {write(s:string):void}}} io
+ * @returns {number} exit status
+ */
+export function main(argv, io = process) {
+  let opts;
+  try {
+    opts = parseArgs(argv);
+  } catch (e) {
+    if (!(e instanceof UsageError)) throw e;
+    io.stderr.write(`lipsync: ${e.message}\n${USAGE}\n`);
+    return 2;
+  }
+  try {
+    if (opts.command === 'enroll') {
+      const { result } = enrollFromWav(readWav(opts.files[0]), { finetuneSteps: opts.finetune });
+      io.stdout.write(JSON.stringify({
+        speaker: result.label,
+        index: result.index,
+        rmsMm: round(result.rmsMm, 3),
+        rmsAfterFinetuneMm: round(result.rmsAfterFinetuneMm, 3),
+        perVowel: result.perVowel.map((p) => ({ vowel: p.vowel, rmsMm: round(p.rmsMm, 3), frames: p.frames, accuracy: round(p.accuracy, 3) })),
+      }) + '\n');
+      return 0;
+    }
+    const profile = opts.enroll ? enrollFromWav(readWav(opts.enroll), { finetuneSteps: opts.finetune }).profile : undefined;
+    const keys = loadKeyShapes(DEFAULTS.mouth);
+    const frames = analyzeWav(readWav(opts.files[0]), { profile, hop: opts.hop, onKeys: (trained) => {
+      const drift = Math.max(...trained.flatMap((k, i) => k.map((v, j) => Math.abs(v - keys[i][j]))));
+      if (drift > 1e-3) io.stderr.write(`lipsync: warning: the weights were trained on other key shapes than static/models/mouth.json (up to ${drift.toFixed(2)} mm apart); run npm run train\n`);
+    } });
+    let out = '';
+    for (const f of frames) {
+      out += JSON.stringify({
+        t: round(f.t, 4),
+        vowel: VOWELS[nearestKey(f.mouth, keys)],
+        mouth: Array.from(f.mouth, (v) => round(v, 3)),
+        rms: round(f.rms, 6),
+      }) + '\n';
+      if (out.length > 1 << 16) { io.stdout.write(out); out = ''; }
+    }
+    io.stdout.write(out);
+    return 0;
+  } catch (e) {
+    io.stderr.write(`lipsync: ${e.message}\n`);
+    return 1;
+  }
+}
+
+if (import.meta.url === `file://${process.argv[1]}` || process.argv[1]?.endsWith('tools/lipsync/cli.js')) {
+  process.exitCode = main(process.argv.slice(2));
+}

@@ -1,0 +1,335 @@
+//! The training run: synthesise every speaker's sessions (two threads), train the generic network
+//! on all of them, then fine-tune one copy per speaker; write the bank and a manifest.
+
+use std::io::Write;
+use std::time::Instant;
+
+use crate::corpus::{self, Sample, Speaker};
+use crate::rng::Pcg;
+use voice::consts::{CEPSTRUM_LEN, KEY_COUNT, MOUTH_LEN};
+use voice::mlp::{Adam, Grad, Net};
+use voice::weights::Bank;
+
+/// Training settings.
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// Master seed; every random choice derives from it.
+    pub seed: u64,
+    /// Use only the first `speakers` speakers (None = all).
+    pub speakers: Option<usize>,
+    /// Sessions synthesised per speaker.
+    pub sessions: usize,
+    /// Vowel events per session.
+    pub events: usize,
+    /// Epochs of generic training.
+    pub generic_epochs: usize,
+    /// Epochs of per-speaker fine-tuning.
+    pub speaker_epochs: usize,
+    /// Hold out every k-th speaker from generic training and report accuracy on them (0 = none).
+    pub holdout: usize,
+    /// Worker threads for synthesis and per-speaker training.
+    pub threads: usize,
+    /// Print progress to stderr.
+    pub progress: bool,
+    /// Per-session variation of the synthesis.
+    pub variation: corpus::Variation,
+}
+
+impl Config {
+    /// The full training used for the shipped weights.
+    pub fn full() -> Self {
+        Config {
+            seed: 1,
+            speakers: None,
+            sessions: 6,
+            events: 12,
+            generic_epochs: 30,
+            speaker_epochs: 6,
+            holdout: 0,
+            threads: 2,
+            progress: true,
+            variation: corpus::VARIATION_DEFAULT,
+        }
+    }
+
+    /// A few-second run that proves the pipeline (used by the test suite).
+    pub fn tiny() -> Self {
+        Config {
+            seed: 1,
+            speakers: Some(3),
+            sessions: 2,
+            events: 8,
+            generic_epochs: 8,
+            speaker_epochs: 1,
+            holdout: 0,
+            threads: 2,
+            progress: false,
+            variation: corpus::VARIATION_DEFAULT,
+        }
+    }
+}
+
+/// What a run produced.
+pub struct Outcome {
+    /// The bank: set 0 generic, then one set per speaker.
+    pub bank: Bank,
+    /// Frame accuracy (steady vowels) of the generic set on its training data.
+    pub train_accuracy: f64,
+    /// Frame accuracy of the generic set on held-out speakers (None without holdout).
+    pub holdout_accuracy: Option<f64>,
+    /// Share of silence/noise frames mapped to closed, held-out speakers (or training data).
+    pub closed_accuracy: f64,
+    /// Frames used for the generic network.
+    pub frames: usize,
+    /// Seconds spent.
+    pub seconds: f64,
+}
+
+fn progress(on: bool, what: &str, done: usize, total: usize) {
+    if !on {
+        return;
+    }
+    let w = 30;
+    let filled = (done * w).checked_div(total).unwrap_or(w);
+    eprint!(
+        "\r[train] {what:<22} [{}{}] {done}/{total}   ",
+        "#".repeat(filled),
+        "-".repeat(w - filled)
+    );
+    if done == total {
+        eprintln!();
+    }
+    let _ = std::io::stderr().flush();
+}
+
+struct SpeakerData {
+    samples: Vec<Sample>,
+    mean: [f32; CEPSTRUM_LEN],
+}
+
+fn synth_speaker(
+    sp: &Speaker,
+    index: usize,
+    keys: &[[f32; MOUTH_LEN]; KEY_COUNT],
+    cfg: &Config,
+) -> SpeakerData {
+    let mut rng = Pcg::new(cfg.seed, 1000 + index as u64);
+    let mut samples = Vec::new();
+    let mut means = Vec::new();
+    for _ in 0..cfg.sessions {
+        let s = corpus::session_with(sp, keys, cfg.events, cfg.variation, &mut rng);
+        samples.extend(corpus::noise_samples(keys, &s.mean, 0.6, &mut rng));
+        samples.extend(s.samples);
+        means.push(s.mean);
+    }
+    let mean =
+        core::array::from_fn(|i| means.iter().map(|m| m[i]).sum::<f32>() / means.len() as f32);
+    SpeakerData { samples, mean }
+}
+
+/// Runs `f(i)` for i in 0..n on `threads` threads; results in index order (deterministic).
+fn parallel<T: Send>(
+    n: usize,
+    threads: usize,
+    on: bool,
+    what: &str,
+    f: impl Fn(usize) -> T + Sync,
+) -> Vec<T> {
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let mut out: Vec<Option<T>> = (0..n).map(|_| None).collect();
+    let chunks: Vec<Vec<usize>> = (0..threads.max(1))
+        .map(|t| (t..n).step_by(threads.max(1)).collect())
+        .collect();
+    std::thread::scope(|s| {
+        let handles: Vec<_> = chunks
+            .iter()
+            .map(|idx| {
+                let f = &f;
+                let done = &done;
+                s.spawn(move || {
+                    idx.iter()
+                        .map(|&i| {
+                            let r = f(i);
+                            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                            progress(on, what, d, n);
+                            (i, r)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for h in handles {
+            for (i, r) in h.join().expect("worker panicked") {
+                out[i] = Some(r);
+            }
+        }
+    });
+    out.into_iter()
+        .map(|o| o.expect("every index computed"))
+        .collect()
+}
+
+fn init_net(label: &str, rng: &mut Pcg) -> Net {
+    let mut n = Net::zeroed(label);
+    let a1 = (6.0 / (CEPSTRUM_LEN + 20) as f64).sqrt();
+    let a2 = (6.0 / (20 + MOUTH_LEN) as f64).sqrt();
+    n.w1.iter_mut()
+        .flatten()
+        .for_each(|w| *w = rng.range(-a1, a1) as f32);
+    n.w2.iter_mut()
+        .flatten()
+        .for_each(|w| *w = rng.range(-a2, a2) as f32);
+    n
+}
+
+/// Trains `net` on `data` for `epochs` (mini-batches of 64, cosine learning-rate decay).
+fn fit(
+    net: &mut Net,
+    data: &[&Sample],
+    epochs: usize,
+    lr: f32,
+    rng: &mut Pcg,
+    on: bool,
+    what: &str,
+) {
+    let mut opt = Adam::new(lr, 1e-5);
+    let targets: Vec<[f32; MOUTH_LEN]> = data.iter().map(|s| net.target_raw(&s.target)).collect();
+    let inputs: Vec<[f32; CEPSTRUM_LEN]> = data.iter().map(|s| net.scale_input(&s.x)).collect();
+    let mut order: Vec<usize> = (0..data.len()).collect();
+    let batch = 64;
+    let steps_total = epochs * data.len().div_ceil(batch);
+    let mut step = 0;
+    for e in 0..epochs {
+        for i in (1..order.len()).rev() {
+            order.swap(i, rng.below(i + 1));
+        }
+        for chunk in order.chunks(batch) {
+            let mut g = Grad::zero();
+            for &i in chunk {
+                net.accumulate_grad(&inputs[i], &targets[i], &mut g);
+            }
+            let mut avg = Grad::zero();
+            avg.add_scaled(&g, 1.0 / chunk.len() as f32);
+            let progress_frac = step as f32 / steps_total.max(1) as f32;
+            opt.lr = lr * (0.1 + 0.9 * 0.5 * (1.0 + (std::f32::consts::PI * progress_frac).cos()));
+            opt.step(net, &avg);
+            step += 1;
+        }
+        progress(on, what, e + 1, epochs);
+    }
+}
+
+/// (steady-vowel accuracy, closed accuracy) of `net` on samples, by nearest key shape.
+pub fn accuracy(net: &Net, data: &[&Sample], keys: &[[f32; MOUTH_LEN]; KEY_COUNT]) -> (f64, f64) {
+    let (mut ok, mut n, mut cok, mut cn) = (0usize, 0usize, 0usize, 0usize);
+    for s in data {
+        if s.label > 5 {
+            continue;
+        }
+        let k = voice::analyzer::nearest_key(&net.mouth(&s.x), keys);
+        if s.label == 5 {
+            cn += 1;
+            cok += (k == 5) as usize;
+        } else {
+            n += 1;
+            ok += (k == s.label as usize) as usize;
+        }
+    }
+    (ok as f64 / n.max(1) as f64, cok as f64 / cn.max(1) as f64)
+}
+
+/// Runs the whole training.
+pub fn run(speakers: &[Speaker], keys: &[[f32; MOUTH_LEN]; KEY_COUNT], cfg: &Config) -> Outcome {
+    let t0 = Instant::now();
+    let speakers = &speakers[..cfg.speakers.unwrap_or(speakers.len()).min(speakers.len())];
+    let data = parallel(
+        speakers.len(),
+        cfg.threads,
+        cfg.progress,
+        "synthesising speakers",
+        |i| synth_speaker(&speakers[i], i, keys, cfg),
+    );
+    let is_held = |i: usize| cfg.holdout > 0 && i % cfg.holdout == cfg.holdout - 1;
+    let train: Vec<&Sample> = data
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !is_held(*i))
+        .flat_map(|(_, d)| d.samples.iter())
+        .collect();
+    let held: Vec<&Sample> = data
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| is_held(*i))
+        .flat_map(|(_, d)| d.samples.iter())
+        .collect();
+
+    let mut rng = Pcg::new(cfg.seed, 7);
+    let mut generic = init_net("generic", &mut rng);
+    // Input scaling: 1 / standard deviation of the normalised cepstrum over the training frames.
+    for i in 0..CEPSTRUM_LEN {
+        let var =
+            train.iter().map(|s| (s.x[i] as f64).powi(2)).sum::<f64>() / train.len().max(1) as f64;
+        generic.in_scale[i] = (1.0 / var.sqrt().max(1e-3)) as f32;
+    }
+    // Output scaling: mean and spread of the key shapes per parameter.
+    for k in 0..MOUTH_LEN {
+        let m = keys.iter().map(|s| s[k]).sum::<f32>() / KEY_COUNT as f32;
+        let sd = (keys.iter().map(|s| (s[k] - m).powi(2)).sum::<f32>() / KEY_COUNT as f32).sqrt();
+        generic.out_offset[k] = m;
+        generic.out_scale[k] = sd.max(0.2);
+    }
+    let train_means: Vec<&[f32; CEPSTRUM_LEN]> = data
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !is_held(*i))
+        .map(|(_, d)| &d.mean)
+        .collect();
+    generic.in_mean = core::array::from_fn(|i| {
+        train_means.iter().map(|m| m[i]).sum::<f32>() / train_means.len().max(1) as f32
+    });
+    fit(
+        &mut generic,
+        &train,
+        cfg.generic_epochs,
+        3e-3,
+        &mut rng,
+        cfg.progress,
+        "generic network",
+    );
+    let (train_acc, train_closed) = accuracy(&generic, &train, keys);
+    let (held_acc, held_closed) = if held.is_empty() {
+        (None, train_closed)
+    } else {
+        let (a, c) = accuracy(&generic, &held, keys);
+        (Some(a), c)
+    };
+
+    let per_speaker = parallel(
+        speakers.len(),
+        cfg.threads,
+        cfg.progress,
+        "per-speaker networks",
+        |i| {
+            let mut net = generic.clone();
+            net.label = [0; 16];
+            for (d, s) in net.label.iter_mut().zip(speakers[i].label().bytes()) {
+                *d = s;
+            }
+            net.in_mean = data[i].mean;
+            let mut r = Pcg::new(cfg.seed, 5000 + i as u64);
+            let own: Vec<&Sample> = data[i].samples.iter().collect();
+            fit(&mut net, &own, cfg.speaker_epochs, 1e-3, &mut r, false, "");
+            net
+        },
+    );
+    let mut sets = vec![generic];
+    sets.extend(per_speaker);
+    Outcome {
+        bank: Bank { keys: *keys, sets },
+        train_accuracy: train_acc,
+        holdout_accuracy: held_acc,
+        closed_accuracy: held_closed,
+        frames: train.len(),
+        seconds: t0.elapsed().as_secs_f64(),
+    }
+}

@@ -1,0 +1,295 @@
+//! The whole per-frame pipeline: resample -> front end -> gate -> speaker normalisation ->
+//! network -> gate blend -> one-pole smoothing -> nearest key shape.
+
+use crate::adapt::Enrolment;
+use crate::consts::*;
+use crate::error::VoiceError;
+use crate::frontend::{Features, FrontEnd};
+use crate::mlp::Net;
+use crate::resample::Resampler;
+use crate::vad::Gate;
+use crate::weights::Bank;
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// Default smoothing coefficient (new = old + alpha * (target - old)); its group delay is
+/// (1 - alpha) / alpha = 0.54 frame, within the one-frame budget of issue 3.
+pub const SMOOTHING_DEFAULT: f32 = 0.65;
+/// Default floor of the running cepstral-mean rate per voiced frame (time constant ~ 300 frames,
+/// ~10 s of speech). Until that many voiced frames have been seen the mean is a cumulative
+/// average (rate 1/(n+1)), so that a new voice is normalised within a second or two.
+pub const MEAN_RATE_DEFAULT: f32 = 1.0 / 300.0;
+/// Weight, in frames, of a set's stored mean when no enrolment has been made.
+pub const PRIOR_MEAN_FRAMES: f32 = 50.0;
+/// Gate openness above which a frame counts as voiced (mean update, enrolment capture).
+pub const VOICED_GATE: f32 = 0.5;
+
+/// One analysed frame, as written into the record buffer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// Front-end features.
+    pub features: Features,
+    /// Gate openness 0..=1.
+    pub gate: f32,
+    /// Smoothed mouth parameters, mm.
+    pub mouth: [f32; MOUTH_LEN],
+    /// Index of the nearest key shape (0..=5: a i u e o closed).
+    pub vowel: usize,
+}
+
+/// Streaming voice-to-mouth analyzer.
+pub struct Analyzer {
+    resampler: Resampler,
+    frontend: FrontEnd,
+    bank: Option<Bank>,
+    active: Net,
+    active_index: usize,
+    speaker_mean: [f32; CEPSTRUM_LEN],
+    mean_rate: f32,
+    /// Voiced frames (or their equivalent weight) behind the current speaker mean.
+    mean_count: f32,
+    /// Weight the speaker mean has after select/enrolment/reset.
+    mean_prior: f32,
+    gate: Gate,
+    smoothing: f32,
+    mouth: [f32; MOUTH_LEN],
+    started: bool,
+    resampled: Vec<f32>,
+    features: Vec<Features>,
+    frame_buf: Vec<Frame>,
+    /// Input block buffer written by the FFI caller.
+    pub input: Vec<f32>,
+    /// Frame records of the last push, [`RECORD_LEN`] floats each.
+    pub records: Vec<f32>,
+    /// Frames analysed since creation or reset.
+    pub frames_total: u64,
+    /// Enrolment capture and results.
+    pub enrol: Enrolment,
+}
+
+impl Analyzer {
+    /// Creates an analyzer for input at `rate_hz` with a hop of 256 or 512 samples at 16 kHz.
+    pub fn new(rate_hz: u32, hop: usize) -> Result<Self, VoiceError> {
+        if hop != 256 && hop != 512 {
+            return Err(VoiceError::HopUnsupported.with_detail(512, hop as u32));
+        }
+        let resampler = Resampler::new(rate_hz)?;
+        let cap = resampler.max_output(MAX_BLOCK) + FRAME_LEN;
+        Ok(Analyzer {
+            resampler,
+            frontend: FrontEnd::new(hop),
+            bank: None,
+            active: Net::zeroed(""),
+            active_index: 0,
+            speaker_mean: [0.0; CEPSTRUM_LEN],
+            mean_rate: MEAN_RATE_DEFAULT,
+            mean_count: PRIOR_MEAN_FRAMES,
+            mean_prior: PRIOR_MEAN_FRAMES,
+            gate: Gate::default(),
+            smoothing: SMOOTHING_DEFAULT,
+            mouth: [0.0; MOUTH_LEN],
+            started: false,
+            resampled: Vec::with_capacity(cap),
+            features: Vec::with_capacity(MAX_FRAMES_PER_PUSH),
+            frame_buf: Vec::with_capacity(MAX_FRAMES_PER_PUSH),
+            input: vec![0.0; MAX_BLOCK],
+            records: vec![0.0; MAX_FRAMES_PER_PUSH * RECORD_LEN],
+            frames_total: 0,
+            enrol: Enrolment::default(),
+        })
+    }
+
+    /// Installs a weights bank and selects set 0.
+    pub fn load(&mut self, bank: Bank) {
+        self.bank = Some(bank);
+        // Set 0 always exists (the parser rejects empty banks).
+        let _ = self.select(0);
+    }
+
+    /// The loaded bank, if any.
+    pub fn bank(&self) -> Option<&Bank> {
+        self.bank.as_ref()
+    }
+
+    /// Selects weight set `index` and takes its stored cepstral mean as the speaker mean.
+    pub fn select(&mut self, index: usize) -> Result<(), VoiceError> {
+        let bank = self.bank.as_ref().ok_or(VoiceError::NoWeights)?;
+        let set = bank
+            .sets
+            .get(index)
+            .ok_or(VoiceError::SetIndex.with_detail(bank.sets.len() as u32, index as u32))?;
+        self.active = set.clone();
+        self.active_index = index;
+        self.speaker_mean = set.in_mean;
+        self.mean_prior = PRIOR_MEAN_FRAMES;
+        self.mean_count = PRIOR_MEAN_FRAMES;
+        Ok(())
+    }
+
+    /// Index of the selected set.
+    pub fn active_index(&self) -> usize {
+        self.active_index
+    }
+
+    /// The network in use (after enrolment fine-tuning, a modified copy of the selected set).
+    pub fn active(&self) -> &Net {
+        &self.active
+    }
+
+    /// Replaces the network in use and the speaker mean (used by enrolment); `weight` is how many
+    /// voiced frames the mean stands for (it slows the running update accordingly).
+    pub fn set_active(&mut self, net: Net, index: usize, mean: [f32; CEPSTRUM_LEN], weight: f32) {
+        self.active = net;
+        self.active_index = index;
+        self.speaker_mean = mean;
+        self.active.in_mean = mean;
+        self.mean_prior = weight.max(1.0);
+        self.mean_count = self.mean_prior;
+    }
+
+    /// Current speaker cepstral mean.
+    pub fn speaker_mean(&self) -> &[f32; CEPSTRUM_LEN] {
+        &self.speaker_mean
+    }
+
+    /// Sets the smoothing coefficient (clamped to 0.05..=1; 1 disables smoothing).
+    pub fn set_smoothing(&mut self, alpha: f32) {
+        self.smoothing = if alpha.is_finite() {
+            alpha.clamp(0.05, 1.0)
+        } else {
+            SMOOTHING_DEFAULT
+        };
+    }
+
+    /// Sets the running cepstral-mean rate per voiced frame (0 freezes the mean; clamped to 0..=0.5).
+    pub fn set_mean_rate(&mut self, rate: f32) {
+        self.mean_rate = if rate.is_finite() {
+            rate.clamp(0.0, 0.5)
+        } else {
+            MEAN_RATE_DEFAULT
+        };
+    }
+
+    /// Sets how many voiced frames the current speaker mean stands for (e.g. 300 after loading
+    /// an enrolled profile, so that the running update starts at its slowest rate).
+    pub fn set_mean_weight(&mut self, frames: f32) {
+        if frames.is_finite() {
+            self.mean_prior = frames.clamp(1.0, 1.0e6);
+            self.mean_count = self.mean_prior;
+        }
+    }
+
+    /// Clears signal history (resampler, pre-emphasis, partial frame, gate, smoothing, frame count)
+    /// and restores the speaker mean of the active set. Weights and enrolment results stay.
+    pub fn reset(&mut self) {
+        self.resampler.reset();
+        self.frontend.reset();
+        self.gate = Gate::default();
+        self.started = false;
+        self.frames_total = 0;
+        self.speaker_mean = self.active.in_mean;
+        self.mean_count = self.mean_prior;
+    }
+
+    /// Analyses a block of input samples (at most [`MAX_BLOCK`]). Each completed frame is
+    /// appended to `frames` (cleared first). Errors if no weights are loaded or the block is too long.
+    pub fn push(&mut self, input: &[f32], frames: &mut Vec<Frame>) -> Result<usize, VoiceError> {
+        frames.clear();
+        if input.len() > MAX_BLOCK {
+            return Err(VoiceError::BlockTooLarge.with_detail(MAX_BLOCK as u32, input.len() as u32));
+        }
+        let keys = match &self.bank {
+            Some(b) => b.keys,
+            None => return Err(VoiceError::NoWeights),
+        };
+        self.resampled.clear();
+        self.resampler.process(input, &mut self.resampled);
+        self.features.clear();
+        let feats = &mut self.features;
+        self.frontend.process(&self.resampled, |f| feats.push(*f));
+        for i in 0..self.features.len() {
+            let f = self.features[i];
+            frames.push(self.frame(&f, &keys));
+        }
+        Ok(frames.len())
+    }
+
+    /// Like [`Analyzer::push`] on `self.input[..n]`, writing [`RECORD_LEN`]-float records into
+    /// `self.records`; returns the frame count.
+    pub fn push_input(&mut self, n: usize) -> Result<usize, VoiceError> {
+        if n > MAX_BLOCK {
+            return Err(VoiceError::BlockTooLarge.with_detail(MAX_BLOCK as u32, n as u32));
+        }
+        let input = core::mem::take(&mut self.input);
+        let mut frames = core::mem::take(&mut self.frame_buf);
+        let r = self.push(&input[..n], &mut frames);
+        self.input = input;
+        let count = frames.len().min(MAX_FRAMES_PER_PUSH);
+        if let Err(e) = r {
+            self.frame_buf = frames;
+            return Err(e);
+        }
+        for (i, fr) in frames.iter().enumerate().take(MAX_FRAMES_PER_PUSH) {
+            let rec = &mut self.records[i * RECORD_LEN..(i + 1) * RECORD_LEN];
+            rec[0] = fr.features.rms;
+            rec[1] = fr.gate;
+            rec[2] = fr.vowel as f32;
+            rec[3] = fr.features.level_db;
+            rec[4..4 + MOUTH_LEN].copy_from_slice(&fr.mouth);
+            rec[4 + MOUTH_LEN..].copy_from_slice(&fr.features.cepstrum);
+        }
+        self.frame_buf = frames;
+        Ok(count)
+    }
+
+    fn frame(&mut self, f: &Features, keys: &[[f32; MOUTH_LEN]; KEY_COUNT]) -> Frame {
+        let gate = self.gate.update(f.level_db);
+        let mut norm = [0.0f32; CEPSTRUM_LEN];
+        for i in 0..CEPSTRUM_LEN {
+            norm[i] = f.cepstrum[i] - self.speaker_mean[i];
+        }
+        if gate > VOICED_GATE && self.mean_rate > 0.0 {
+            self.mean_count += 1.0;
+            let rate = (1.0 / self.mean_count).max(self.mean_rate);
+            for i in 0..CEPSTRUM_LEN {
+                self.speaker_mean[i] += rate * (f.cepstrum[i] - self.speaker_mean[i]);
+            }
+        }
+        self.enrol.capture(self.frames_total, &f.cepstrum, gate);
+        let net = self.active.mouth(&norm);
+        let closed = &keys[KEY_CLOSED];
+        let mut target = [0.0f32; MOUTH_LEN];
+        for k in 0..MOUTH_LEN {
+            target[k] = closed[k] + gate * (net[k] - closed[k]);
+        }
+        if !self.started {
+            self.mouth = *closed;
+            self.started = true;
+        }
+        for k in 0..MOUTH_LEN {
+            self.mouth[k] += self.smoothing * (target[k] - self.mouth[k]);
+        }
+        self.frames_total += 1;
+        Frame {
+            features: *f,
+            gate,
+            mouth: self.mouth,
+            vowel: nearest_key(&self.mouth, keys),
+        }
+    }
+}
+
+/// Index of the key shape nearest (Euclidean, mm) to `mouth`; ties go to the lower index.
+#[inline(never)]
+pub fn nearest_key(mouth: &[f32; MOUTH_LEN], keys: &[[f32; MOUTH_LEN]; KEY_COUNT]) -> usize {
+    let mut best = 0;
+    let mut best_d = f32::INFINITY;
+    for (i, k) in keys.iter().enumerate() {
+        let d: f32 = k.iter().zip(mouth).map(|(a, b)| (a - b) * (a - b)).sum();
+        if d < best_d {
+            best_d = d;
+            best = i;
+        }
+    }
+    best
+}

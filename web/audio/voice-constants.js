@@ -1,0 +1,48 @@
+/**
+ * Constants of the voice core, shared by the AudioWorklet, the main thread, the CLI and the tests.
+ * The Rust core defines the same values in wasm-dsp/voice/src/consts.rs and exports them through
+ * `voice_constant(id)`; test/voice/constants.test.js checks that the two agree.
+ * @module web/audio/voice-constants
+ */
+
+/** Analysis sample rate, Hz. */
+export const SAMPLE_RATE_HZ = 16000;
+/** Analysis frame length, samples at 16 kHz (32 ms). */
+export const FRAME_LEN = 512;
+/** Default hop, samples at 16 kHz (32 ms, as in the paper); 256 is the other option. */
+export const HOP_DEFAULT = 512;
+/** LPC order. */
+export const LPC_ORDER = 16;
+/** LPC cepstrum coefficients per frame. */
+export const CEPSTRUM_LEN = 20;
+/** Hidden units of the network. */
+export const HIDDEN_LEN = 20;
+/** Mouth parameters (static/models/mouth.json). */
+export const MOUTH_LEN = 13;
+/** Key shapes a, i, u, e, o, closed. */
+export const KEY_COUNT = 6;
+/** Floats per frame record: rms, gate, vowel, level dB, mouth x13, cepstrum x20. */
+export const RECORD_LEN = 37;
+/** Largest input block per push, samples. */
+export const MAX_BLOCK = 8192;
+/** Most frame records one push returns. */
+export const MAX_FRAMES_PER_PUSH = 72;
+/** Weights format version. */
+export const WEIGHTS_VERSION = 1;
+/** Most analyzers per wasm instance. */
+export const MAX_INSTANCES = 16;
+/** Floats before the per-set errors in the enrolment result. */
+export const ENROL_RESULT_HEAD = 18;
+/** Weight (voiced frames) given to an enrolled profile's cepstral mean when it is loaded. */
+export const ENROLLED_MEAN_WEIGHT = 300;
+/** Key-shape names in index order. */
+export const VOWELS = Object.freeze(['a', 'i', 'u', 'e', 'o', 'closed']);
+/** The enrolment vowels in prompt order. */
+export const ENROL_VOWELS = Object.freeze(['a', 'i', 'u', 'e', 'o']);
+/** Record field offsets. */
+export const REC = Object.freeze({ RMS: 0, GATE: 1, VOWEL: 2, LEVEL_DB: 3, MOUTH: 4, CEPSTRUM: 4 + 13 });
+/** The ids accepted by `voice_constant`, in order, with the JS value each must equal. */
+export const CONSTANT_IDS = Object.freeze([
+  SAMPLE_RATE_HZ, FRAME_LEN, HOP_DEFAULT, LPC_ORDER, CEPSTRUM_LEN, HIDDEN_LEN, MOUTH_LEN,
+  KEY_COUNT, RECORD_LEN, MAX_BLOCK, MAX_FRAMES_PER_PUSH, WEIGHTS_VERSION, MAX_INSTANCES, ENROL_RESULT_HEAD,
+]);

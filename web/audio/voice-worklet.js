@@ -1,0 +1,109 @@
+/**
+ * AudioWorkletProcessor running the voice core on the microphone. Loaded with
+ * `audioContext.audioWorklet.addModule(...)`; created by VoiceCapture with processorOptions
+ * `{module: WebAssembly.Module, weights: ArrayBuffer, hop?: 512|256, profile?: ArrayBuffer}`.
+ * The module is compiled on the main thread (AudioWorkletGlobalScope has no fetch) and
+ * instantiated here synchronously. Each analysed frame is posted as MSG.FRAME.
+ * @module web/audio/voice-worklet
+ */
+import { VoiceCore } from './voice-core.js';
+import { ENROLLED_MEAN_WEIGHT, HOP_DEFAULT } from './voice-constants.js';
+import { MSG, PROCESSOR_NAME, errorMessage } from './worklet-messages.js';
+
+class VoiceProcessor extends AudioWorkletProcessor {
+  constructor(options) {
+    super();
+    const o = options.processorOptions ?? {};
+    this.hop = o.hop ?? HOP_DEFAULT;
+    this.enrolVowel = -1;
+    this.mono = new Float32Array(128);
+    this.samplesIn = 0;
+    this.startTime = -1;
+    try {
+      this.core = VoiceCore.fromModule(o.module, { sampleRateHz: sampleRate, hop: this.hop });
+      this.core.loadWeights(new Uint8Array(o.weights));
+      if (o.profile) this.loadProfile(o.profile);
+      this.port.postMessage({ type: MSG.READY, labels: this.core.labels(), sampleRateHz: sampleRate, hop: this.hop });
+    } catch (e) {
+      this.core = null;
+      this.port.postMessage(errorMessage(e, 'init'));
+    }
+    this.port.onmessage = (ev) => this.portOnMessage(ev.data);
+  }
+
+  loadProfile(buffer) {
+    this.core.loadWeights(new Uint8Array(buffer));
+    this.core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
+  }
+
+  portOnMessage(m) {
+    if (!this.core) return;
+    try {
+      switch (m.type) {
+        case MSG.ENROLL_BEGIN:
+          this.core.enrollBegin(m.vowel);
+          this.enrolVowel = m.vowel;
+          break;
+        case MSG.ENROLL_FINISH: {
+          this.core.enrollBegin(-1);
+          this.enrolVowel = -1;
+          const result = this.core.enrollFinish(m.finetuneSteps ?? 0);
+          const profile = this.core.exportActive();
+          this.core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
+          this.port.postMessage({ type: MSG.ENROLL_RESULT, result, profile: profile.buffer }, [profile.buffer]);
+          break;
+        }
+        case MSG.LOAD_PROFILE:
+          this.loadProfile(m.profile);
+          break;
+        case MSG.SELECT_SET:
+          this.core.select(m.index);
+          break;
+        case MSG.SET_SMOOTHING:
+          this.core.setSmoothing(m.alpha);
+          break;
+        case MSG.RESET:
+          this.core.reset();
+          this.samplesIn = 0;
+          this.startTime = -1;
+          break;
+        default:
+          break;
+      }
+    } catch (e) {
+      this.port.postMessage(errorMessage(e, m.type));
+    }
+  }
+
+  process(inputs) {
+    const input = inputs[0];
+    if (!this.core || !input || input.length === 0) return true;
+    const n = input[0].length;
+    if (this.mono.length < n) this.mono = new Float32Array(n);
+    const x = this.mono.subarray(0, n);
+    x.set(input[0]);
+    for (let c = 1; c < input.length; c++) for (let i = 0; i < n; i++) x[i] += input[c][i];
+    if (input.length > 1) for (let i = 0; i < n; i++) x[i] /= input.length;
+    // AudioContext time of the first sample analysed; currentTime is this block's start.
+    if (this.startTime < 0) this.startTime = currentTime - this.samplesIn / sampleRate;
+    this.samplesIn += n;
+    try {
+      let produced = 0;
+      this.core.push(x, (f) => {
+        f.captureTime = this.startTime + f.t;
+        this.port.postMessage({ type: MSG.FRAME, frame: f });
+        produced++;
+      });
+      if (produced > 0 && this.enrolVowel !== -1) {
+        this.port.postMessage({ type: MSG.ENROLL_PROGRESS, vowel: this.enrolVowel, frames: this.core.enrollCount(this.enrolVowel) });
+      }
+    } catch (e) {
+      // Report once and stop analysing rather than flood the port 375 times a second.
+      this.port.postMessage(errorMessage(e, 'process'));
+      this.core = null;
+    }
+    return true;
+  }
+}
+
+registerProcessor(PROCESSOR_NAME, VoiceProcessor);
