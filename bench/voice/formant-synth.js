@@ -7,21 +7,8 @@
  * @module bench/voice/formant-synth
  */
 
-/**
- * Seeded PRNG (mulberry32).
- * @param {number} seed
- * @returns {() => number} uniform [0, 1)
- */
-export function mulberry32(seed) {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+/** Seeded PRNG (mulberry32), shared with the app. */
+export { seededRandom as mulberry32 } from '../../web/world/seeded-random.js';
 
 /**
  * Synthesises one sustained vowel.
