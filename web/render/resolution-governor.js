@@ -7,10 +7,10 @@ export class ResolutionGovernor {
    * @param {object} [opts]
    * @param {number} [opts.targetFps=55] lower the resolution below this
    * @param {number} [opts.headroomFps=59] raise it above this
-   * @param {number} [opts.minScale=0.5] never below this fraction of the full resolution
+   * @param {number} [opts.minScale=0.4] never below this fraction of the full resolution
    * @param {number} [opts.windowMs=600] frame-rate measurement window
    */
-  constructor({ targetFps = 55, headroomFps = 59, minScale = 0.5, windowMs = 600 } = {}) {
+  constructor({ targetFps = 55, headroomFps = 59, minScale = 0.4, windowMs = 600 } = {}) {
     this.targetFps = targetFps;
     this.headroomFps = headroomFps;
     this.minScale = minScale;
