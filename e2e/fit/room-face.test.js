@@ -24,6 +24,12 @@ test('the fitted photo face appears on the avatar that others see in the room', 
   const saved = await waitForState(A.page, () => { const s = window.cyberspace.fit.state(); return (s.saved || s.error) && s; }, { timeoutMs: 30000 });
   assert.equal(saved.error, null);
 
+  // The AU editor previews her own face now.
+  await A.page.goto(`${server.url}/editor/`);
+  const ownFace = await waitForState(A.page, () => window.cyberspace?.editor && 'ownFace' in window.cyberspace.editor && window.cyberspace.editor.ownFace, { timeoutMs: 60000 });
+  assert.equal(ownFace, 'photo');
+  await screenshot(A.page, 'fit-19-editor-with-own-face');
+
   // Eileen stands at z = 0 facing +z; Bob 2.2 m in front of her, facing her.
   await A.page.goto(`${server.url}/r/faces?name=Eileen&x=0&z=0&heading=3.14159`);
   await waitForState(A.page, () => window.cyberspace?.state().connected);

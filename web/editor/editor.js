@@ -9,6 +9,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { loadStandardFace } from '../render/face/face-fields.js';
 import { createFaceAvatar } from '../render/face/face-avatar.js';
 import { createFaceTexture, FACE_TEXTURE_STYLES } from '../render/face/face-texture.js';
+import { loadProfileFaceParts } from '../fit/profile-avatar.js';
 import { createFaceStage } from '../render/face/face-preview.js';
 import { envelope, mouthFromKeyShapes, blendWithSpeech, mouthOpenness, addAus, createBlinker } from '../render/face/expression.js';
 import { balloonPose } from '../world/balloon-reaction.js';
@@ -57,8 +58,22 @@ async function main() {
   const balloon = new THREE.Mesh(new THREE.SphereGeometry(0.13, 32, 24), balloonMat);
   balloon.position.set(0, -0.2, -0.07);
   rig.add(balloon);
-  let texture = createFaceTexture(THREE, model, { style: 'neutral' });
-  const avatar = createFaceAvatar({ model, fields: face.fields, mouth, texture, shading: 'standard' });
+  // Your own face when this browser has a profile (the fitting tool, /fit/), else the standard one.
+  const profileId = localStorage.getItem('cyberspace.profileId');
+  let own = null;
+  if (profileId) {
+    try {
+      own = await loadProfileFaceParts({ THREE, standard: face, profileId });
+    } catch (e) {
+      status(`Your profile's face could not be loaded (${e.message}); showing the standard face.`);
+    }
+  }
+  let texture = own?.texture ?? createFaceTexture(THREE, model, { style: own?.style ?? 'neutral' });
+  const avatar = createFaceAvatar({
+    model, fields: own?.fields ?? face.fields, mouth, texture, shading: 'standard',
+    positions: own?.positions ?? undefined, uvs: own?.uvs ?? undefined,
+  });
+  window.cyberspace = { ...window.cyberspace, editor: { ...window.cyberspace?.editor, ownFace: own?.kind ?? null } };
   rig.add(avatar.object);
   // two views: the face at life size over a small balloon, or the whole avatar as others see it
   const faceHome = { position: avatar.object.position.clone(), scale: avatar.object.scale.clone(), rotation: avatar.object.rotation.clone() };
