@@ -85,6 +85,7 @@ export async function startRoomApp() {
     for (const id of removed) renderer.removeAvatar(id);
     for (const id of [...renderer.avatars.keys()]) if (id !== w.selfId) renderer.removeAvatar(id);
     renderer.addAvatar(w.selfId, name, true);
+    voice?.retainSpeakers(new Set(world.peers.keys()));
     loadProfile(w.selfId, conn.profileId);
     for (const p of world.peers.values()) {
       renderer.addAvatar(p.id, p.name, false);
@@ -140,7 +141,7 @@ export async function startRoomApp() {
   let voice = null;
   let voiceSetup = null;
   loadMouthModel().then((mouthModel) => {
-    voice = new VoiceSession({ conn, mouthModel });
+    voice = new VoiceSession({ conn, mouthModel, isPeer: (id) => world.peers.has(id) });
     voiceSetup = createVoiceSetup({
       root: document.getElementById('hud'),
       capture: () => (voice.micError ? null : voice.capture),

@@ -33,10 +33,13 @@ export class VoiceSession extends EventTarget {
    * @param {import('../net/room-connection.js').RoomConnection} opts.conn
    * @param {{rest:number[], keyShapes:object}} opts.mouthModel
    * @param {number} [opts.hearingRadiusM=25] must match the server's limit
+   * @param {(id:number) => boolean} [opts.isPeer] whether an id is someone in the room now: media
+   *   that arrives after its sender left is dropped instead of opening a new stream
    */
-  constructor({ conn, mouthModel, hearingRadiusM = 25 }) {
+  constructor({ conn, mouthModel, hearingRadiusM = 25, isPeer = () => true }) {
     super();
     this.conn = conn;
+    this.isPeer = isPeer;
     this.mouthModel = mouthModel;
     this.hearingRadiusM = hearingRadiusM;
     this.playback = new AudioContext({ latencyHint: 'interactive' });
@@ -157,12 +160,19 @@ export class VoiceSession extends EventTarget {
     return s;
   }
 
+  /** Closes the streams of everyone not in `ids` (after a re-join, ids are new). */
+  retainSpeakers(ids) {
+    for (const id of [...this.speakers.keys()]) if (!ids.has(id)) this.removeSpeaker(id);
+  }
+
   connOnAudio(id, payload) {
+    if (!this.isPeer(id)) return;
     const { captureSample, opus } = decodeAudio(payload);
     this.speaker(id).onAudio(captureSample, opus.slice());
   }
 
   connOnMouth(id, payload) {
+    if (!this.isPeer(id)) return;
     this.speaker(id).onMouth(decodeMouth(payload));
   }
 
