@@ -83,7 +83,9 @@ export class VoiceSession extends EventTarget {
       await this.sender.start();
       this.updateTransmitting();
     } catch (err) {
-      this.micError = err.name === 'NotAllowedError' ? 'microphone access was refused: others cannot hear you' : `microphone unavailable: ${err.message}`;
+      this.micError = err.name === 'NotAllowedError' ? 'microphone access was refused: others cannot hear you'
+        : err.name === 'NotFoundError' ? 'no microphone found: others cannot hear you (you still hear them)'
+          : `microphone unavailable (${err.message}): others cannot hear you`;
       console.warn(this.micError);
     }
     this.dispatchEvent(new Event('change'));
