@@ -92,13 +92,13 @@ export const EMOTIONS = {
     balloon: { scale: 1.05, scaleTimeS: 0.6, tint: '#ffd24a', tintAmount: 0.2, bounceAmplitudeM: 0.04, bounceHz: 1.6, swayPitchDeg: 10, swayRollDeg: 12, swayHz: 0.8, tiltForwardDeg: 0, shiverAmplitudeM: 0, shiverHz: 0, sinkM: 0 } },
   sadness: { key: 'F2', aus: { AU1: 0.9, AU4: 0.45, AU15: 0.85, AU17: 0.45, AU43: 0.2 },
     balloon: { scale: 0.86, scaleTimeS: 4.0, tint: '#4a64c8', tintAmount: 0.4, bounceAmplitudeM: 0, bounceHz: 0, swayPitchDeg: 0, swayRollDeg: 3, swayHz: 0.2, tiltForwardDeg: 16, shiverAmplitudeM: 0, shiverHz: 0, sinkM: 0.15 } },
-  anger: { key: 'F1', aus: { AU4: 1.0, AU5: 0.7, AU7: 0.7, AU9: 0.25, AU10: 0.55, AU16: 0.35, AU20: 0.3, AU23: 0.6, AU25: 0.45 },
+  anger: { key: 'F1', aus: { AU4: 1.0, AU5: 0.8, AU7: 0.8, AU23: 1.0, AU24: 0.8, AU17: 0.4 },
     balloon: { scale: 1.4, scaleTimeS: 3.0, tint: '#e01e1e', tintAmount: 0.85, bounceAmplitudeM: 0, bounceHz: 0, swayPitchDeg: 0, swayRollDeg: 0, swayHz: 0, tiltForwardDeg: 6, shiverAmplitudeM: 0.006, shiverHz: 9, sinkM: 0 } },
-  disgust: { key: 'F4', aus: { AU9: 1.0, AU10: 0.45, AU4: 0.35, AU6: 0.6, AU7: 0.5, AU15: 0.7, AU17: 0.7 },
+  disgust: { key: 'F4', aus: { AU9: 1.0, AU10: 0.9, AU4: 0.3, AU6: 0.5, AU7: 0.4, AU15: 0.8, AU17: 0.6, AU25: 0.3 },
     balloon: { scale: 0.94, scaleTimeS: 0.8, tint: '#7aa83a', tintAmount: 0.45, bounceAmplitudeM: 0, bounceHz: 0, swayPitchDeg: 0, swayRollDeg: 0, swayHz: 0, tiltForwardDeg: -12, yawAwayDeg: 25, shiverAmplitudeM: 0, shiverHz: 0, sinkM: 0 } },
   surprise: { key: 'F5', aus: { AU1: 1.0, AU2: 1.0, AU5: 0.9, AU25: 0.6, AU26: 0.8 },
     balloon: { scale: 1.06, scaleTimeS: 0.15, tint: '#ffffff', tintAmount: 0.15, bounceAmplitudeM: 0.35, bounceHz: 2.6, swayPitchDeg: 0, swayRollDeg: 0, swayHz: 0, tiltForwardDeg: -5, shiverAmplitudeM: 0, shiverHz: 0, sinkM: 0 } },
-  fear: { key: 'F6', aus: { AU1: 0.9, AU2: 0.6, AU4: 0.55, AU5: 1.0, AU7: 0.35, AU20: 0.85, AU25: 0.6, AU26: 0.35 },
+  fear: { key: 'F6', aus: { AU1: 1.0, AU2: 0.5, AU4: 0.8, AU5: 1.0, AU7: 0.3, AU20: 1.0, AU25: 0.7, AU26: 0.2 },
     balloon: { scale: 0.8, scaleTimeS: 0.4, tint: '#b8d0ea', tintAmount: 0.45, bounceAmplitudeM: 0, bounceHz: 0, swayPitchDeg: 0, swayRollDeg: 0, swayHz: 0, tiltForwardDeg: -8, shiverAmplitudeM: 0.02, shiverHz: 13, sinkM: 0.05 } },
 };
 
