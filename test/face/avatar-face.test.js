@@ -1,20 +1,12 @@
 // AvatarFace: the per-avatar facade the room client uses (no WebGL needed).
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
-import { dirname, join } from 'node:path';
 import * as THREE from 'three';
-import { loadFaceWasm } from '../../web/render/face/face-wasm.js';
-import { computeFaceFields } from '../../web/render/face/face-fields.js';
 import { AvatarFace } from '../../web/render/face/avatar-face.js';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const load = (f) => JSON.parse(readFileSync(join(ROOT, 'static/models', f), 'utf8'));
-const model = load('face-model.json');
-const au = load('au.json');
-const wasm = await loadFaceWasm(readFileSync(join(ROOT, 'static/wasm/face.wasm')));
-const face = { model, au, mouth: load('mouth.json'), emotions: load('emotions.json'), fields: computeFaceFields({ wasm, model, au }) };
+import { model, au, mouth, emotions, fields } from './standard-face.js';
+
+const face = { model, au, mouth, emotions, fields };
 
 test('emotion rises smoothly, holds, releases; speech mouth is sanitised; state reports it', () => {
   const f = new AvatarFace({ THREE, face, texture: new THREE.Texture(), seed: 3, balloon: { radiusM: 0.55, scale: [0.92, 1.08, 0.92] } });

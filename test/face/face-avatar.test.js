@@ -2,21 +2,11 @@
 // and the CPU deformation path giving the same positions as summing the fields.
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
-import { dirname, join } from 'node:path';
 import * as THREE from 'three';
-import { loadFaceWasm } from '../../web/render/face/face-wasm.js';
-import { computeFaceFields } from '../../web/render/face/face-fields.js';
 import { createFaceAvatar } from '../../web/render/face/face-avatar.js';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const load = (f) => JSON.parse(readFileSync(join(ROOT, 'static/models', f), 'utf8'));
-const model = load('face-model.json');
-const au = load('au.json');
-const mouth = load('mouth.json');
-const wasm = await loadFaceWasm(readFileSync(join(ROOT, 'static/wasm/face.wasm')));
-const fields = computeFaceFields({ wasm, model, au });
+import { model, mouth, fields } from './standard-face.js';
+
 const make = (deform) => createFaceAvatar({ model, fields, mouth, texture: new THREE.Texture(), deform });
 
 test('morph targets: 20 AUs, 13 mouth parameters, 2 gaze, in that order', () => {

@@ -2,20 +2,11 @@
 // shapes reproduced at the control points, personal models normalised by face size.
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
-import { dirname, join } from 'node:path';
-import { loadFaceWasm } from '../../web/render/face/face-wasm.js';
 import { computeFaceFields } from '../../web/render/face/face-fields.js';
 import { buildRigBlob, RIG_HEADER_BYTES } from '../../web/render/face/rig-blob.js';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const load = (f) => JSON.parse(readFileSync(join(ROOT, 'static/models', f), 'utf8'));
-const model = load('face-model.json');
-const au = load('au.json');
-const mouth = load('mouth.json');
-const wasm = await loadFaceWasm(readFileSync(join(ROOT, 'static/wasm/face.wasm')));
-const fields = computeFaceFields({ wasm, model, au });
+import { model, au, mouth, wasm, fields, loadModelFile as load } from './standard-face.js';
+
 const N = model.counts.vertices;
 
 function deform({ aus = {}, mouthValues = mouth.keyShapes.closed }) {
