@@ -62,6 +62,9 @@ class VoiceProcessor extends AudioWorkletProcessor {
         case MSG.SET_SMOOTHING:
           this.core.setSmoothing(m.alpha);
           break;
+        case MSG.FRAME_PORT:
+          this.framePort = m.port;
+          break;
         case MSG.RESET:
           this.core.reset();
           this.samplesIn = 0;
@@ -92,6 +95,8 @@ class VoiceProcessor extends AudioWorkletProcessor {
       this.core.push(x, (f) => {
         f.captureTime = this.startTime + f.t;
         this.port.postMessage({ type: MSG.FRAME, frame: f });
+        // The media worker gets the frame straight from the audio thread, to send with the voice.
+        this.framePort?.postMessage({ captureTime: f.captureTime, mouth: f.mouth, vowel: f.vowel, levelDb: f.levelDb, gate: f.gate });
         produced++;
       });
       if (produced > 0 && this.enrolVowel !== -1) {

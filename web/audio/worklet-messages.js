@@ -22,6 +22,8 @@ export const MSG = Object.freeze({
   SET_SMOOTHING: 'voice:set-smoothing',
   /** {type} clear signal history */
   RESET: 'voice:reset',
+  /** {type, port: MessagePort} also post each frame's {captureTime, mouth, vowel, levelDb, gate} there */
+  FRAME_PORT: 'voice:frame-port',
   // worklet -> main
   /** {type, labels: string[], sampleRateHz, hop} */
   READY: 'voice:ready',
