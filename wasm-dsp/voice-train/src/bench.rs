@@ -57,7 +57,7 @@ fn main() {
     let frontend_us = per(&mut || {
         let mut fe = voice::FrontEnd::new(512);
         let mut n = 0;
-        fe.process(&x16, |_| n += 1);
+        fe.process(&x16, |_, _| n += 1);
         n
     });
     let net = bank.sets[0].clone();

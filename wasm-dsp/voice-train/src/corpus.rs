@@ -429,7 +429,7 @@ fn frames(audio: &[f32], keys: &[Key]) -> Session {
     let mut fe = FrontEnd::new(TRAIN_HOP);
     let mut raw: Vec<([f32; CEPSTRUM_LEN], [f32; MOUTH_LEN], u8)> = Vec::new();
     let mut k = 0usize;
-    fe.process(audio, |f| {
+    fe.process(audio, |f, _| {
         let centre = (k * TRAIN_HOP + 256) as f64 / FS;
         // A frame counts as a steady vowel only if its whole span is inside the vowel.
         let (m, l) = target_at(keys, centre);
@@ -482,7 +482,7 @@ pub fn noise_samples(
     }
     let mut fe = FrontEnd::new(TRAIN_HOP);
     let mut out = Vec::new();
-    fe.process(&x, |f| {
+    fe.process(&x, |f, _| {
         out.push(Sample {
             x: core::array::from_fn(|i| f.cepstrum[i] - mean[i]),
             target: keys[KEY_CLOSED],

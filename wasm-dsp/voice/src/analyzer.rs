@@ -206,7 +206,7 @@ impl Analyzer {
         self.resampler.process(input, &mut self.resampled);
         self.features.clear();
         let feats = &mut self.features;
-        self.frontend.process(&self.resampled, |f| feats.push(*f));
+        self.frontend.process(&self.resampled, |f, _| feats.push(*f));
         for i in 0..self.features.len() {
             let f = self.features[i];
             frames.push(self.frame(&f, &keys));

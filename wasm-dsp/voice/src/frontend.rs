@@ -5,6 +5,7 @@
 
 use crate::consts::{CEPSTRUM_LEN, FRAME_LEN, LPC_ORDER, PREEMPHASIS, WHITE_NOISE_CORRECTION};
 use crate::mathf::{cos, db10, dot, sqrt};
+use crate::simd::F32x4;
 
 /// Features of one analysis frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,15 +18,29 @@ pub struct Features {
     pub level_db: f32,
 }
 
-/// Frames a 16 kHz stream and computes [`Features`] every `hop` samples.
+/// Samples of history kept: three frames and the one sample before them (the pre-emphasis
+/// state). When it is full, the newest frame and the sample before it move to the front.
+const HIST_LEN: usize = 3 * FRAME_LEN + 1;
+/// Lags computed per autocorrelation block (two blocks give r[0..16]; r[16] separately).
+const LAG_BLOCK: usize = 8;
+/// Zeros after the windowed frame, so that every lag read stays inside the work buffer.
+const WORK_PAD: usize = LPC_ORDER;
+
+/// Frames a 16 kHz stream and computes [`Features`] every `hop` samples; it can also analyse the
+/// newest 512 samples on demand ([`FrontEnd::analyse_now`], the onset frame) and restart its hop
+/// schedule from there.
 pub struct FrontEnd {
     hop: usize,
     window: [f32; FRAME_LEN],
-    raw: [f32; FRAME_LEN],
-    emph: [f32; FRAME_LEN],
-    filled: usize,
-    prev: f32,
-    work: [f32; FRAME_LEN],
+    /// Input history; `hist[len - 1]` is the newest sample. Starts with one zero: the
+    /// pre-emphasis state before the first sample.
+    hist: [f32; HIST_LEN],
+    len: usize,
+    /// Samples still needed before the next scheduled frame.
+    due: usize,
+    /// 16 kHz samples consumed since creation or reset.
+    pos: u64,
+    work: [f32; FRAME_LEN + WORK_PAD],
 }
 
 impl FrontEnd {
@@ -39,11 +54,11 @@ impl FrontEnd {
         FrontEnd {
             hop,
             window,
-            raw: [0.0; FRAME_LEN],
-            emph: [0.0; FRAME_LEN],
-            filled: 0,
-            prev: 0.0,
-            work: [0.0; FRAME_LEN],
+            hist: [0.0; HIST_LEN],
+            len: 1,
+            due: FRAME_LEN,
+            pos: 0,
+            work: [0.0; FRAME_LEN + WORK_PAD],
         }
     }
 
@@ -52,55 +67,144 @@ impl FrontEnd {
         self.hop
     }
 
+    /// 16 kHz samples consumed since creation or reset; a frame emitted now ends here.
+    pub fn position(&self) -> u64 {
+        self.pos
+    }
+
     /// Forgets all history (pre-emphasis state and partial frame).
     pub fn reset(&mut self) {
-        self.filled = 0;
-        self.prev = 0.0;
+        self.hist[0] = 0.0;
+        self.len = 1;
+        self.due = FRAME_LEN;
+        self.pos = 0;
     }
 
-    /// Feeds 16 kHz samples; calls `on_frame` for every completed frame.
-    pub fn process<F: FnMut(&Features)>(&mut self, input: &[f32], mut on_frame: F) {
+    /// Feeds 16 kHz samples; calls `on_frame` for every completed frame with its features and
+    /// its end position (see [`FrontEnd::position`]; the window centre is `end - 256`).
+    pub fn process<F: FnMut(&Features, u64)>(&mut self, input: &[f32], mut on_frame: F) {
         let mut rest = input;
         while !rest.is_empty() {
-            let take = (FRAME_LEN - self.filled).min(rest.len());
+            if self.len == HIST_LEN {
+                // Keep the newest frame and the sample before it.
+                self.hist.copy_within(HIST_LEN - FRAME_LEN - 1.., 0);
+                self.len = FRAME_LEN + 1;
+            }
+            let take = self.due.min(rest.len()).min(HIST_LEN - self.len);
             let (chunk, tail) = rest.split_at(take);
             rest = tail;
-            let raw = &mut self.raw[self.filled..self.filled + take];
-            let emph = &mut self.emph[self.filled..self.filled + take];
-            let mut prev = self.prev;
-            for i in 0..take {
-                let x = if chunk[i].is_finite() { chunk[i] } else { 0.0 };
-                raw[i] = x;
-                emph[i] = x - PREEMPHASIS * prev;
-                prev = x;
+            let dst = &mut self.hist[self.len..self.len + take];
+            let whole = take / 4 * 4;
+            let mut i = 0;
+            while i < whole {
+                F32x4::load(chunk, i).finite_or_zero().store(dst, i);
+                i += 4;
             }
-            self.prev = prev;
-            self.filled += take;
-            if self.filled == FRAME_LEN {
-                let f = self.analyse();
-                on_frame(&f);
-                self.raw.copy_within(self.hop.., 0);
-                self.emph.copy_within(self.hop.., 0);
-                self.filled = FRAME_LEN - self.hop;
+            for i in whole..take {
+                dst[i] = if chunk[i].is_finite() { chunk[i] } else { 0.0 };
+            }
+            self.len += take;
+            self.pos += take as u64;
+            self.due -= take;
+            if self.due == 0 {
+                let f = self.analyse_now();
+                on_frame(&f, self.pos);
             }
         }
     }
 
-    fn analyse(&mut self) -> Features {
-        let ms = dot(&self.raw, &self.raw) as f64 / FRAME_LEN as f64;
-        for i in 0..FRAME_LEN {
-            self.work[i] = self.emph[i] * self.window[i];
+    /// Whether the newest 512 samples exist (false only before the first frame after a reset).
+    pub fn has_frame(&self) -> bool {
+        self.pos >= FRAME_LEN as u64
+    }
+
+    /// Mean square of the newest `n` samples (`n` at most 512 and at most [`FrontEnd::position`]).
+    pub fn recent_mean_square(&self, n: usize) -> f64 {
+        let n = n.min(FRAME_LEN).min(self.len - 1).max(1);
+        let x = &self.hist[self.len - n..self.len];
+        dot(x, x) as f64 / n as f64
+    }
+
+    /// Analyses the newest 512 samples now (zeros before the first sample) and restarts the hop
+    /// schedule: the next scheduled frame ends `hop` samples from here.
+    pub fn analyse_now(&mut self) -> Features {
+        self.due = self.hop;
+        if self.len < FRAME_LEN + 1 {
+            // Fewer than 512 samples since the last reset: left-pad with the zero history.
+            let n = self.len;
+            self.hist.copy_within(0..n, FRAME_LEN + 1 - n);
+            self.hist[..FRAME_LEN + 1 - n].fill(0.0);
+            self.len = FRAME_LEN + 1;
         }
-        let mut r = [0.0f64; LPC_ORDER + 1];
-        for (k, rk) in r.iter_mut().enumerate() {
-            *rk = dot(&self.work[k..], &self.work[..FRAME_LEN - k]) as f64;
+        let start = self.len - FRAME_LEN - 1;
+        let frame = &self.hist[start..self.len];
+        let ms = dot(&frame[1..], &frame[1..]) as f64 / FRAME_LEN as f64;
+        // Pre-emphasis (x[n] - 0.97 x[n-1], the sample before the frame carried in) and window.
+        let pre = F32x4::splat(PREEMPHASIS);
+        let mut i = 0;
+        while i < FRAME_LEN {
+            let x = F32x4::load(frame, i + 1);
+            let prev = F32x4::load(frame, i);
+            x.sub(pre.mul(prev))
+                .mul(F32x4::load(&self.window, i))
+                .store(&mut self.work, i);
+            i += 4;
         }
         Features {
-            cepstrum: lpc_cepstrum(&r),
+            cepstrum: lpc_cepstrum(&autocorrelation(&self.work)),
             rms: sqrt(ms) as f32,
             level_db: if ms > 1e-12 { db10(ms) as f32 } else { -120.0 },
         }
     }
+}
+
+/// Autocorrelation r[0..=16] of the windowed frame `w[..512]` (followed by zeros).
+///
+/// Lags in blocks of eight (0..8, 8..16) share one load of `w[i..i + 4]`; of the eight shifted
+/// vectors of one step, the first four are the last four of the previous step, so each step
+/// loads five vectors for 32 products. Lag 16 is a plain dot product. Summation order per lag:
+/// four lane sums over `i` (step 4), then `(l0 + l1) + (l2 + l3)`.
+fn autocorrelation(w: &[f32; FRAME_LEN + WORK_PAD]) -> [f64; LPC_ORDER + 1] {
+    let mut r = [0.0f64; LPC_ORDER + 1];
+    for k0 in [0, LAG_BLOCK] {
+        let z = F32x4::zero();
+        let (mut c0, mut c1, mut c2, mut c3, mut c4, mut c5, mut c6, mut c7) =
+            (z, z, z, z, z, z, z, z);
+        let (mut b0, mut b1, mut b2, mut b3) = (
+            F32x4::load(w, k0),
+            F32x4::load(w, k0 + 1),
+            F32x4::load(w, k0 + 2),
+            F32x4::load(w, k0 + 3),
+        );
+        let mut i = 0;
+        while i < FRAME_LEN {
+            // SAFETY: i + k0 + 7 + 4 <= 508 + 8 + 11 <= 512 + WORK_PAD, the work length.
+            let (a, b4, b5, b6, b7) = unsafe {
+                (
+                    F32x4::load_unchecked(w, i),
+                    F32x4::load_unchecked(w, i + k0 + 4),
+                    F32x4::load_unchecked(w, i + k0 + 5),
+                    F32x4::load_unchecked(w, i + k0 + 6),
+                    F32x4::load_unchecked(w, i + k0 + 7),
+                )
+            };
+            c0 = c0.mul_add(a, b0);
+            c1 = c1.mul_add(a, b1);
+            c2 = c2.mul_add(a, b2);
+            c3 = c3.mul_add(a, b3);
+            c4 = c4.mul_add(a, b4);
+            c5 = c5.mul_add(a, b5);
+            c6 = c6.mul_add(a, b6);
+            c7 = c7.mul_add(a, b7);
+            (b0, b1, b2, b3) = (b4, b5, b6, b7);
+            i += 4;
+        }
+        for (d, c) in [c0, c1, c2, c3, c4, c5, c6, c7].into_iter().enumerate() {
+            r[k0 + d] = c.sum() as f64;
+        }
+    }
+    r[LPC_ORDER] = dot(&w[..FRAME_LEN], &w[LPC_ORDER..LPC_ORDER + FRAME_LEN]) as f64;
+    r
 }
 
 /// LPC cepstrum c1..c20 from autocorrelation r[0..=16]. Returns zeros for a silent frame
@@ -111,14 +215,24 @@ pub fn lpc_cepstrum(r: &[f64; LPC_ORDER + 1]) -> [f32; CEPSTRUM_LEN] {
         return c;
     }
     let a = levinson(r);
+    // c_n = -a_n - (1/n) sum_{k} k c_k a_{n-k}: one division per coefficient.
     let mut cc = [0.0f64; CEPSTRUM_LEN + 1];
     for n in 1..=CEPSTRUM_LEN {
-        let mut acc = if n <= LPC_ORDER { -a[n] } else { 0.0 };
         let kmin = if n > LPC_ORDER { n - LPC_ORDER } else { 1 };
-        for k in kmin..n {
-            acc -= (k as f64 / n as f64) * cc[k] * a[n - k];
+        // Two accumulators, as in `levinson`.
+        let (mut s0, mut s1) = (0.0, 0.0);
+        let mut k = kmin;
+        while k + 1 < n {
+            s0 += k as f64 * cc[k] * a[n - k];
+            s1 += (k + 1) as f64 * cc[k + 1] * a[n - k - 1];
+            k += 2;
         }
-        cc[n] = acc;
+        if k < n {
+            s0 += k as f64 * cc[k] * a[n - k];
+        }
+        let sum = s0 + s1;
+        let an = if n <= LPC_ORDER { a[n] } else { 0.0 };
+        cc[n] = -an - sum / n as f64;
     }
     for n in 0..CEPSTRUM_LEN {
         c[n] = cc[n + 1] as f32;
@@ -127,23 +241,35 @@ pub fn lpc_cepstrum(r: &[f64; LPC_ORDER + 1]) -> [f32; CEPSTRUM_LEN] {
 }
 
 /// Levinson-Durbin: predictor a[0..=16] with a[0] = 1 and A(z) = 1 + sum a_k z^-k.
+///
+/// The inner sums use two accumulators (even and odd j) so that the f64 additions of one order
+/// are not a single dependency chain; the predictor update is done in place, pairwise.
 pub fn levinson(r: &[f64; LPC_ORDER + 1]) -> [f64; LPC_ORDER + 1] {
     let mut a = [0.0f64; LPC_ORDER + 1];
-    let mut tmp = [0.0f64; LPC_ORDER + 1];
     a[0] = 1.0;
     let mut err = r[0] * (1.0 + WHITE_NOISE_CORRECTION);
     for i in 1..=LPC_ORDER {
-        let mut acc = r[i];
-        for j in 1..i {
-            acc += a[j] * r[i - j];
+        let (mut s0, mut s1) = (r[i], 0.0);
+        let mut j = 1;
+        while j + 1 < i {
+            s0 += a[j] * r[i - j];
+            s1 += a[j + 1] * r[i - j - 1];
+            j += 2;
         }
-        let k = -acc / err;
+        if j < i {
+            s0 += a[j] * r[i - j];
+        }
+        let k = -(s0 + s1) / err;
         if !(k.abs() < 1.0) || !(err > 0.0) {
             break;
         }
-        tmp[..i].copy_from_slice(&a[..i]);
-        for j in 1..i {
-            a[j] = tmp[j] + k * tmp[i - j];
+        for j in 1..=(i - 1) / 2 {
+            let (lo, hi) = (a[j], a[i - j]);
+            a[j] = lo + k * hi;
+            a[i - j] = hi + k * lo;
+        }
+        if i % 2 == 0 {
+            a[i / 2] += k * a[i / 2];
         }
         a[i] = k;
         err *= 1.0 - k * k;
@@ -179,7 +305,7 @@ mod tests {
     fn silence_gives_zero_cepstrum_and_floor_level() {
         let mut fe = FrontEnd::new(512);
         let mut got = Vec::new();
-        fe.process(&[0.0; 1024], |f| got.push(*f));
+        fe.process(&[0.0; 1024], |f, _| got.push(*f));
         assert_eq!(got.len(), 2);
         assert_eq!(got[0].cepstrum, [0.0; CEPSTRUM_LEN]);
         assert_eq!(got[0].level_db, -120.0);

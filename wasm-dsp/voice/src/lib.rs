@@ -25,6 +25,7 @@ pub mod frontend;
 pub mod mathf;
 pub mod mlp;
 pub mod resample;
+pub mod simd;
 pub mod vad;
 #[cfg(target_arch = "wasm32")]
 mod wasm_rt;

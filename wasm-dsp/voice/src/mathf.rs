@@ -1,6 +1,8 @@
 //! Elementary functions written with basic IEEE operations only, so that native training and the
 //! wasm runtime compute bit-identical results (and no libm is linked into the worklet module).
 
+use crate::simd::F32x4;
+
 /// Natural logarithm for `x > 0` (returns -1e30 for `x <= 0`); absolute error below 2e-7.
 #[inline(never)]
 pub fn ln(x: f64) -> f64 {
@@ -180,58 +182,34 @@ pub fn bessel_i0(x: f64) -> f64 {
     sum
 }
 
-/// Dot product with eight interleaved accumulators (two SIMD vectors), combined pairwise, then
-/// the tail. The summation order is fixed so that the wasm SIMD path and the scalar path give
-/// bit-identical results. Always inlined: at opt-level "s" an out-of-line call per 40-tap
-/// resampler output was 5x slower.
+/// Dot product with eight interleaved accumulators (two [`F32x4`]), combined pairwise, then
+/// the tail into lane `i % 4`. The summation order is fixed, and the same on every target (see
+/// `simd.rs`). Always inlined: at opt-level "s" an out-of-line call per network row is slow.
 #[inline(always)]
 pub fn dot(a: &[f32], b: &[f32]) -> f32 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     let chunks = n / 8;
-    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-    let mut acc = {
-        use core::arch::wasm32::*;
-        let mut v0 = f32x4_splat(0.0);
-        let mut v1 = f32x4_splat(0.0);
-        for i in 0..chunks {
-            // SAFETY: i*8+7 < n, both slices hold n elements; v128_load has no alignment need.
-            unsafe {
-                let pa = a.as_ptr().add(i * 8);
-                let pb = b.as_ptr().add(i * 8);
-                v0 = f32x4_add(
-                    v0,
-                    f32x4_mul(v128_load(pa as *const v128), v128_load(pb as *const v128)),
-                );
-                v1 = f32x4_add(
-                    v1,
-                    f32x4_mul(
-                        v128_load(pa.add(4) as *const v128),
-                        v128_load(pb.add(4) as *const v128),
-                    ),
-                );
-            }
+    let mut v0 = F32x4::zero();
+    let mut v1 = F32x4::zero();
+    for i in 0..chunks {
+        // SAFETY: i * 8 + 8 <= n, the length of both slices.
+        unsafe {
+            let (a0, b0) = (F32x4::load_unchecked(a, i * 8), F32x4::load_unchecked(b, i * 8));
+            let (a1, b1) = (F32x4::load_unchecked(a, i * 8 + 4), F32x4::load_unchecked(b, i * 8 + 4));
+            v0 = v0.mul_add(a0, b0);
+            v1 = v1.mul_add(a1, b1);
         }
-        let v = f32x4_add(v0, v1);
-        [
-            f32x4_extract_lane::<0>(v),
-            f32x4_extract_lane::<1>(v),
-            f32x4_extract_lane::<2>(v),
-            f32x4_extract_lane::<3>(v),
-        ]
-    };
-    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
-    let mut acc = {
-        let mut v = [0.0f32; 8];
-        for (ca, cb) in a.chunks_exact(8).zip(b.chunks_exact(8)) {
-            for j in 0..8 {
-                v[j] += ca[j] * cb[j];
-            }
-        }
-        [v[0] + v[4], v[1] + v[5], v[2] + v[6], v[3] + v[7]]
-    };
-    for i in chunks * 8..n {
-        acc[i & 3] += a[i] * b[i];
+    }
+    let mut v = v0.add(v1);
+    let mut i = chunks * 8;
+    if n - i >= 4 {
+        v = v.mul_add(F32x4::load(a, i), F32x4::load(b, i));
+        i += 4;
+    }
+    let mut acc = v.to_array();
+    for k in i..n {
+        acc[k & 3] += a[k] * b[k];
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
 }

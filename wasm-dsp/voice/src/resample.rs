@@ -8,14 +8,15 @@
 
 use crate::consts::{MAX_BLOCK, MAX_PHASES, MAX_RATE_HZ, MIN_RATE_HZ, SAMPLE_RATE_HZ};
 use crate::error::VoiceError;
-use crate::mathf::{bessel_i0, ceil, dot, sin, sqrt};
+use crate::mathf::{bessel_i0, ceil, sin, sqrt};
+use crate::simd::F32x4;
 use alloc::vec;
 use alloc::vec::Vec;
 
 /// Passband edge as a fraction of the output Nyquist frequency.
 pub const ROLLOFF: f64 = 0.9;
 /// Zero crossings of the sinc on each side of the centre.
-pub const ZERO_CROSSINGS: f64 = 6.0;
+pub const ZERO_CROSSINGS: f64 = 4.0;
 /// Kaiser window shape parameter.
 pub const KAISER_BETA: f64 = 7.0;
 
@@ -119,6 +120,11 @@ impl Resampler {
     }
 
     /// Resamples `input`, appending the 16 kHz output to `out`. Returns the number appended.
+    ///
+    /// Outputs are computed four at a time: four independent [`F32x4`] accumulators (one per
+    /// output, each over its own phase's taps) and one transposed horizontal sum, so that no
+    /// output pays for its own reduction. Each output's arithmetic is the same whether it is
+    /// computed in a group of four or alone, so block sizes do not change a bit of the output.
     pub fn process(&mut self, input: &[f32], out: &mut Vec<f32>) -> usize {
         if self.taps == 0 {
             out.extend_from_slice(input);
@@ -127,26 +133,84 @@ impl Resampler {
         self.buf.extend_from_slice(input);
         let before = out.len();
         let stride = self.taps;
-        let end = self.buf_start + self.buf.len() as u64;
         let lead = self.lead as u64;
-        loop {
-            // Taps cover input indices next_int - lead .. next_int - lead + stride - 1 (padded taps
-            // read zeros from the table, but the samples must still exist).
-            let first = self.next_int - lead;
-            if first + stride as u64 > end {
-                break;
-            }
-            let off = (first - self.buf_start) as usize;
-            let p = self.next_phase as usize;
-            let y = dot(
-                &self.buf[off..off + stride],
-                &self.table[p * stride..p * stride + stride],
-            );
-            out.push(y);
-            let ph = self.next_phase + self.down;
-            self.next_int += (ph / self.up) as u64;
-            self.next_phase = ph % self.up;
+        let (up, down) = (self.up as u64, self.down as u64);
+        let (step_int, step_frac) = (down / up, down % up);
+        // Output n sits at input index next_int + floor((next_phase + n * down) / up); it can be
+        // computed once its taps are all present (the padded taps read zeros from the table, but
+        // the samples must still exist): index - lead + stride <= end. Closed form of the count:
+        let end = self.buf_start + self.buf.len() as u64;
+        let last = (end + lead).checked_sub(stride as u64 + self.next_int);
+        let count = match last {
+            Some(d) => (((d + 1) * up - self.next_phase as u64 + down - 1) / down) as usize,
+            None => 0,
+        };
+        out.resize(before + count, 0.0);
+        let dst = &mut out[before..];
+        let buf = &self.buf[..];
+        let table = &self.table[..];
+        let base = self.buf_start + lead;
+        let (mut int, mut phase) = (self.next_int, self.next_phase as u64);
+        // Input offset and table offset of the next output; advances to the one after it.
+        macro_rules! next {
+            () => {{
+                let at = ((int - base) as usize, phase as usize * stride);
+                int += step_int;
+                phase += step_frac;
+                if phase >= up {
+                    phase -= up;
+                    int += 1;
+                }
+                at
+            }};
         }
+        // Every output read below lies inside `buf` and `table` (by the count above); one
+        // checked slice per output, unchecked loads inside.
+        let groups = count / 4;
+        if self.up == 1 && self.down == 3 && stride == TAPS_44_48 {
+            // 48 kHz: every output uses phase 0, so the seven tap vectors stay in registers,
+            // and output p of a group starts 3p samples after output 0: one base, constant offsets.
+            let h: &[f32; TAPS_44_48] = table[..TAPS_44_48].try_into().unwrap_or(&[0.0; TAPS_44_48]);
+            let hv: [F32x4; 7] = core::array::from_fn(|j| F32x4::load(h, 4 * j));
+            for g in 0..groups {
+                let o0 = next!().0;
+                for _ in 1..4 {
+                    next!();
+                }
+                let x: &[f32; 9 + TAPS_44_48] = match buf[o0..o0 + 9 + TAPS_44_48].try_into() {
+                    Ok(x) => x,
+                    Err(_) => unreachable!(),
+                };
+                decim3_group(x, &hv).store(dst, g * 4);
+            }
+        } else {
+            for g in 0..groups {
+                let (o0, o1, o2, o3) = (next!(), next!(), next!(), next!());
+                let (x0, h0) = (&buf[o0.0..o0.0 + stride], &table[o0.1..o0.1 + stride]);
+                let (x1, h1) = (&buf[o1.0..o1.0 + stride], &table[o1.1..o1.1 + stride]);
+                let (x2, h2) = (&buf[o2.0..o2.0 + stride], &table[o2.1..o2.1 + stride]);
+                let (x3, h3) = (&buf[o3.0..o3.0 + stride], &table[o3.1..o3.1 + stride]);
+                let y = group_any([x0, x1, x2, x3], [h0, h1, h2, h3]);
+                y.store(dst, g * 4);
+            }
+        }
+        for d in dst[count / 4 * 4..].iter_mut() {
+            let o = next!();
+            let (x, h) = (&buf[o.0..o.0 + stride], &table[o.1..o.1 + stride]);
+            let mut a = F32x4::zero();
+            let mut j = 0;
+            while j < stride {
+                // SAFETY: as above.
+                unsafe {
+                    a = a.mul_add(F32x4::load_unchecked(x, j), F32x4::load_unchecked(h, j));
+                }
+                j += 4;
+            }
+            *d = a.sum();
+        }
+        let (next_int, next_phase) = (int, phase as u32);
+        self.next_int = next_int;
+        self.next_phase = next_phase;
         // Drop input no longer needed.
         let keep_from = self.next_int - lead;
         if keep_from > self.buf_start {
@@ -157,6 +221,49 @@ impl Resampler {
         }
         out.len() - before
     }
+}
+
+/// Padded taps per phase at 48 kHz input (27 non-zero taps), whose decimator is unrolled.
+const TAPS_44_48: usize = 28;
+
+/// Four outputs, any phases and any padded tap count: `x[p]` and `h[p]` are output p's input
+/// window and taps (all eight of the same length, a multiple of 4). Lane p of the result is output p, summed
+/// over j in order and then `(l0 + l1) + (l2 + l3)`, like a single output.
+#[inline(always)]
+fn group_any(x: [&[f32]; 4], h: [&[f32]; 4]) -> F32x4 {
+    let n = x[0].len();
+    let ([x0, x1, x2, x3], [h0, h1, h2, h3]) = (x, h);
+    let z = F32x4::zero();
+    let (mut a0, mut a1, mut a2, mut a3) = (z, z, z, z);
+    let mut j = 0;
+    while j < n {
+        // SAFETY: the caller passes eight slices of the same length n, a multiple of 4 > j.
+        unsafe {
+            a0 = a0.mul_add(F32x4::load_unchecked(x0, j), F32x4::load_unchecked(h0, j));
+            a1 = a1.mul_add(F32x4::load_unchecked(x1, j), F32x4::load_unchecked(h1, j));
+            a2 = a2.mul_add(F32x4::load_unchecked(x2, j), F32x4::load_unchecked(h2, j));
+            a3 = a3.mul_add(F32x4::load_unchecked(x3, j), F32x4::load_unchecked(h3, j));
+        }
+        j += 4;
+    }
+    F32x4::sums4(a0, a1, a2, a3)
+}
+
+/// Four consecutive outputs of the 48 kHz (factor 3) decimator: output p reads `x[3p..3p + 28]`
+/// with the taps `hv` (phase 0). Same arithmetic per output as [`group_any`].
+#[inline(always)]
+fn decim3_group(x: &[f32; 9 + TAPS_44_48], hv: &[F32x4; 7]) -> F32x4 {
+    let mut a = [F32x4::zero(); 4];
+    macro_rules! taps {
+        ($($j:expr),*) => {$(
+            a[0] = a[0].mul_add(F32x4::load(x, 4 * $j), hv[$j]);
+            a[1] = a[1].mul_add(F32x4::load(x, 3 + 4 * $j), hv[$j]);
+            a[2] = a[2].mul_add(F32x4::load(x, 6 + 4 * $j), hv[$j]);
+            a[3] = a[3].mul_add(F32x4::load(x, 9 + 4 * $j), hv[$j]);
+        )*};
+    }
+    taps!(0, 1, 2, 3, 4, 5, 6);
+    F32x4::sums4(a[0], a[1], a[2], a[3])
 }
 
 /// The resampling kernel at offset `x` input samples.

@@ -77,7 +77,7 @@ fn cepstrum_and_level_match_numpy() {
         r.process(&c.input, &mut y);
         let mut fe = FrontEnd::new(c.hop);
         let mut got = Vec::new();
-        fe.process(&y, |f| got.push(*f));
+        fe.process(&y, |f, _| got.push(*f));
         assert_eq!(got.len(), c.frames.len(), "{}: frame count", c.name);
         for (i, (g, want)) in got.iter().zip(&c.frames).enumerate() {
             // Level: f32 sum of squares over 512 samples, 1e-3 dB.
