@@ -44,6 +44,14 @@ export const MsgType = Object.freeze({
   PING: 0x0a,
   /** S2C: echoed client clock + server clock (f64 ms each). */
   PONG: 0x0b,
+  /**
+   * C2S, first message on a second connection: the resume token of a joined session (str8). The
+   * connection then carries that session's media (AUDIO and MOUTH, both ways), so a browser can
+   * send and receive voice from a worker, away from its main thread. Answered by MEDIA_READY.
+   */
+  MEDIA_ATTACH: 0x0c,
+  /** S2C: the media connection is attached; payload: the session's id (u32). */
+  MEDIA_READY: 0x0d,
 });
 
 /** Emotions in wire order; the index is the emotion id on the wire. */
@@ -72,6 +80,8 @@ export const DEFAULT_LIMITS = Object.freeze({
   joinTimeoutMs: 10000,
   /** Server bundles each recipient's messages every this many ms. */
   bundleIntervalMs: 20,
+  /** Media connections (MEDIA_ATTACH) are flushed this often: voice waits less in the relay. */
+  mediaBundleIntervalMs: 10,
   /** A recipient whose socket buffers more than this is skipped for droppable traffic. */
   softBufferedBytes: 256 * 1024,
   /** A recipient whose socket buffers more than this is closed with ERR_SLOW_CLIENT. */
@@ -124,6 +134,7 @@ export const ErrorCode = Object.freeze({
   ERR_BAD_VALUE: { id: 15, status: 4015, text: 'value out of range (non-finite or outside the world)' },
   ERR_DIRECTION: { id: 16, status: 4016, text: 'message type may not be sent by a client' },
   ERR_PASSCODE: { id: 17, status: 4017, text: 'this room is private and the passcode does not match' },
+  ERR_MEDIA_TOKEN: { id: 18, status: 4018, text: 'MEDIA_ATTACH names no joined session, or the connection has already joined or attached' },
 });
 
 /** Error code name by numeric id. */
@@ -458,6 +469,16 @@ export function decodeWelcome(p) {
   r.end('WELCOME');
   return { selfId, serverTimeMs, bundleIntervalMs, maxUsersPerRoom, users, resumeToken };
 }
+
+/** MEDIA_ATTACH payload: the resume token from WELCOME (str8). @param {string} token */
+export function encodeMediaAttach(token) { return new ByteWriter(4 + token.length * 3).str8(token).finish(); }
+/** @param {Uint8Array} p */
+export function decodeMediaAttach(p) { const r = new ByteReader(p); const token = r.str8('token'); r.end('MEDIA_ATTACH'); return token; }
+
+/** MEDIA_READY payload: the session id (u32). @param {number} id */
+export function encodeMediaReady(id) { return new ByteWriter(4).u32(id).finish(); }
+/** @param {Uint8Array} p */
+export function decodeMediaReady(p) { const r = new ByteReader(p); const id = r.u32('session id'); r.end('MEDIA_READY'); return id; }
 
 /** PEER_JOINED payload: one user record. @param {UserRecord} u */
 export function encodePeerJoined(u) { const w = new ByteWriter(48); writeUser(w, u); return w.finish(); }

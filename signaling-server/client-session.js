@@ -1,7 +1,7 @@
 import {
   MsgType, ErrorCode, ProtocolError, EMOTIONS,
-  decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing, decodeMouth, decodeAudio,
-  encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong, encodeState, encodeExpression,
+  decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing, decodeMouth, decodeAudio, decodeMediaAttach,
+  encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong, encodeState, encodeExpression, encodeMediaReady,
   normaliseName, isValidRoomName,
 } from '../protocol/wire.js';
 import { randomBytes } from 'node:crypto';
@@ -13,7 +13,9 @@ export const MAX_EXPRESSION_AUS = 64;
 export const MAX_EMOTION_ID = 255;
 
 const KNOWN_TYPES = new Set(Object.values(MsgType));
-const CLIENT_TYPES = new Set([MsgType.JOIN, MsgType.STATE, MsgType.EXPRESSION, MsgType.MOUTH, MsgType.AUDIO, MsgType.PING]);
+const CLIENT_TYPES = new Set([MsgType.JOIN, MsgType.STATE, MsgType.EXPRESSION, MsgType.MOUTH, MsgType.AUDIO, MsgType.PING, MsgType.MEDIA_ATTACH]);
+/** What a media connection (after MEDIA_ATTACH) may send. */
+const MEDIA_TYPES = new Set([MsgType.MOUTH, MsgType.AUDIO, MsgType.PING]);
 
 /**
  * One WebSocket connection: validates what the client sends, keeps its user record, and
@@ -53,6 +55,10 @@ export class ClientSession {
     this.stream = [];
     this.bucket = new TokenBucket(limits.maxMessagesPerSecond, limits.messageBurst);
     this.closed = false;
+    /** The session this connection carries media for (after MEDIA_ATTACH), else null. */
+    this.owner = null;
+    /** This session's media connection, else null: AUDIO and MOUTH for this user go there. */
+    this.media = null;
     this.joinTimer = setTimeout(() => this.fail('ERR_JOIN_TIMEOUT', `${limits.joinTimeoutMs} ms`), limits.joinTimeoutMs);
   }
 
@@ -141,7 +147,12 @@ export class ClientSession {
       if (KNOWN_TYPES.has(type)) throw new ProtocolError('ERR_DIRECTION', `type 0x${type.toString(16)}`);
       throw new ProtocolError('ERR_UNKNOWN_TYPE', `type 0x${type.toString(16).padStart(2, '0')}`);
     }
+    if (this.owner) {
+      if (!MEDIA_TYPES.has(type)) throw new ProtocolError('ERR_DIRECTION', `type 0x${type.toString(16).padStart(2, '0')} on a media connection (AUDIO, MOUTH and PING only)`);
+      if (type !== MsgType.PING) return this.owner.onMessage(type, payload);
+    }
     if (type === MsgType.JOIN) return this.onJoin(payload);
+    if (type === MsgType.MEDIA_ATTACH) return this.onMediaAttach(payload);
     if (type === MsgType.PING) {
       const t = decodePing(payload);
       this.ws.send(encodeFrame([encodeMessage(MsgType.PONG, encodePong(t, Date.now()))]), { binary: true });
@@ -226,6 +237,7 @@ export class ClientSession {
       this.resumeToken = randomBytes(12).toString('base64url');
       room.add(this);
     }
+    this.rooms.live.set(this.resumeToken, this);
     const welcome = encodeWelcome({
       selfId: this.id,
       serverTimeMs: Date.now(),
@@ -237,6 +249,36 @@ export class ClientSession {
     // The snapshot goes out at once, ahead of any bundled message that refers to it.
     this.ws.send(encodeFrame([encodeMessage(MsgType.WELCOME, welcome)]), { binary: true });
     this.log(`${held ? 'resume' : 'join'} room=${room.name} id=${this.id} name=${JSON.stringify(name)} users=${room.size} emotion=${EMOTIONS[j.expression.emotion] ?? j.expression.emotion}`);
+  }
+
+  /**
+   * Makes this connection the media connection of the joined session whose resume token it names.
+   * A second attach for the same session replaces the first.
+   */
+  onMediaAttach(payload) {
+    const token = decodeMediaAttach(payload);
+    if (this.room || this.owner) throw new ProtocolError('ERR_MEDIA_TOKEN', 'this connection has already joined or attached');
+    const owner = token ? this.rooms.live.get(token) : null;
+    if (!owner || owner.closed || !owner.room) throw new ProtocolError('ERR_MEDIA_TOKEN', 'no joined session has this token');
+    clearTimeout(this.joinTimer);
+    const previous = owner.media;
+    this.owner = owner;
+    this.id = owner.id;
+    owner.media = this;
+    if (previous) previous.closeMedia('replaced by a newer media connection');
+    this.ws.send(encodeFrame([encodeMessage(MsgType.MEDIA_READY, encodeMediaReady(owner.id))]), { binary: true });
+    this.log(`media attach room=${owner.room.name} id=${owner.id}`);
+  }
+
+  /** Ends a media connection normally (its session left, or a newer one attached). */
+  closeMedia(reason) {
+    if (this.closed) return;
+    try {
+      this.ws.close(1000, reason);
+    } catch {
+      this.ws.terminate();
+    }
+    this.leave();
   }
 
   /**
@@ -272,6 +314,14 @@ export class ClientSession {
     clearTimeout(this.joinTimer);
     this.control = [];
     this.stream = [];
+    if (this.owner) {
+      if (this.owner.media === this) this.owner.media = null;
+      this.owner = null;
+      return;
+    }
+    if (this.rooms.live.get(this.resumeToken) === this) this.rooms.live.delete(this.resumeToken);
+    this.media?.closeMedia('the session ended');
+    this.media = null;
     if (this.room && hold && this.limits.resumeGraceMs > 0 && this.room.members.get(this.id) === this) {
       this.log(`hold room=${this.room.name} id=${this.id} for ${this.limits.resumeGraceMs} ms`);
       this.rooms.hold(this.resumeToken, this, this.limits.resumeGraceMs, () => {

@@ -157,7 +157,8 @@ export class Room {
       else if (d2 <= view2) send = far;
       else send = type === MsgType.STATE && crowd;
       if (send) {
-        other.enqueueStream(msg);
+        // Media goes to the recipient's media connection where it attached one.
+        (type === MsgType.STATE ? other : other.media ?? other).enqueueStream(msg);
         n++;
       }
     };
@@ -211,6 +212,8 @@ export class RoomRegistry {
     this.rooms = new Map();
     /** Seats of connections lost without a close frame, by resume token. */
     this.held = new Map();
+    /** Joined sessions by resume token, for MEDIA_ATTACH. @type {Map<string, object>} */
+    this.live = new Map();
     /** Cluster bridge (signaling-server/cluster/nats-bridge.js), or null for a single process. */
     this.bridge = null;
   }

@@ -147,6 +147,10 @@ export async function createServer({
   const flushTimer = lim.bundleIntervalMs > 0 ? setInterval(() => {
     for (const s of sessions) s.flush();
   }, lim.bundleIntervalMs) : null;
+  // Media connections carry only voice and mouths: flushed more often, so they wait less here.
+  const mediaTimer = lim.bundleIntervalMs > 0 && lim.mediaBundleIntervalMs > 0 && lim.mediaBundleIntervalMs < lim.bundleIntervalMs ? setInterval(() => {
+    for (const s of sessions) if (s.owner) s.flush();
+  }, lim.mediaBundleIntervalMs) : null;
 
   await new Promise((resolve, reject) => {
     httpServer.once('error', reject);
@@ -165,6 +169,7 @@ export async function createServer({
     sessions,
     async close() {
       if (flushTimer) clearInterval(flushTimer);
+      if (mediaTimer) clearInterval(mediaTimer);
       for (const s of sessions) s.ws.terminate();
       await new Promise((resolve) => wss.close(() => resolve()));
       await new Promise((resolve) => httpServer.close(() => resolve()));

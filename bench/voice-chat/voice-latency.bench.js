@@ -67,15 +67,15 @@ export async function runVoiceBench({ measureMs = MEASURE_MS } = {}) {
         const tick = (frameTime) => {
           const s = voice.speakers.get(id);
           const ts = voice.playback.getOutputTimestamp();
-          if (s && Number.isFinite(s.clock.offsetS) && ts.contextTime > 0) {
+          if (s && Number.isFinite(s.offsetS) && ts.contextTime > 0) {
             const heard = voice.heardTime();
             const m = s.mouthAt(heard);
             // Wall time at which playback-context time x reaches the ears.
             const ctxToWall = (x) => performance.timeOrigin + ts.performanceTime + (x - ts.contextTime) * 1000;
             const drawnWall = performance.timeOrigin + frameTime + 1000 / 60; // shown at the next vsync
-            const soundWall = ctxToWall(m.captureS + s.clock.offsetS);
+            const soundWall = ctxToWall(m.captureS + s.offsetS);
             const captureWall = m.captureS * 1000 + aMap;
-            if (m.level > -50) out.push({ mouthLatency: drawnWall - captureWall, soundLatency: soundWall - captureWall, offset: drawnWall - soundWall });
+            if (m.level > -50) out.push({ mouthLatency: drawnWall - captureWall, soundLatency: soundWall - captureWall, offset: drawnWall - soundWall, bufferMs: s.bufferDelayS * 1000, outputMs: (voice.playback.currentTime - ts.contextTime) * 1000 });
           }
           if (performance.now() - t0 < ms) requestAnimationFrame(tick); else resolve();
         };
@@ -93,11 +93,18 @@ export async function runVoiceBench({ measureMs = MEASURE_MS } = {}) {
       soundP50: q(samples.map((x) => x.soundLatency), 0.5),
       soundP95: q(samples.map((x) => x.soundLatency), 0.95),
       offsetP95: q(samples.map((x) => Math.abs(x.offset)), 0.95),
+      // Where capture-to-sound goes: the fastest transit (capture of a packet's first sample to
+      // the packet ready at B's playout worklet), the jitter buffer beyond it, and B's output.
+      bufferP50: q(samples.map((x) => x.bufferMs), 0.5),
+      bufferP95: q(samples.map((x) => x.bufferMs), 0.95),
+      outputP50: q(samples.map((x) => x.outputMs), 0.5),
+      fastestP50: q(samples.map((x) => x.soundLatency - x.bufferMs - x.outputMs), 0.5),
       talkingKbps: a.upstreamKbps,
       silentKbps: b.upstreamKbps,
     };
     console.log(`voice: capture-to-mouth at B p50 ${r.mouthP50.toFixed(0)} ms p95 ${r.mouthP95.toFixed(0)} ms; capture-to-sound p50 ${r.soundP50.toFixed(0)} ms p95 ${r.soundP95.toFixed(0)} ms; |voice-mouth offset| p95 ${r.offsetP95.toFixed(1)} ms (${r.frames} voiced frames)`);
-    console.log(`voice: at B the jitter buffer held ${jitter.playoutDelayMs?.toFixed(0)} ms beyond the fastest transit; transit spread p50 ${jitter.audioStats.transitP50Ms?.toFixed(0)} ms p95 ${jitter.audioStats.transitP95Ms?.toFixed(0)} ms; A's encoder latency ${a.sender.encodeLatencyMs?.toFixed(0)} ms`);
+    console.log(`voice: capture-to-sound = fastest transit p50 ${r.fastestP50.toFixed(0)} ms + jitter buffer p50 ${r.bufferP50.toFixed(0)} ms (p95 ${r.bufferP95.toFixed(0)} ms) + B's output latency p50 ${r.outputP50.toFixed(0)} ms`);
+    console.log(`voice: at the end the jitter buffer held ${jitter.playoutDelayMs?.toFixed(0)} ms; transit spread over its window p50 ${jitter.audioStats.transitP50Ms?.toFixed(0)} ms p95 ${jitter.audioStats.transitP95Ms?.toFixed(0)} ms; late ${jitter.audioStats.late}, concealed ${jitter.audioStats.concealed} of ${jitter.audioStats.received} packets; A's encoder ${a.sender.encodeLatencyMs?.toFixed(1)} ms`);
     console.log(`voice: upstream talking ${r.talkingKbps.toFixed(1)} kbit/s, silent ${r.silentKbps.toFixed(2)} kbit/s (WebSocket payloads incl. message headers)`);
     return r;
   } finally {

@@ -1,7 +1,8 @@
 /**
- * AudioWorkletProcessor that hands the microphone's samples to the main thread in 20 ms chunks,
- * each stamped with the context frame of its first sample: the same audio clock that stamps the
- * mouth frames, so audio and mouth share one capture timeline.
+ * AudioWorkletProcessor that hands the microphone's samples on in 20 ms chunks, each stamped with
+ * the context frame of its first sample: the same audio clock that stamps the mouth frames, so
+ * audio and mouth share one capture timeline. The chunks go to the MessagePort posted to it as
+ * `{port}` (the media worker's), straight from the audio thread; until then to its own port.
  */
 const CHUNK_SECONDS = 0.02;
 
@@ -12,6 +13,8 @@ class PcmTapProcessor extends AudioWorkletProcessor {
     this.buffer = new Float32Array(this.chunk);
     this.fill = 0;
     this.startFrame = -1;
+    this.out = this.port;
+    this.port.onmessage = (ev) => { if (ev.data?.port) this.out = ev.data.port; };
   }
 
   process(inputs) {
@@ -21,7 +24,7 @@ class PcmTapProcessor extends AudioWorkletProcessor {
       if (this.fill === 0) this.startFrame = currentFrame + i;
       this.buffer[this.fill++] = input[i];
       if (this.fill === this.chunk) {
-        this.port.postMessage({ startFrame: this.startFrame, samples: this.buffer }, [this.buffer.buffer]);
+        this.out.postMessage({ startFrame: this.startFrame, samples: this.buffer, sampleRate }, [this.buffer.buffer]);
         this.buffer = new Float32Array(this.chunk);
         this.fill = 0;
       }

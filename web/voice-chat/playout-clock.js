@@ -24,8 +24,8 @@ export class PlayoutClock {
   }
 
   /**
-   * Records that media captured at `captureS` (speaker clock) became available at `arrivalS`
-   * (listener clock).
+   * Records that media whose first sample was captured at `captureS` (speaker clock) became
+   * available, whole, at `arrivalS` (listener clock): the offset then lets it start on time.
    * @returns {number} the offset to schedule this media with
    */
   observe(captureS, arrivalS) {

@@ -17,32 +17,29 @@ export const SILENCE_DBFS = -55;
 const HANGOVER_CHUNKS = 10;
 
 /**
- * Encodes the microphone as Opus (WebCodecs, 20 ms packets, DTX) and hands each packet, stamped
- * with its capture time on the capture AudioContext's clock, to `onPacket`.
+ * Encodes 20 ms microphone chunks as Opus (WebCodecs) and hands each packet, stamped with its
+ * capture time on the capture AudioContext's clock, to `onPacket`. Silence past a short hangover
+ * is not sent (our own DTX). Runs in the media worker (web/voice-chat/media-worker.js), fed by
+ * the pcm-tap AudioWorklet through a MessagePort, so the main thread is never on the audio path.
  */
 export class VoiceSender {
   /**
    * @param {object} opts
-   * @param {AudioContext} opts.context the capture context (the one the mouth analysis runs in)
-   * @param {AudioNode} opts.source the microphone source node
    * @param {(captureSample:number, opus:Uint8Array) => void} opts.onPacket
    * @param {number} [opts.bitrate=24000]
    */
-  constructor({ context, source, onPacket, bitrate = OPUS_CONFIG.bitrate }) {
-    this.context = context;
-    this.source = source;
+  constructor({ onPacket, bitrate = OPUS_CONFIG.bitrate }) {
     this.onPacket = onPacket;
     this.config = { ...OPUS_CONFIG, bitrate };
     this.transmitting = true;
-    this.stats = { packets: 0, bytes: 0, chunksIn: 0 };
+    this.stats = { packets: 0, bytes: 0, chunksIn: 0, silentSkipped: 0, encodeLatencyMs: null };
     this.encoder = null;
-    this.node = null;
     /** Capture stamps of the chunks inside the encoder, oldest first: one packet per chunk. */
     this.inFlight = [];
     this.quietChunks = HANGOVER_CHUNKS;
   }
 
-  /** Starts encoding. Throws a clear error where WebCodecs Opus is missing. */
+  /** Starts the encoder. Throws a clear error where WebCodecs Opus is missing. */
   async start() {
     if (typeof AudioEncoder === 'undefined') throw new Error('this browser has no WebCodecs AudioEncoder: voice cannot be sent');
     const support = await AudioEncoder.isConfigSupported(this.config);
@@ -52,10 +49,6 @@ export class VoiceSender {
       error: (e) => console.error(`Opus encoder: ${e.message}`),
     });
     this.encoder.configure(this.config);
-    await this.context.audioWorklet.addModule(new URL('./pcm-tap-worklet.js', import.meta.url));
-    this.node = new AudioWorkletNode(this.context, 'pcm-tap', { numberOfInputs: 1, numberOfOutputs: 0, channelCount: 1, channelCountMode: 'explicit' });
-    this.node.port.onmessage = (ev) => this.tapOnChunk(ev.data);
-    this.source.connect(this.node);
   }
 
   /** Mute and push-to-talk gate: nothing is encoded or sent while false. @param {boolean} on */
@@ -63,23 +56,26 @@ export class VoiceSender {
     this.transmitting = on;
   }
 
-  tapOnChunk({ startFrame, samples }) {
+  /**
+   * One chunk from the pcm-tap worklet.
+   * @param {{startFrame:number, samples:Float32Array, sampleRate:number}} chunk
+   */
+  push({ startFrame, samples, sampleRate }) {
     if (!this.transmitting || this.encoder?.state !== 'configured') return;
     this.stats.chunksIn++;
-    const rate = this.context.sampleRate;
     // The encoder is configured at 16 kHz; a context at another rate would need resampling first.
-    if (rate !== this.config.sampleRate) return;
+    if (sampleRate !== this.config.sampleRate) return;
     let sum = 0;
     for (let i = 0; i < samples.length; i++) sum += samples[i] * samples[i];
     const db = 10 * Math.log10(sum / samples.length + 1e-12);
     this.quietChunks = db < SILENCE_DBFS ? this.quietChunks + 1 : 0;
-    this.inFlight.push({ captureSample: Math.round((startFrame / rate) * CAPTURE_CLOCK_HZ), send: this.quietChunks <= HANGOVER_CHUNKS });
+    this.inFlight.push({ captureSample: Math.round((startFrame / sampleRate) * CAPTURE_CLOCK_HZ), send: this.quietChunks <= HANGOVER_CHUNKS, inMs: performance.now() });
     const data = new AudioData({
       format: 'f32-planar',
-      sampleRate: rate,
+      sampleRate,
       numberOfFrames: samples.length,
       numberOfChannels: 1,
-      timestamp: Math.round((startFrame / rate) * 1e6),
+      timestamp: Math.round((startFrame / sampleRate) * 1e6),
       data: samples,
     });
     this.encoder.encode(data);
@@ -89,22 +85,20 @@ export class VoiceSender {
   encoderOnOutput(chunk) {
     const input = this.inFlight.shift();
     if (!input) return;
+    // From the chunk reaching the worker to its packet, ms.
+    this.stats.encodeLatencyMs = performance.now() - input.inMs;
     if (!input.send) {
-      this.stats.silentSkipped = (this.stats.silentSkipped ?? 0) + 1;
+      this.stats.silentSkipped++;
       return;
     }
     const opus = new Uint8Array(chunk.byteLength);
     chunk.copyTo(opus);
-    const { captureSample } = input;
-    // From the capture of the packet's last sample to here (tap + encoder), ms.
-    this.stats.encodeLatencyMs = (this.context.currentTime - captureSample / CAPTURE_CLOCK_HZ - 0.02) * 1000;
     this.stats.packets++;
     this.stats.bytes += opus.length;
-    this.onPacket(captureSample, opus);
+    this.onPacket(input.captureSample, opus);
   }
 
   stop() {
-    this.node?.disconnect();
     if (this.encoder && this.encoder.state !== 'closed') this.encoder.close();
   }
 }

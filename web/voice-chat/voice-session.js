@@ -1,13 +1,7 @@
-import { MsgType, encodeMessage, encodeAudio, encodeMouth, decodeAudio, decodeMouth, CAPTURE_CLOCK_HZ } from '../../protocol/wire.js';
-import { VoiceSender } from './voice-sender.js';
+import { MsgType, decodeMouth } from '../../protocol/wire.js';
+import { MSG } from '../audio/worklet-messages.js';
 import { SpeakerStream } from './speaker-stream.js';
 import { distanceGain } from './spatial.js';
-import { quantiseMouth, quantiseLevel, vowelIndex } from './mouth-codec.js';
-
-/** While quiet, a mouth frame goes out at most this often (keeps silent users under 4 kbit/s). */
-const QUIET_MOUTH_INTERVAL_MS = 500;
-/** Mouth frames wait at most this long for an audio packet to share a WebSocket frame with. */
-const MOUTH_BUNDLE_WAIT_MS = 20;
 /** Height of a speaker's mouth above its avatar's feet, metres (balloon face). */
 const MOUTH_HEIGHT_M = 1.25;
 const EAR_HEIGHT_M = 1.55;
@@ -26,6 +20,9 @@ export async function loadMouthModel(url = '/static/models/mouth.json') {
 /**
  * Voice in the room: the microphone analysed (mouth) and encoded (Opus) and sent; every audible
  * speaker decoded, placed in space and mixed; each speaker's mouth read at the playout clock.
+ * The audio path never touches the main thread: capture worklets -> media worker (Opus, its own
+ * WebSocket attached to the session) -> relay -> media worker (decoders) -> one playout worklet per
+ * speaker. This class wires them up and keeps what rendering needs: mouths, gains, offsets.
  */
 export class VoiceSession extends EventTarget {
   /**
@@ -42,7 +39,14 @@ export class VoiceSession extends EventTarget {
     this.isPeer = isPeer;
     this.mouthModel = mouthModel;
     this.hearingRadiusM = hearingRadiusM;
-    this.playback = new AudioContext({ latencyHint: 'interactive' });
+    // Playback at the voice's own rate (16 kHz): the playout worklets write decoded samples as they
+    // are, and the browser resamples once, for the device.
+    try {
+      this.playback = new AudioContext({ latencyHint: 'interactive', sampleRate: 16000 });
+    } catch {
+      this.playback = new AudioContext({ latencyHint: 'interactive' });
+    }
+    this.playoutModule = this.playback.audioWorklet.addModule(new URL('./playout-worklet.js', import.meta.url));
     this.master = this.playback.createGain();
     this.analyser = this.playback.createAnalyser();
     this.analyser.fftSize = 2048;
@@ -52,21 +56,74 @@ export class VoiceSession extends EventTarget {
     /** @type {Map<number, SpeakerStream>} */
     this.speakers = new Map();
     this.capture = null;
+    /** Set once sending works: `{stats}` of the Opus encoder in the media worker. */
     this.sender = null;
     this.muted = false;
     this.pushToTalk = false;
     this.talkKeyDown = false;
     this.micError = null;
-    this.pendingMouth = [];
-    this.mouthTimer = null;
-    this.lastMouthSentMs = -Infinity;
     /** The latest own analysed frame: drives your own avatar at once. */
     this.localFrame = null;
     this.localSpeaking = false;
-    this.stats = { audioBytesSent: 0, mouthBytesSent: 0, framesSent: 0, startedMs: performance.now() };
-    conn.on('audio', ({ id, payload }) => this.connOnAudio(id, payload));
-    conn.on('mouth', ({ id, payload }) => this.connOnMouth(id, payload));
+    /** Whether the media connection of the worker is attached (else media use the main one). */
+    this.mediaAttached = false;
+    this.sent = { audioBytes: 0, mouthBytes: 0, frames: 0, viaMain: 0 };
+    this.startedMs = performance.now();
+    this.worker = new Worker(new URL('./media-worker.js', import.meta.url), { type: 'module' });
+    this.worker.onmessage = (ev) => this.workerOnMessage(ev.data);
+    this.worker.onerror = (ev) => console.error(`media worker: ${ev.message}`);
+    this.worker.postMessage({ type: 'init', rest: mouthModel.rest });
+    const attach = () => this.worker.postMessage({ type: 'connect', url: new URL(conn.url, location.href).href, token: conn.resumeToken });
+    if (conn.resumeToken) attach();
+    conn.on('welcome', attach);
+    // Media on the main connection (before the media connection attached, or without one).
+    conn.on('audio', ({ id, payload }) => { if (this.isPeer(id)) this.worker.postMessage({ type: 'media', msgType: MsgType.AUDIO, id, payload }); });
+    conn.on('mouth', ({ id, payload }) => this.onMouth(id, payload));
     conn.on('peerLeft', (id) => this.removeSpeaker(id));
+  }
+
+  workerOnMessage(m) {
+    switch (m.type) {
+      case 'speaker':
+        if (this.isPeer(m.id)) {
+          this.speaker(m.id).then((s) => {
+            const port = s.createPlayoutPort();
+            this.worker.postMessage({ type: 'speakerPort', id: m.id, port }, [port]);
+          }).catch((err) => console.error(`playout: ${err.message}`));
+        }
+        else this.worker.postMessage({ type: 'dropSpeaker', id: m.id });
+        break;
+      case 'mouth':
+        this.onMouth(m.id, m.payload);
+        break;
+      case 'send':
+        this.conn.sendMessages(m.messages);
+        break;
+      case 'status':
+        this.mediaAttached = m.attached;
+        break;
+      case 'stats':
+        this.mediaAttached = m.attached;
+        this.sent = m.sent;
+        if (m.sender && this.sender) this.sender.stats = m.sender;
+        for (const [id, st] of Object.entries(m.speakers)) {
+          const s = this.speakers.get(Number(id));
+          if (s) s.decoderStats = st;
+        }
+        break;
+      case 'captureStarted':
+        this.captureStarted?.(m.error);
+        break;
+      default:
+        break;
+    }
+  }
+
+  onMouth(id, payload) {
+    if (!this.isPeer(id)) return;
+    const s = this.speakers.get(id);
+    if (s) s.onMouth(decodeMouth(payload));
+    else this.speaker(id).then((sp) => sp.onMouth(decodeMouth(payload))).catch(() => {});
   }
 
   /** Opens the microphone and starts sending. Resolves even when the microphone is refused. */
@@ -79,8 +136,7 @@ export class VoiceSession extends EventTarget {
       this.capture = new VoiceCapture({ profile: saved?.profile ?? null });
       this.capture.addEventListener('frame', (e) => this.captureOnFrame(e.detail));
       await this.capture.start();
-      this.sender = new VoiceSender({ context: this.capture.context, source: this.capture.source, onPacket: (s, o) => this.senderOnPacket(s, o) });
-      await this.sender.start();
+      await this.startSending();
       this.updateTransmitting();
     } catch (err) {
       this.micError = err.name === 'NotAllowedError' ? 'microphone access was refused: others cannot hear you'
@@ -89,6 +145,27 @@ export class VoiceSession extends EventTarget {
       console.warn(this.micError);
     }
     this.dispatchEvent(new Event('change'));
+  }
+
+  /**
+   * Connects the capture worklets straight to the media worker: the 20 ms PCM chunks (pcm-tap) and
+   * the analysed frames (voice worklet), each through its own MessagePort.
+   */
+  async startSending() {
+    const ctx = this.capture.context;
+    await ctx.audioWorklet.addModule(new URL('./pcm-tap-worklet.js', import.meta.url));
+    this.tap = new AudioWorkletNode(ctx, 'pcm-tap', { numberOfInputs: 1, numberOfOutputs: 0, channelCount: 1, channelCountMode: 'explicit' });
+    const pcm = new MessageChannel();
+    const frames = new MessageChannel();
+    this.tap.port.postMessage({ port: pcm.port1 }, [pcm.port1]);
+    this.capture.post({ type: MSG.FRAME_PORT, port: frames.port1 }, [frames.port1]);
+    const started = new Promise((resolve, reject) => {
+      this.captureStarted = (error) => (error ? reject(new Error(error)) : resolve());
+    });
+    this.worker.postMessage({ type: 'capture', pcmPort: pcm.port2, framePort: frames.port2 }, [pcm.port2, frames.port2]);
+    await started;
+    this.capture.source.connect(this.tap);
+    this.sender = { stats: { packets: 0, bytes: 0 } };
   }
 
   /** True while the browser holds audio back until a user gesture. */
@@ -115,46 +192,25 @@ export class VoiceSession extends EventTarget {
   }
 
   updateTransmitting() {
-    this.sender?.setTransmitting(this.transmitting);
+    this.worker.postMessage({ type: 'transmitting', on: this.transmitting });
     this.dispatchEvent(new Event('change'));
   }
 
+  /** Your own analysed frame: drives your avatar at once (the media worker sends it). */
   captureOnFrame(f) {
     this.localFrame = f;
     this.localSpeaking = this.transmitting && f.vowel !== 'closed';
-    if (!this.transmitting) return;
-    const now = performance.now();
-    const quiet = f.vowel === 'closed' && f.gate < 0.5;
-    if (quiet && now - this.lastMouthSentMs < QUIET_MOUTH_INTERVAL_MS) return;
-    this.lastMouthSentMs = now;
-    const payload = encodeMouth({
-      captureSample: Math.round(f.captureTime * CAPTURE_CLOCK_HZ),
-      values: quantiseMouth(f.mouth, this.mouthModel.rest),
-      vowel: vowelIndex(f.vowel),
-      level: quantiseLevel(f.levelDb),
-    });
-    this.stats.mouthBytesSent += payload.length + 3;
-    this.pendingMouth.push(encodeMessage(MsgType.MOUTH, payload));
-    this.mouthTimer ??= setTimeout(() => this.flush([]), MOUTH_BUNDLE_WAIT_MS);
   }
 
-  senderOnPacket(captureSample, opus) {
-    const payload = encodeAudio({ captureSample, opus });
-    this.stats.audioBytesSent += payload.length + 3;
-    this.flush([encodeMessage(MsgType.AUDIO, payload)]);
-  }
-
-  /** Sends audio and waiting mouth frames in one WebSocket frame. */
-  flush(messages) {
-    clearTimeout(this.mouthTimer);
-    this.mouthTimer = null;
-    const all = this.pendingMouth.length ? [...this.pendingMouth, ...messages] : messages;
-    this.pendingMouth = [];
-    if (all.length && this.conn.sendMessages(all)) this.stats.framesSent++;
-  }
-
-  speaker(id) {
+  /**
+   * The stream of speaker `id`, created on first use (once the playout module has loaded).
+   * @returns {Promise<SpeakerStream>}
+   */
+  async speaker(id) {
     let s = this.speakers.get(id);
+    if (s) return s;
+    await this.playoutModule;
+    s = this.speakers.get(id);
     if (!s) {
       s = new SpeakerStream({ context: this.playback, destination: this.master, mouthModel: this.mouthModel });
       this.speakers.set(id, s);
@@ -167,20 +223,10 @@ export class VoiceSession extends EventTarget {
     for (const id of [...this.speakers.keys()]) if (!ids.has(id)) this.removeSpeaker(id);
   }
 
-  connOnAudio(id, payload) {
-    if (!this.isPeer(id)) return;
-    const { captureSample, opus } = decodeAudio(payload);
-    this.speaker(id).onAudio(captureSample, opus.slice());
-  }
-
-  connOnMouth(id, payload) {
-    if (!this.isPeer(id)) return;
-    this.speaker(id).onMouth(decodeMouth(payload));
-  }
-
   removeSpeaker(id) {
     this.speakers.get(id)?.close();
     this.speakers.delete(id);
+    this.worker.postMessage({ type: 'dropSpeaker', id });
   }
 
   /** Playback-context time reaching the listener's ears now. */
@@ -233,9 +279,9 @@ export class VoiceSession extends EventTarget {
       gain: s.distanceGain,
       mouth: Array.from(m.mouth),
       vowel: m.vowel,
-      playoutDelayMs: Number.isFinite(s.clock.bufferDelayS) ? s.clock.bufferDelayS * 1000 : null,
+      playoutDelayMs: Number.isFinite(s.bufferDelayS) ? s.bufferDelayS * 1000 : null,
       speaking: m.level > -45 && m.vowel !== 'closed',
-      stats: { ...s.stats, ...s.clock.summary() },
+      stats: s.stats,
     };
   }
 
@@ -247,9 +293,10 @@ export class VoiceSession extends EventTarget {
     return 10 * Math.log10(sum / this.tapBuffer.length + 1e-12);
   }
 
-  /** Upstream bitrate since start, kbit/s (payloads + message headers). */
+  /** Upstream bitrate since start, kbit/s (payloads + message headers, one byte per frame). */
   upstreamKbps() {
-    const s = (performance.now() - this.stats.startedMs) / 1000;
-    return ((this.stats.audioBytesSent + this.stats.mouthBytesSent + this.stats.framesSent) * 8) / 1000 / s;
+    const s = (performance.now() - this.startedMs) / 1000;
+    const { audioBytes, mouthBytes, frames, viaMain } = this.sent;
+    return ((audioBytes + mouthBytes + frames + viaMain) * 8) / 1000 / s;
   }
 }
