@@ -49,7 +49,7 @@ export async function startRoomApp() {
   }
 
   const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
-  const hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode });
+  const hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode, onSelfView: (on) => renderer.setSelfView(on) });
   let mode = 'walk';
   function setMode(m) {
     mode = m === 'fly' ? 'fly' : 'walk';
@@ -173,6 +173,9 @@ export async function startRoomApp() {
     if (ev.code === 'KeyV') voice.setTalkKey(true);
   });
   window.addEventListener('keyup', (ev) => { if (voice && ev.code === 'KeyV') voice.setTalkKey(false); });
+  window.addEventListener('keydown', (ev) => {
+    if (ev.code === 'KeyC' && !ev.repeat && ev.target?.tagName !== 'INPUT' && !ev.ctrlKey && !ev.metaKey) hud.toggleSelfView();
+  });
   // A click anywhere unlocks audio where the browser waited for a gesture.
   window.addEventListener('pointerdown', () => { if (voice?.needsGesture) voice.resume(); });
 
@@ -265,6 +268,7 @@ export async function startRoomApp() {
         p.face = renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
         if (shown) p.mouthShown = Array.from(shown.mouth);
       }
+      r.self.selfView = renderer.selfViewRect();
       return { ...r, room, connected: conn.connected, mode, fps, faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
     },
     setMode,

@@ -3,6 +3,9 @@ import { createWorldScene } from './world-scene.js';
 import { AvatarView, EYE_HEIGHT } from './avatar-view.js';
 import { ResolutionGovernor } from './resolution-governor.js';
 
+/** Layer of your own avatar and the lights, for the self-view camera. */
+const SELF_LAYER = 1;
+
 /** View modes, as in the paper's menu. */
 export const ViewMode = Object.freeze({ WALK: 'walk', FLY: 'fly' });
 
@@ -52,8 +55,79 @@ export class SceneRenderer {
     this.mode = ViewMode.WALK;
     /** Fly Mode orbit around your avatar: yaw and pitch in radians, distance in metres. */
     this.orbit = { yaw: 0.5, pitch: 0.55, distance: 9 };
+    this.initSelfView();
     this.resize();
     window.addEventListener('resize', () => this.resize());
+  }
+
+  /**
+   * The self-view: a small mirror of your own face (expression and mouth) in the top-right corner,
+   * which the paper's users lacked. Your avatar is drawn alone from in front of its face into a
+   * small render target, then shown mirrored, like a mirror or a webcam preview.
+   */
+  initSelfView() {
+    const camera = new THREE.PerspectiveCamera(26, 1, 0.1, 20);
+    camera.layers.set(SELF_LAYER);
+    this.scene.traverse((o) => { if (o.isLight) o.layers.enable(SELF_LAYER); });
+    const target = new THREE.WebGLRenderTarget(256, 256, { samples: this.quality === 'high' ? 4 : 0 });
+    const quad = new THREE.Mesh(new THREE.PlaneGeometry(2, 2), new THREE.MeshBasicMaterial({ map: target.texture, side: THREE.DoubleSide }));
+    quad.scale.x = -1; // mirrored
+    const quadScene = new THREE.Scene();
+    quadScene.add(quad);
+    this.selfView = { on: true, camera, target, quadScene, quadCamera: new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1), rect: null };
+  }
+
+  /** @param {boolean} on show the self-view */
+  setSelfView(on) {
+    this.selfView.on = Boolean(on);
+  }
+
+  /** Where the self-view is on the canvas (CSS pixels from the top left), or null when hidden. */
+  selfViewRect() {
+    return this.selfView.on ? this.selfView.rect : null;
+  }
+
+  renderSelfView(self) {
+    const sv = this.selfView;
+    const view = this.avatars.get(this.selfId);
+    sv.rect = null;
+    if (!sv.on || !view || !self) return;
+    const w = this.canvas.clientWidth || window.innerWidth;
+    const h = this.canvas.clientHeight || window.innerHeight;
+    const size = Math.round(Math.min(220, Math.max(110, Math.min(w, h) * 0.24)));
+    const x = w - size - 12;
+    const top = 52;
+    sv.rect = { x, y: top, width: size, height: size };
+    const wasVisible = view.root.visible;
+    view.root.visible = true;
+    view.root.traverse((o) => o.layers.enable(SELF_LAYER));
+    view.label.visible = false;
+    const c = view.body.getWorldPosition(this.tmpCentre ??= new THREE.Vector3());
+    const fx = -Math.sin(self.heading);
+    const fz = -Math.cos(self.heading);
+    sv.camera.position.set(c.x + fx * 2.5, c.y + 0.05, c.z + fz * 2.5);
+    sv.camera.lookAt(c.x, c.y + 0.05, c.z);
+    const r = this.renderer;
+    r.setRenderTarget(sv.target);
+    r.render(this.scene, sv.camera);
+    r.setRenderTarget(null);
+    view.root.visible = wasVisible;
+    view.label.visible = true;
+    // A thin frame, then the mirrored image; viewport y counts from the bottom.
+    const y = h - top - size;
+    r.setScissorTest(true);
+    r.setScissor(x - 2, y - 2, size + 4, size + 4);
+    r.setViewport(x - 2, y - 2, size + 4, size + 4);
+    const clear = r.getClearColor(this.tmpClear ??= new THREE.Color());
+    const alpha = r.getClearAlpha();
+    r.setClearColor(0xffffff, 1);
+    r.clear();
+    r.setClearColor(clear, alpha);
+    r.setScissor(x, y, size, size);
+    r.setViewport(x, y, size, size);
+    r.render(sv.quadScene, sv.quadCamera);
+    r.setScissorTest(false);
+    r.setViewport(0, 0, w, h);
   }
 
   resize() {
@@ -159,6 +233,7 @@ export class SceneRenderer {
     if (selfView) selfView.root.visible = this.mode === ViewMode.FLY;
     if (self) this.placeCamera(self);
     this.renderer.render(this.scene, this.camera);
+    this.renderSelfView(self);
     if (this.governor.frame(performance.now())) this.resize();
   }
 

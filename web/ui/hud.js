@@ -17,8 +17,9 @@ const EMOTION_HELP = [
  * @param {string} opts.room
  * @param {string} opts.roomLink shareable URL
  * @param {(mode:'walk'|'fly') => void} opts.onMode
+ * @param {(on:boolean) => void} [opts.onSelfView] the self-view (mirror of your face) toggled
  */
-export function createHud({ root, room, roomLink, onMode }) {
+export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} }) {
   const walkButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'true', id: 'mode-walk', text: 'Walk Mode', onclick: () => onMode('walk') });
   const flyButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'false', id: 'mode-fly', text: 'Fly Mode', onclick: () => onMode('fly') });
   const helpButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'true', id: 'toggle-help', text: 'Help', onclick: () => toggleHelp() });
@@ -27,6 +28,7 @@ export function createHud({ root, room, roomLink, onMode }) {
   const enableAudio = el('button', { type: 'button', class: 'enable-audio', id: 'enable-audio', text: 'Click to enable audio', hidden: '' });
   const voiceSetupButton = el('button', { type: 'button', role: 'menuitem', id: 'voice-setup', text: 'Voice setup' });
   const scopeButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-scope', text: 'Scope' });
+  const selfViewButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'true', id: 'toggle-self-view', text: 'Self-view (C)', onclick: () => toggleSelfView() });
   let voiceHandlers = null;
   voiceSetupButton.addEventListener('click', () => voiceHandlers?.onVoiceSetup());
   scopeButton.addEventListener('click', () => scopeButton.setAttribute('aria-checked', String(Boolean(voiceHandlers?.onScope()))));
@@ -38,7 +40,7 @@ export function createHud({ root, room, roomLink, onMode }) {
   const menu = el('nav', { class: 'menubar', role: 'menubar', 'aria-label': 'View' },
     el('span', { class: 'brand', text: 'Cyberspace' }), roomLabel,
     el('span', { class: 'menu-group', role: 'group', 'aria-label': 'View mode' }, walkButton, flyButton),
-    muteButton, pttButton, voiceSetupButton, scopeButton, helpButton, copyButton);
+    muteButton, pttButton, voiceSetupButton, scopeButton, selfViewButton, helpButton, copyButton);
 
   const modeLine = el('p', { class: 'mode-line', text: 'Walk Mode: you see through your avatar\'s eyes.' });
   const people = el('ul', { class: 'people', 'aria-label': 'People present' });
@@ -49,6 +51,7 @@ export function createHud({ root, room, roomLink, onMode }) {
     el('dt', { text: 'A D / ← →' }), el('dd', { text: 'turn left, right' }),
     el('dt', { text: 'drag' }), el('dd', { text: 'Walk: move and turn · Fly: orbit, wheel: zoom' }),
     el('dt', { text: 'M / hold V' }), el('dd', { text: 'mute, push-to-talk' }),
+    el('dt', { text: 'C' }), el('dd', { text: 'self-view: your own face, as in a mirror' }),
     el('dt', { text: 'F1-F7 / 1-6, 0' }), el('dd', { text: EMOTION_HELP.map(([k, e]) => `${k.split(' ')[0]} ${e}`).join(' · ') }));
   const help = el('aside', { class: 'help', id: 'help', 'aria-label': 'Help' },
     keys, modeLine, el('p', { class: 'share' }, 'Share: ', link), peopleTitle, people);
@@ -62,6 +65,11 @@ export function createHud({ root, room, roomLink, onMode }) {
   function toggleHelp(show = help.hidden) {
     help.hidden = !show;
     helpButton.setAttribute('aria-checked', String(show));
+  }
+
+  function toggleSelfView(show = selfViewButton.getAttribute('aria-checked') !== 'true') {
+    selfViewButton.setAttribute('aria-checked', String(show));
+    onSelfView(show);
   }
 
   async function copyLink() {
@@ -116,5 +124,6 @@ export function createHud({ root, room, roomLink, onMode }) {
       micNotice.textContent = v.error ? `Voice: ${v.error}` : '';
     },
     toggleHelp,
+    toggleSelfView,
   };
 }
