@@ -1,12 +1,14 @@
 // Relay benchmark: N simulated clients in one room on loopback, each sending state at 20 Hz,
 // a 100 B AUDIO payload every 20 ms and a MOUTH payload (19 B, its real size) every 32 ms.
-// Measures deliveries per second, one-way latency (p50/p99) and server CPU, with per-recipient
-// bundling and with one frame per message, in the same run. Prints what it measured.
+// Measures deliveries per second, one-way latency (p50/p99) and server CPU, in the same run, with
+// per-recipient bundling; with bundling and media connections (audio and mouth on a second
+// WebSocket per client, MEDIA_ATTACH, flushed every 10 ms: what the browser client does); and with
+// one frame per message. Prints what it measured.
 import { fork } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import WebSocket from 'ws';
-import { MsgType, MOUTH_BYTES, encodeFrame, encodeMessage, encodeJoin, encodeState, decodeFrame } from '../../protocol/wire.js';
+import { MsgType, MOUTH_BYTES, encodeFrame, encodeMessage, encodeJoin, encodeState, encodeMediaAttach, decodeFrame, decodeWelcome } from '../../protocol/wire.js';
 
 const HERE = fileURLToPath(new URL('.', import.meta.url));
 const clock = () => performance.timeOrigin + performance.now();
@@ -35,9 +37,9 @@ function startServer(limits) {
 
 /**
  * One configuration.
- * @param {{n:number, bundled:boolean, measureMs:number}} cfg
+ * @param {{n:number, bundled:boolean, media?:boolean, measureMs:number}} cfg
  */
-export async function runRelayCase({ n, bundled, measureMs = 4000, warmMs = 1000, drainMs = 2000 }) {
+export async function runRelayCase({ n, bundled, media = false, measureMs = 4000, warmMs = 1000, drainMs = 2000 }) {
   const server = await startServer({ bundleIntervalMs: bundled ? 20 : 0, maxUsersPerRoom: 1024, maxMessagesPerSecond: 1000, messageBurst: 2000, maxConnectionsPerAddress: 4096, maxConnectsPerMinute: 1e6 });
   const url = `ws://127.0.0.1:${server.port}/ws`;
   const hist = new Histogram();
@@ -47,32 +49,51 @@ export async function runRelayCase({ n, bundled, measureMs = 4000, warmMs = 1000
   const received = { state: 0, audio: 0, mouth: 0, inWindow: 0 };
   const sent = { state: 0, audio: 0, mouth: 0 };
   const clients = [];
-  for (let i = 0; i < n; i++) {
+  const onData = (c) => (data) => {
+    const now = clock();
+    for (const m of decodeFrame(data)) {
+      if (m.type === MsgType.WELCOME) { c.token = decodeWelcome(m.payload).resumeToken; continue; }
+      if (m.type === MsgType.MEDIA_READY) { c.attached = true; continue; }
+      if (m.type === MsgType.STATE) { if (measuring) received.state++; continue; }
+      if (m.type !== MsgType.AUDIO && m.type !== MsgType.MOUTH) continue;
+      const t = new DataView(m.payload.buffer, m.payload.byteOffset + 4, 8).getFloat64(0, true);
+      if (t >= windowStart && t < windowEnd) {
+        received.inWindow++;
+        if (m.type === MsgType.AUDIO) received.audio++; else received.mouth++;
+        hist.add(now - t);
+      }
+    }
+  };
+  const open = async () => {
     const ws = new WebSocket(url, { perMessageDeflate: false });
     ws.binaryType = 'nodebuffer';
     await new Promise((r) => ws.once('open', r));
-    ws.on('message', (data) => {
-      const now = clock();
-      for (const m of decodeFrame(data)) {
-        if (m.type === MsgType.STATE) { if (measuring) received.state++; continue; }
-        if (m.type !== MsgType.AUDIO && m.type !== MsgType.MOUTH) continue;
-        const t = new DataView(m.payload.buffer, m.payload.byteOffset + 4, 8).getFloat64(0, true);
-        if (t >= windowStart && t < windowEnd) {
-          received.inWindow++;
-          if (m.type === MsgType.AUDIO) received.audio++; else received.mouth++;
-          hist.add(now - t);
-        }
-      }
-    });
+    return ws;
+  };
+  for (let i = 0; i < n; i++) {
+    const ws = await open();
     const a = (i / n) * Math.PI * 2;
+    const c = { ws, a, audio: new Uint8Array(100), mouth: new Uint8Array(MOUTH_BYTES), token: '', attached: false, mediaWs: null };
+    ws.on('message', onData(c));
     ws.send(encodeFrame([encodeMessage(MsgType.JOIN, encodeJoin({ room: 'bench', name: `u${i}`, position: [Math.cos(a) * 5, 0, Math.sin(a) * 5], heading: 0 }))]));
-    clients.push({ ws, a, audio: new Uint8Array(100), mouth: new Uint8Array(MOUTH_BYTES) });
+    clients.push(c);
   }
   await new Promise((r) => setTimeout(r, 300));
+  if (media) {
+    for (const c of clients) {
+      if (!c.token) throw new Error('a client got no WELCOME');
+      c.mediaWs = await open();
+      c.mediaWs.on('message', onData(c));
+      c.mediaWs.send(encodeFrame([encodeMessage(MsgType.MEDIA_ATTACH, encodeMediaAttach(c.token))]));
+    }
+    const until = Date.now() + 5000;
+    while (clients.some((c) => !c.attached) && Date.now() < until) await new Promise((r) => setTimeout(r, 20));
+    if (clients.some((c) => !c.attached)) throw new Error('media connections did not attach');
+  }
 
   const send = (c, type, payload) => {
     if (type !== MsgType.STATE) new DataView(payload.buffer).setFloat64(0, clock(), true);
-    c.ws.send(encodeFrame([encodeMessage(type, payload)]));
+    (type === MsgType.STATE ? c.ws : c.mediaWs ?? c.ws).send(encodeFrame([encodeMessage(type, payload)]));
   };
   // One 4 ms scheduler for every client and stream (hundreds of setIntervals drift on 2 cores).
   const streams = [
@@ -111,11 +132,11 @@ export async function runRelayCase({ n, bundled, measureMs = 4000, warmMs = 1000
   const expected = (sent.audio + sent.mouth) * (n - 1);
   const drainUntil = Date.now() + drainMs;
   while (received.inWindow < expected && Date.now() < drainUntil) await new Promise((r) => setTimeout(r, 50));
-  for (const c of clients) c.ws.terminate();
+  for (const c of clients) { c.ws.terminate(); c.mediaWs?.terminate(); }
   await new Promise((resolve) => { server.child.once('exit', resolve); server.child.send('stop'); });
   const result = {
     n,
-    mode: bundled ? 'bundled 20 ms' : 'frame per message',
+    mode: !bundled ? 'frame per message' : media ? 'bundled + media' : 'bundled 20 ms',
     deliveriesPerS: ((received.inWindow + received.state) * 1000) / elapsedMs,
     offeredPerS: ((sent.state + sent.audio + sent.mouth) * (n - 1) * 1000) / elapsedMs,
     nominalPerS: n * (n - 1) * (20 + 50 + 1000 / 32),
@@ -139,8 +160,8 @@ export function formatRelayRow(r) {
 export async function runRelayBench({ sizes = [8, 32, 128], measureMs = 4000 } = {}) {
   const rows = [];
   for (const n of sizes) {
-    for (const bundled of [true, false]) {
-      const r = await runRelayCase({ n, bundled, measureMs });
+    for (const [bundled, media] of [[true, false], [true, true], [false, false]]) {
+      const r = await runRelayCase({ n, bundled, media, measureMs });
       rows.push(r);
       console.log(formatRelayRow(r));
     }
