@@ -24,28 +24,30 @@ const FINETUNE = args.includes('--finetune') ? Number(args[args.indexOf('--finet
 if (!Number.isInteger(FINETUNE) || FINETUNE < 0) throw new Error('--finetune needs a non-negative integer');
 const QUICK = args.includes('--quick');
 const HOP = args.includes('--hop') ? Number(args[args.indexOf('--hop') + 1]) : 512;
+const ONSET = !args.includes('--no-onset');
 const MARGIN_S = 0.03;
 
 /**
  * Label of each frame from the vowel spans (null = not scored).
  * @param {{label:string,start:number,end:number}[]} spans input-sample spans
- * @param {number} nFrames
+ * @param {number|{t:number}[]} frames the frames (each frame's window is its centre `t` +- 16 ms;
+ *   onset frames make them uneven), or a count of frames evenly spaced by `hop`
  * @param {number} rateHz
- * @param {number} [hop=512] hop at 16 kHz
+ * @param {number} [hop=512] hop at 16 kHz (only with a count)
  * @returns {(string|null)[]}
  */
-export function frameLabels(spans, nFrames, rateHz, hop = 512) {
-  const k = rateHz / 16000;
+export function frameLabels(spans, frames, rateHz, hop = 512) {
   const m = MARGIN_S * rateHz;
-  const out = [];
-  for (let i = 0; i < nFrames; i++) {
-    const a = i * hop * k;
-    const b = (i * hop + 512) * k;
+  const centres = typeof frames === 'number'
+    ? Array.from({ length: frames }, (_, i) => (i * hop + 256) / 16000)
+    : frames.map((f) => f.t);
+  return centres.map((t) => {
+    const a = (t - 0.016) * rateHz;
+    const b = (t + 0.016) * rateHz;
     const inside = spans.find((s) => a >= s.start + m && b <= s.end - m);
     const touches = spans.some((s) => b > s.start - m && a < s.end + m);
-    out.push(inside ? inside.label : touches ? null : 'closed');
-  }
-  return out;
+    return inside ? inside.label : touches ? null : 'closed';
+  });
 }
 
 function newConfusion() {
@@ -107,11 +109,11 @@ export function evaluate(items, { weights } = {}) {
         profile = e.profile;
         if (c.key === 'select') chosen.push(`${it.name}->${e.result.label}`);
       }
-      const core = createCore(it.rateHz, { weights: profile ?? weights, hop: HOP });
+      const core = createCore(it.rateHz, { weights: profile ?? weights, hop: HOP, onset: ONSET });
       if (profile) core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
       const frames = core.push(it.test);
       core.destroy();
-      const s = score(frames, frameLabels(it.spans, frames.length, it.rateHz, HOP), res[c.key].conf);
+      const s = score(frames, frameLabels(it.spans, frames, it.rateHz), res[c.key].conf);
       res[c.key].latencies.push(...onsetLatencies(frames, it.spans, it.rateHz));
       for (const k of ['vowelOk', 'vowelN', 'closedOk', 'closedN']) res[c.key][k] += s[k];
       res[c.key].perItem.push({ name: it.name, vowelAccuracy: s.vowelOk / s.vowelN });
@@ -159,7 +161,7 @@ function main() {
     'real recordings: asterisk es + it, enrol on 1st half of each token, test on 2nd half': asteriskSplit(['es', 'it']),
   };
   const report = { finetuneSteps: FINETUNE, corpora: {}, silence: silenceTest() };
-  let md = `# Voice evaluation (held-out voices), hop ${HOP}\n\nFrame vowel accuracy (a i u e o frames) and silence-between-vowels -> closed.\n\n`;
+  let md = `# Voice evaluation (held-out voices), hop ${HOP}, onset frames ${ONSET ? 'on' : 'off'}\n\nFrame vowel accuracy (a i u e o frames) and silence-between-vowels -> closed.\n\n`;
   md += `| corpus | items | scored vowel frames | ${CONDITIONS.map((c) => c.key).join(' | ')} | closed (generic / select) | median mouth-onset latency, ms (generic / select) |\n|---|---|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
   const details = [];
   for (const [name, items] of Object.entries(corpora)) {

@@ -56,7 +56,7 @@ async function runItem(ctx, item, peers) {
   return samples;
 }
 
-window.runPeers = async (items, headModelUrl, hop = 512) => {
+window.runPeers = async (items, headModelUrl, hop = 512, onset = true) => {
   const ctx = new AudioContext({ sampleRate: 48000 });
   await ctx.resume();
   const { HeadAudio } = await import('/peers/@met4citizen/headaudio/dist/headaudio.min.mjs');
@@ -79,8 +79,8 @@ window.runPeers = async (items, headModelUrl, hop = 512) => {
   loud.fftSize = 1024;
   // Our two analysers take the signal straight from a gain node, as the peers do.
   const tap = new GainNode(ctx);
-  const generic = new VoiceCapture({ audioContext: ctx, hop });
-  const enrolled = new VoiceCapture({ audioContext: ctx, hop });
+  const generic = new VoiceCapture({ audioContext: ctx, hop, onset });
+  const enrolled = new VoiceCapture({ audioContext: ctx, hop, onset });
   await generic.start({ sourceNode: tap });
   await enrolled.start({ sourceNode: tap });
   const peers = { head, headaudio: head, headValues, wawa, loud, generic, enrolled, tap };

@@ -8,7 +8,8 @@
  * Every method is sampled every 10 ms of AudioContext time; a sample is scored like a frame in
  * eval.js (inside a vowel 30 ms clear of its edges, or in clear silence). Onset latency: first
  * non-closed sample from 100 ms before a vowel onset, minus the onset.
- * Usage: node bench/voice/peers.js [--quick] [--hop 256]   (our hop; PEERS_DIR overrides node_modules)
+ * Usage: node bench/voice/peers.js [--quick] [--hop 256] [--no-onset]   (our hop and onset frames;
+ * PEERS_DIR overrides node_modules)
  * @module bench/voice/peers
  */
 import { createServer } from 'node:http';
@@ -24,6 +25,7 @@ const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '.
 const PEERS = process.env.PEERS_DIR ?? path.join(ROOT, 'node_modules');
 const QUICK = process.argv.includes('--quick');
 const HOP = process.argv.includes('--hop') ? Number(process.argv[process.argv.indexOf('--hop') + 1]) : 512;
+const ONSET = !process.argv.includes('--no-onset');
 const METHODS = ['generic', 'enrolled', 'headaudio', 'wawa', 'loudness'];
 const TYPES = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.html': 'text/html' };
 
@@ -81,10 +83,10 @@ async function main() {
     page.on('pageerror', (e) => console.error('page error:', String(e)));
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForFunction(() => window.peersReady, null, { timeout: 20000 });
-    let md = `Our hop: ${HOP} samples at 16 kHz.\n\n| corpus | items | ${METHODS.map((k) => `${k} vowel acc. / closed / median onset`).join(' | ')} |\n|---|---|${METHODS.map(() => '---').join('|')}|\n`;
+    let md = `Our hop: ${HOP} samples at 16 kHz; onset frames ${ONSET ? 'on' : 'off'}.\n\n| corpus | items | ${METHODS.map((k) => `${k} vowel acc. / closed / median onset`).join(' | ')} |\n|---|---|${METHODS.map(() => '---').join('|')}|\n`;
     for (const [name, list] of Object.entries(items)) {
       if (!list.length) continue;
-      const results = await page.evaluate(([l, model, hop]) => window.runPeers(l, model, hop), [list, '/peers/@met4citizen/headaudio/dist/model-en-mixed.bin', HOP]);
+      const results = await page.evaluate(([l, model, hop, onset]) => window.runPeers(l, model, hop, onset), [list, '/peers/@met4citizen/headaudio/dist/model-en-mixed.bin', HOP, ONSET]);
       const tot = Object.fromEntries(METHODS.map((k) => [k, { ok: 0, n: 0, cok: 0, cn: 0, lat: [] }]));
       results.forEach((samples, i) => {
         const r = score(samples, list[i].spans, list[i].rateHz);

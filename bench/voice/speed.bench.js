@@ -14,6 +14,10 @@ import { createCore, DEFAULTS } from '../../tools/lipsync/analysis.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const SECONDS = 20;
+/** Runs per measurement and alternating wasm/native rounds: the best of all is kept, so that a
+ * load spike on the (shared, 2-core) machine hits both sides alike and drops out. */
+const REPS = 15;
+const ROUNDS = 6;
 
 /** The bench input; bit-identical to `bench_signal` in wasm-dsp/voice-train/src/bench.rs. */
 export function benchSignal(rate, seconds) {
@@ -34,12 +38,12 @@ export function benchSignal(rate, seconds) {
  * Best-of-5 microseconds per frame in wasm: `raw` calls the exports directly (what the native
  * bench measures), otherwise through VoiceCore.push, which also builds the per-frame JS objects.
  */
-function wasmUsPerFrame(rate, raw, hop = 512) {
+function wasmUsPerFrame(rate, raw, hop = 512, reps = REPS) {
   const x = benchSignal(rate, SECONDS);
   const block = Math.floor((rate * 128) / 16000) * 4;
   let best = Infinity;
   let frames = 0;
-  for (let rep = 0; rep < 5; rep++) {
+  for (let rep = 0; rep < reps; rep++) {
     const core = createCore(rate, { hop });
     const ex = core.x;
     let n = 0;
@@ -74,20 +78,29 @@ function main() {
   const exe = path.join(ROOT, 'wasm-dsp/target/release/voice-bench');
   const rows = [];
   for (const rate of [16000, 44100, 48000]) {
-    const w = wasmUsPerFrame(rate, true);
-    const js = wasmUsPerFrame(rate, false);
-    const r = spawnSync(exe, [DEFAULTS.weights, String(rate), String(SECONDS)], { encoding: 'utf8' });
-    if (r.status !== 0) throw new Error(`voice-bench failed: ${r.stderr}`);
-    const nat = JSON.parse(r.stdout.trim());
+    let w = { usPerFrame: Infinity };
+    let js = { usPerFrame: Infinity };
+    let nat = { usPerFrame: Infinity };
+    for (let round = 0; round < ROUNDS; round++) {
+      const wr = wasmUsPerFrame(rate, true);
+      if (wr.usPerFrame < w.usPerFrame) w = wr;
+      const r = spawnSync(exe, [DEFAULTS.weights, String(rate), String(SECONDS), String(REPS)], { encoding: 'utf8' });
+      if (r.status !== 0) throw new Error(`voice-bench failed: ${r.stderr}`);
+      const nr = JSON.parse(r.stdout.trim());
+      if (nr.usPerFrame < nat.usPerFrame) nat = nr;
+      const jr = wasmUsPerFrame(rate, false, 512, 5);
+      if (jr.usPerFrame < js.usPerFrame) js = jr;
+    }
     if (nat.frames !== w.frames) throw new Error(`frame counts differ: native ${nat.frames}, wasm ${w.frames}`);
-    rows.push({ rate, frames: w.frames, wasmUs: w.usPerFrame, wasmViaJsUs: js.usPerFrame, nativeUs: nat.usPerFrame, ratio: w.usPerFrame / nat.usPerFrame });
+    rows.push({ rate, frames: w.frames, wasmUs: w.usPerFrame, wasmViaJsUs: js.usPerFrame, nativeUs: nat.usPerFrame, ratio: w.usPerFrame / nat.usPerFrame, nativeStages: nat.stages });
   }
   const hop256 = wasmUsPerFrame(48000, true, 256);
   const size = statSync(DEFAULTS.wasm).size;
   let md = `| input rate | frames | wasm raw exports (Node ${process.version}) us/frame | wasm via VoiceCore.push us/frame | native us/frame | wasm raw / native |\n|---|---|---|---|---|---|\n`;
   for (const r of rows) md += `| ${r.rate} Hz | ${r.frames} | ${r.wasmUs.toFixed(2)} | ${r.wasmViaJsUs.toFixed(2)} | ${r.nativeUs.toFixed(2)} | ${r.ratio.toFixed(2)} |\n`;
   md += `| 48000 Hz, hop 256 (16 ms) | ${hop256.frames} | ${hop256.usPerFrame.toFixed(2)} | - | - | - |\n`;
-  md += `\nstatic/wasm/voice.wasm: ${size} bytes (after wasm-opt). Best of 5 runs of ${SECONDS} s of input, pushed in blocks of 4 render quanta.\n`;
+  md += `\nstatic/wasm/voice.wasm: ${size} bytes (after wasm-opt). Best of ${ROUNDS} alternating rounds of ${REPS} runs (wasm, native) of ${SECONDS} s of input, pushed in blocks of 4 render quanta; both builds at the voice crate's opt-level "s".\n`;
+  for (const r of rows) md += `native stages at ${r.rate} Hz: resampler ${r.nativeStages.resampleUs.toFixed(2)} us, front end ${r.nativeStages.frontendUs.toFixed(2)} us, network ${r.nativeStages.networkUs.toFixed(2)} us\n`;
   process.stdout.write(md);
   process.stdout.write(JSON.stringify({ bench: 'voice-speed', wasmBytes: size, rows, hop256At48k: hop256 }) + '\n');
 }

@@ -28,8 +28,8 @@ function segmentMajorities(v) {
   return out;
 }
 
-test('analyze prints one JSON object per 32 ms frame', () => {
-  const r = run('analyze', ENROLL_WAV);
+test('analyze --no-onset prints one JSON object per 32 ms frame', () => {
+  const r = run('analyze', '--no-onset', ENROLL_WAV);
   assert.equal(r.status, 0, r.stderr);
   const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
   // 5.3 s at 16 kHz = 84800 samples -> floor((84800 - 512) / 512) + 1 = 165 frames.
@@ -42,6 +42,20 @@ test('analyze prints one JSON object per 32 ms frame', () => {
     assert.ok(o.rms >= 0);
   });
   assert.equal(lines[0].vowel, 'closed', 'leading silence');
+});
+
+test('analyze adds an onset frame at each vowel onset; t is each frame\'s window centre', () => {
+  const r = run('analyze', ENROLL_WAV);
+  assert.equal(r.status, 0, r.stderr);
+  const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
+  assert.deepEqual(Object.keys(lines[0]), ['t', 'vowel', 'mouth', 'rms']);
+  // Gaps are one hop (32 ms) except before an onset frame: a multiple of 8 ms, shorter.
+  const gaps = lines.slice(1).map((o, i) => Math.round((o.t - lines[i].t) * 16000));
+  const short = gaps.filter((g) => g !== 512);
+  assert.ok(short.every((g) => g > 0 && g < 512 && g % 128 === 0), short.join(' '));
+  // Five vowels (a i u e o) separated by silence: one onset frame each.
+  assert.equal(short.length, 5, short.join(' '));
+  assert.ok(lines.length >= 165 && lines.length <= 170, String(lines.length));
 });
 
 test('analyze --enroll follows the enrolled vowels in order', () => {

@@ -62,6 +62,38 @@ for (const rate of [16000, 44100, 48000]) {
   });
 }
 
+test('an onset frame comes within 8 ms of a vowel onset; t is each frame\'s own window centre', () => {
+  // 48 kHz: 0.3 s of silence, then a 200 Hz buzz; the onset is at 16 kHz sample 4800 + 100.
+  const rate = 48000;
+  const x = new Float32Array(rate);
+  const on = 3 * 4900;
+  for (let i = on; i < x.length; i++) x[i] = 0.2 * (((i - on) * 200 / rate) % 1 - 0.5);
+  const run = (onset) => {
+    const core = VoiceCore.fromModule(module, { sampleRateHz: rate });
+    core.loadWeights(weights());
+    core.setOnset(onset);
+    const frames = [];
+    for (let i = 0; i < x.length; i += 128) frames.push(...core.push(x.subarray(i, i + 128)));
+    core.destroy();
+    return frames;
+  };
+  const frames = run(true);
+  const k = frames.findIndex((f) => f.onset);
+  assert.ok(k > 0, 'onset frame');
+  const f = frames[k];
+  // Window end = t + 16 ms: the first 128-sample (8 ms) boundary after the onset, 4992.
+  assert.equal(Math.round((f.t + 0.016) * 16000), 4992);
+  assert.ok(f.gate >= 0.5);
+  assert.equal(frames[k - 1].t, (9 * 512 - 256) / 16000, 'the scheduled frame before it');
+  assert.equal(frames[k + 1].t * 16000 - f.t * 16000, 512, 'the schedule restarts from it');
+  assert.equal(frames.filter((g) => g.onset).length, 1);
+  frames.forEach((g, i) => assert.equal(g.index, i));
+  // Without onset frames: every 32 ms, and the first open frame is the one ending at 5120.
+  const plain = run(false);
+  plain.forEach((g, i) => { assert.equal(g.t, (i * 512 + 256) / 16000); assert.equal(g.onset, false); });
+  assert.equal(Math.round((plain.find((g) => g.gate >= 0.5).t + 0.016) * 16000), 5120);
+});
+
 test('pushing in many small blocks equals one big push (the worklet delivers 128 samples)', () => {
   const x = noise(48000, 0.3, 3);
   const a = VoiceCore.fromModule(module, { sampleRateHz: 48000 });

@@ -75,11 +75,13 @@ export function nearestKey(mouth, keys) {
  * @param {number} [o.hop=512]
  * @param {Uint8Array} [o.weights] weights bytes (default static/models/voice/voices.vxw)
  * @param {string} [o.wasmPath]
+ * @param {boolean} [o.onset=true] onset frames (see VoiceCore.setOnset)
  * @returns {VoiceCore}
  */
-export function createCore(sampleRateHz, { hop = 512, weights, wasmPath } = {}) {
+export function createCore(sampleRateHz, { hop = 512, weights, wasmPath, onset = true } = {}) {
   const core = VoiceCore.fromModule(loadModule(wasmPath), { sampleRateHz, hop });
   core.loadWeights(weights ?? readFileSync(DEFAULTS.weights));
+  if (!onset) core.setOnset(false);
   return core;
 }
 
@@ -112,11 +114,12 @@ export function enrollFromWav(wav, { finetuneSteps = 0, weights } = {}) {
  * @param {Uint8Array} [o.profile] weights from {@link enrollFromWav} (default: generic set)
  * @param {number} [o.hop=512]
  * @param {number} [o.meanRate] running cepstral-mean rate (default the core's)
+ * @param {boolean} [o.onset=true] onset frames
  * @param {(keys: number[][]) => void} [o.onKeys] receives the key shapes stored in the weights
  * @returns {import('../../web/audio/voice-core.js').VoiceFrame[]}
  */
-export function analyzeWav(wav, { profile, hop = 512, meanRate, onKeys } = {}) {
-  const core = createCore(wav.sampleRateHz, { hop, weights: profile });
+export function analyzeWav(wav, { profile, hop = 512, meanRate, onset = true, onKeys } = {}) {
+  const core = createCore(wav.sampleRateHz, { hop, weights: profile, onset });
   try {
     onKeys?.(core.keys());
     if (profile) core.setMeanWeight(ENROLLED_MEAN_WEIGHT);

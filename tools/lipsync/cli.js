@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 /**
  * lipsync CLI (issue 3), using the same wasm core as the browser:
- *   lipsync analyze [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] INPUT.wav
+ *   lipsync analyze [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
  *       one JSON object per frame: {"t": s, "vowel": "a"|"i"|"u"|"e"|"o"|"closed", "mouth": [13], "rms": n}
  *   lipsync enroll [--finetune N] ENROLL.wav
  *       one JSON object: chosen speaker set and the per-vowel fit
@@ -13,7 +13,7 @@ import { parseWav } from './wav.js';
 import { analyzeWav, enrollFromWav, loadKeyShapes, nearestKey, DEFAULTS } from './analysis.js';
 import { VOWELS } from '../../web/audio/voice-constants.js';
 
-const USAGE = `usage: lipsync analyze [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] INPUT.wav
+const USAGE = `usage: lipsync analyze [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
        lipsync enroll [--finetune N] ENROLL.wav`;
 
 class UsageError extends Error {}
@@ -21,7 +21,7 @@ class UsageError extends Error {}
 function parseArgs(argv) {
   const [command, ...rest] = argv;
   if (command !== 'analyze' && command !== 'enroll') throw new UsageError(command ? `unknown command "${command}"` : 'no command');
-  const opts = { command, finetune: 0, hop: 512, files: [] };
+  const opts = { command, finetune: 0, hop: 512, onset: true, files: [] };
   for (let i = 0; i < rest.length; i++) {
     const a = rest[i];
     const value = () => {
@@ -31,6 +31,7 @@ function parseArgs(argv) {
     if (a === '--enroll' && command === 'analyze') opts.enroll = value();
     else if (a === '--finetune') opts.finetune = Number(value());
     else if (a === '--hop' && command === 'analyze') opts.hop = Number(value());
+    else if (a === '--no-onset' && command === 'analyze') opts.onset = false;
     else if (a.startsWith('--')) throw new UsageError(`unknown option ${a}`);
     else opts.files.push(a);
   }
@@ -86,7 +87,7 @@ export function main(argv, io = process) {
     }
     const profile = opts.enroll ? enrollFromWav(readWav(opts.enroll), { finetuneSteps: opts.finetune }).profile : undefined;
     const keys = loadKeyShapes(DEFAULTS.mouth);
-    const frames = analyzeWav(readWav(opts.files[0]), { profile, hop: opts.hop, onKeys: (trained) => {
+    const frames = analyzeWav(readWav(opts.files[0]), { profile, hop: opts.hop, onset: opts.onset, onKeys: (trained) => {
       const drift = Math.max(...trained.flatMap((k, i) => k.map((v, j) => Math.abs(v - keys[i][j]))));
       if (drift > 1e-3) io.stderr.write(`lipsync: warning: the weights were trained on other key shapes than static/models/mouth.json (up to ${drift.toFixed(2)} mm apart); run npm run train\n`);
     } });

@@ -35,10 +35,12 @@ export class VoiceCapture extends EventTarget {
    * @param {number} [options.hop=512] 512 (32 ms, the paper's) or 256 (16 ms)
    * @param {ArrayBuffer|null} [options.profile=null] enrolled profile from a previous `enrolled` event
    * @param {AudioContext} [options.audioContext] use this context instead of creating one
+   * @param {boolean} [options.onset=true] onset frames: voice starting while the mouth is closed
+   *   gets a frame within 8 ms instead of at the next hop (frame times stay each window's centre)
    */
-  constructor({ wasmUrl = '/static/wasm/voice.wasm', weightsUrl = '/static/models/voice/voices.vxw', workletUrl = new URL('./voice-worklet.js', import.meta.url), hop = HOP_DEFAULT, profile = null, audioContext } = {}) {
+  constructor({ wasmUrl = '/static/wasm/voice.wasm', weightsUrl = '/static/models/voice/voices.vxw', workletUrl = new URL('./voice-worklet.js', import.meta.url), hop = HOP_DEFAULT, profile = null, audioContext, onset = true } = {}) {
     super();
-    this.options = { wasmUrl, weightsUrl, workletUrl, hop, profile };
+    this.options = { wasmUrl, weightsUrl, workletUrl, hop, profile, onset };
     /** @type {AudioContext|null} */
     this.context = audioContext ?? null;
     this.ownsContext = !audioContext;
@@ -81,7 +83,7 @@ export class VoiceCapture extends EventTarget {
       numberOfOutputs: 1,
       channelCount: 1,
       channelCountMode: 'explicit',
-      processorOptions: { module, weights, hop: this.options.hop, profile: this.options.profile },
+      processorOptions: { module, weights, hop: this.options.hop, profile: this.options.profile, onset: this.options.onset },
     });
     const ready = new Promise((resolve, reject) => {
       this.readyResolve = resolve;

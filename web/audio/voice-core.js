@@ -5,7 +5,7 @@
  * @module web/audio/voice-core
  */
 import {
-  CEPSTRUM_LEN, ENROL_RESULT_HEAD, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, VOWELS,
+  CEPSTRUM_LEN, ENROL_RESULT_HEAD, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, VOWELS,
 } from './voice-constants.js';
 
 /** Error raised by the core, with its stable code (see docs/voice.md). */
@@ -38,7 +38,10 @@ function ascii(bytes) {
 /**
  * @typedef {object} VoiceFrame
  * @property {number} index frame number since start/reset (0-based)
- * @property {number} t frame centre in seconds of input time
+ * @property {number} t frame centre (of its 512-sample window) in seconds of input time since
+ *   start/reset, from the core: frames are every hop except that an onset frame (voice starting
+ *   while the mouth is closed) comes at once and restarts the schedule
+ * @property {boolean} onset whether this is an onset frame
  * @property {number} rms RMS of the 16 kHz frame (full scale 1)
  * @property {number} gate voice-activity gate 0..1
  * @property {string} vowel nearest key shape: a i u e o closed
@@ -139,6 +142,13 @@ export class VoiceCore {
    */
   setMeanWeight(frames) { this.check(this.x.voice_set_mean_weight(this.handle, frames)); }
 
+  /**
+   * Enables or disables onset frames (default on): with them, voice that starts while the mouth
+   * is closed gets a frame within one 8 ms block instead of at the next hop.
+   * @param {boolean} enabled
+   */
+  setOnset(enabled) { this.check(this.x.voice_set_onset(this.handle, enabled ? 1 : 0)); }
+
   /** Clears signal history (weights and enrolment stay). */
   reset() {
     this.check(this.x.voice_reset(this.handle));
@@ -159,12 +169,16 @@ export class VoiceCore {
       new Float32Array(this.x.memory.buffer, this.x.voice_input_ptr(this.handle), block.length).set(block);
       const n = this.check(this.x.voice_push(this.handle, block.length));
       const rec = new Float32Array(this.x.memory.buffer, this.x.voice_records_ptr(this.handle), n * RECORD_LEN);
+      // Per frame: window centre (16 kHz samples since start/reset) and flags. Frames are not
+      // evenly spaced: an onset frame comes off the hop schedule, which restarts from it.
+      const info = new Float64Array(this.x.memory.buffer, this.x.voice_frame_info_ptr(this.handle), n * 2);
       for (let i = 0; i < n; i++) {
         const r = rec.subarray(i * RECORD_LEN, (i + 1) * RECORD_LEN);
         const index = this.framesSeen++;
         const frame = {
           index,
-          t: (index * this.hop + 256) / 16000,
+          t: info[2 * i] / SAMPLE_RATE_HZ,
+          onset: info[2 * i + 1] === 1,
           rms: r[REC.RMS],
           gate: r[REC.GATE],
           vowel: VOWELS[r[REC.VOWEL]] ?? 'closed',

@@ -1,7 +1,8 @@
 /**
  * AudioWorkletProcessor running the voice core on the microphone. Loaded with
  * `audioContext.audioWorklet.addModule(...)`; created by VoiceCapture with processorOptions
- * `{module: WebAssembly.Module, weights: ArrayBuffer, hop?: 512|256, profile?: ArrayBuffer}`.
+ * `{module: WebAssembly.Module, weights: ArrayBuffer, hop?: 512|256, profile?: ArrayBuffer,
+ * onset?: boolean}`.
  * The module is compiled on the main thread (AudioWorkletGlobalScope has no fetch) and
  * instantiated here synchronously. Each analysed frame is posted as MSG.FRAME.
  * @module web/audio/voice-worklet
@@ -22,6 +23,7 @@ class VoiceProcessor extends AudioWorkletProcessor {
     try {
       this.core = VoiceCore.fromModule(o.module, { sampleRateHz: sampleRate, hop: this.hop });
       this.core.loadWeights(new Uint8Array(o.weights));
+      if (o.onset === false) this.core.setOnset(false);
       if (o.profile) this.loadProfile(o.profile);
       this.port.postMessage({ type: MSG.READY, labels: this.core.labels(), sampleRateHz: sampleRate, hop: this.hop });
     } catch (e) {

@@ -1,7 +1,8 @@
 //! `voice-bench`: native speed of the analysis per 32 ms frame (resample + LPC + cepstrum +
 //! network), on the same synthetic input as `bench/voice/speed.bench.js` uses for the wasm build.
 //!
-//! Usage: `voice-bench WEIGHTS.vxw RATE SECONDS` — prints one JSON line.
+//! Usage: `voice-bench WEIGHTS.vxw RATE SECONDS [REPS]` — best of REPS (default 5) runs; prints
+//! one JSON line.
 
 use std::time::Instant;
 use voice::analyzer::Analyzer;
@@ -17,11 +18,12 @@ fn main() {
     .expect("weights");
     let rate: u32 = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(48_000);
     let seconds: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(20.0);
+    let reps: usize = a.get(4).and_then(|s| s.parse().ok()).unwrap_or(5).max(1);
     let bank = Bank::parse(&weights).expect("valid weights");
     let x = bench_signal(rate, seconds);
     let mut best = f64::INFINITY;
     let mut frames_total = 0;
-    for _ in 0..5 {
+    for _ in 0..reps {
         let mut an = Analyzer::new(rate, 512).expect("analyzer");
         an.load(bank.clone());
         let block = (rate as usize * 128) / 16_000 * 4; // ~one 128-sample render quantum x4

@@ -7,7 +7,8 @@ use crate::error::VoiceError;
 use crate::frontend::{Features, FrontEnd};
 use crate::mlp::Net;
 use crate::resample::Resampler;
-use crate::vad::Gate;
+use crate::mathf::db10;
+use crate::vad::{Gate, SOFT_WIDTH_DB};
 use crate::weights::Bank;
 use alloc::vec;
 use alloc::vec::Vec;
@@ -23,6 +24,10 @@ pub const MEAN_RATE_DEFAULT: f32 = 1.0 / 300.0;
 pub const PRIOR_MEAN_FRAMES: f32 = 50.0;
 /// Gate openness above which a frame counts as voiced (mean update, enrolment capture).
 pub const VOICED_GATE: f32 = 0.5;
+/// Onset detection block, 16 kHz samples (8 ms): while the mouth is closed, the level of every
+/// such block is checked, and a block loud enough to open the gate at least to [`VOICED_GATE`]
+/// triggers an onset frame at once on the newest 512 samples (instead of waiting up to a hop).
+pub const ONSET_BLOCK: usize = 128;
 
 /// One analysed frame, as written into the record buffer.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +40,11 @@ pub struct Frame {
     pub mouth: [f32; MOUTH_LEN],
     /// Index of the nearest key shape (0..=5: a i u e o closed).
     pub vowel: usize,
+    /// 16 kHz samples since creation or reset at the end of this frame's window; its centre,
+    /// the frame's time, is `end - 256` samples (`(end - 256) / 16000` s of input time).
+    pub end: u64,
+    /// Whether an onset triggered this frame (off the hop schedule, which restarts from it).
+    pub onset: bool,
 }
 
 /// Streaming voice-to-mouth analyzer.
@@ -54,13 +64,19 @@ pub struct Analyzer {
     smoothing: f32,
     mouth: [f32; MOUTH_LEN],
     started: bool,
+    /// Onset frames enabled (default on).
+    onset_enabled: bool,
+    /// Gate openness of the last frame (onset detection runs while it is below VOICED_GATE).
+    last_gate: f32,
     resampled: Vec<f32>,
-    features: Vec<Features>,
     frame_buf: Vec<Frame>,
     /// Input block buffer written by the FFI caller.
     pub input: Vec<f32>,
     /// Frame records of the last push, [`RECORD_LEN`] floats each.
     pub records: Vec<f32>,
+    /// Per frame of the last push: window centre (16 kHz samples since reset) and flags
+    /// (1 = onset frame), as f64 so that positions stay exact.
+    pub frame_info: Vec<f64>,
     /// Frames analysed since creation or reset.
     pub frames_total: u64,
     /// Enrolment capture and results.
@@ -89,11 +105,13 @@ impl Analyzer {
             smoothing: SMOOTHING_DEFAULT,
             mouth: [0.0; MOUTH_LEN],
             started: false,
+            onset_enabled: true,
+            last_gate: 0.0,
             resampled: Vec::with_capacity(cap),
-            features: Vec::with_capacity(MAX_FRAMES_PER_PUSH),
             frame_buf: Vec::with_capacity(MAX_FRAMES_PER_PUSH),
             input: vec![0.0; MAX_BLOCK],
             records: vec![0.0; MAX_FRAMES_PER_PUSH * RECORD_LEN],
+            frame_info: vec![0.0; MAX_FRAMES_PER_PUSH * 2],
             frames_total: 0,
             enrol: Enrolment::default(),
         })
@@ -179,6 +197,12 @@ impl Analyzer {
         }
     }
 
+    /// Enables or disables onset frames (see [`ONSET_BLOCK`]); without them frames come strictly
+    /// every hop.
+    pub fn set_onset(&mut self, enabled: bool) {
+        self.onset_enabled = enabled;
+    }
+
     /// Clears signal history (resampler, pre-emphasis, partial frame, gate, smoothing, frame count)
     /// and restores the speaker mean of the active set. Weights and enrolment results stay.
     pub fn reset(&mut self) {
@@ -186,6 +210,7 @@ impl Analyzer {
         self.frontend.reset();
         self.gate = Gate::default();
         self.started = false;
+        self.last_gate = 0.0;
         self.frames_total = 0;
         self.speaker_mean = self.active.in_mean;
         self.mean_count = self.mean_prior;
@@ -204,13 +229,35 @@ impl Analyzer {
         };
         self.resampled.clear();
         self.resampler.process(input, &mut self.resampled);
-        self.features.clear();
-        let feats = &mut self.features;
-        self.frontend.process(&self.resampled, |f, _| feats.push(*f));
-        for i in 0..self.features.len() {
-            let f = self.features[i];
-            frames.push(self.frame(&f, &keys));
+        let resampled = core::mem::take(&mut self.resampled);
+        // Feed the front end in pieces that end on ONSET_BLOCK boundaries of the 16 kHz stream
+        // (hops are multiples of it, so scheduled frames end on boundaries too).
+        let mut rest = &resampled[..];
+        while !rest.is_empty() {
+            let to_boundary = ONSET_BLOCK - (self.frontend.position() % ONSET_BLOCK as u64) as usize;
+            let take = to_boundary.min(rest.len());
+            // At most one scheduled frame per piece (hop >= 256 > ONSET_BLOCK).
+            let mut scheduled = None;
+            self.frontend
+                .process(&rest[..take], |f, end| scheduled = Some((*f, end)));
+            rest = &rest[take..];
+            if let Some((f, end)) = scheduled {
+                let fr = self.frame(&f, &keys, f.level_db, end, false);
+                frames.push(fr);
+            } else if take == to_boundary && self.onset_enabled && self.last_gate < VOICED_GATE {
+                let ms = self.frontend.recent_mean_square(ONSET_BLOCK);
+                let block_db = if ms > 1e-12 { db10(ms) as f32 } else { -120.0 };
+                if block_db >= self.gate.threshold_db() + VOICED_GATE * SOFT_WIDTH_DB {
+                    let f = self.frontend.analyse_now();
+                    let end = self.frontend.position();
+                    // The 512-sample window is mostly what came before the onset: gate on the
+                    // onset block's level, so that the mouth opens now.
+                    let fr = self.frame(&f, &keys, f.level_db.max(block_db), end, true);
+                    frames.push(fr);
+                }
+            }
         }
+        self.resampled = resampled;
         Ok(frames.len())
     }
 
@@ -230,6 +277,8 @@ impl Analyzer {
             return Err(e);
         }
         for (i, fr) in frames.iter().enumerate().take(MAX_FRAMES_PER_PUSH) {
+            self.frame_info[2 * i] = fr.end as f64 - (FRAME_LEN / 2) as f64;
+            self.frame_info[2 * i + 1] = if fr.onset { 1.0 } else { 0.0 };
             let rec = &mut self.records[i * RECORD_LEN..(i + 1) * RECORD_LEN];
             rec[0] = fr.features.rms;
             rec[1] = fr.gate;
@@ -242,20 +291,34 @@ impl Analyzer {
         Ok(count)
     }
 
-    fn frame(&mut self, f: &Features, keys: &[[f32; MOUTH_LEN]; KEY_COUNT]) -> Frame {
-        let gate = self.gate.update(f.level_db);
+    /// One frame through gate, normalisation, network, blend and smoothing; `gate_db` is the
+    /// level the gate sees (the frame level, or for an onset frame the onset block's if higher).
+    fn frame(
+        &mut self,
+        f: &Features,
+        keys: &[[f32; MOUTH_LEN]; KEY_COUNT],
+        gate_db: f32,
+        end: u64,
+        onset: bool,
+    ) -> Frame {
+        let gate = self.gate.update(gate_db);
+        self.last_gate = gate;
         let mut norm = [0.0f32; CEPSTRUM_LEN];
         for i in 0..CEPSTRUM_LEN {
             norm[i] = f.cepstrum[i] - self.speaker_mean[i];
         }
-        if gate > VOICED_GATE && self.mean_rate > 0.0 {
+        // Onset frames are mostly the silence before the onset: they drive the mouth but stay
+        // out of the speaker mean and the enrolment.
+        if gate > VOICED_GATE && self.mean_rate > 0.0 && !onset {
             self.mean_count += 1.0;
             let rate = (1.0 / self.mean_count).max(self.mean_rate);
             for i in 0..CEPSTRUM_LEN {
                 self.speaker_mean[i] += rate * (f.cepstrum[i] - self.speaker_mean[i]);
             }
         }
-        self.enrol.capture(self.frames_total, &f.cepstrum, gate);
+        if !onset {
+            self.enrol.capture(self.frames_total, &f.cepstrum, gate);
+        }
         let net = self.active.mouth(&norm);
         let closed = &keys[KEY_CLOSED];
         let mut target = [0.0f32; MOUTH_LEN];
@@ -275,6 +338,8 @@ impl Analyzer {
             gate,
             mouth: self.mouth,
             vowel: nearest_key(&self.mouth, keys),
+            end,
+            onset,
         }
     }
 }

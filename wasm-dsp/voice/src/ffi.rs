@@ -276,6 +276,23 @@ pub extern "C" fn voice_records_ptr(h: i32) -> *const f32 {
     with(h, |s| Ok(s.an.records.as_ptr())).unwrap_or(core::ptr::null())
 }
 
+/// Pointer to two f64 per frame record of the last push: the frame's window centre in 16 kHz
+/// samples since creation or reset (its time is that / 16000 s of input time; frames are not
+/// evenly spaced once onset frames occur), and flags (1 = onset frame).
+#[no_mangle]
+pub extern "C" fn voice_frame_info_ptr(h: i32) -> *const f64 {
+    with(h, |s| Ok(s.an.frame_info.as_ptr())).unwrap_or(core::ptr::null())
+}
+
+/// Enables (1) or disables (0) onset frames (on by default; see `analyzer::ONSET_BLOCK`).
+#[no_mangle]
+pub extern "C" fn voice_set_onset(h: i32, enabled: i32) -> i32 {
+    code(with(h, |s| {
+        s.an.set_onset(enabled != 0);
+        Ok(0)
+    }))
+}
+
 /// Frames analysed since creation or reset (as f64 so that JS gets an exact integer).
 #[no_mangle]
 pub extern "C" fn voice_frames_total(h: i32) -> f64 {

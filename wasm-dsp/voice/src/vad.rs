@@ -34,9 +34,14 @@ impl Gate {
         self.floor_db
     }
 
+    /// Level at which the gate starts to open, dBFS (openness 0.5 is `SOFT_WIDTH_DB / 2` above).
+    pub fn threshold_db(&self) -> f32 {
+        (self.floor_db + OPEN_ABOVE_FLOOR_DB).max(ABSOLUTE_MIN_DB)
+    }
+
     /// Updates with one frame level (dBFS, as in `Features::level_db`); returns openness 0..=1.
     pub fn update(&mut self, level_db: f32) -> f32 {
-        let threshold = (self.floor_db + OPEN_ABOVE_FLOOR_DB).max(ABSOLUTE_MIN_DB);
+        let threshold = self.threshold_db();
         let g = ((level_db - threshold) / SOFT_WIDTH_DB).clamp(0.0, 1.0);
         if level_db < self.floor_db {
             self.floor_db = level_db.max(-100.0);

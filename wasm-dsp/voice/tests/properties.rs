@@ -45,10 +45,13 @@ fn block_size_does_not_change_output() {
             let expect = ((x.len() as f64 * 16_000.0 / rate as f64) as usize)
                 .saturating_sub(FRAME_LEN)
                 / hop;
+            // One onset frame at the vowel (it restarts the schedule, which may lose a frame).
+            let onsets = reference.iter().filter(|f| f.onset).count();
+            assert_eq!(onsets, 1, "{rate}/{hop}: onset frames");
+            let scheduled = reference.len() - onsets;
             assert!(
-                reference.len() + 2 >= expect && reference.len() <= expect + 1,
-                "{rate}/{hop}: {} frames, ~{expect} expected",
-                reference.len()
+                scheduled + 2 >= expect && scheduled <= expect + 1,
+                "{rate}/{hop}: {scheduled} scheduled frames, ~{expect} expected"
             );
             for &block in &[128usize, 441, 1000, MAX_BLOCK] {
                 let got = run(rate, hop, &x, block);

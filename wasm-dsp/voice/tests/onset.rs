@@ -1,0 +1,136 @@
+//! Onset frames (issue 3: onset latency): while the mouth is closed, a 128-sample block loud
+//! enough to open the gate triggers a frame at once; otherwise frames come every hop.
+
+mod common;
+
+use common::{random_bank, vowel, Rng};
+use voice::analyzer::{Analyzer, Frame, ONSET_BLOCK};
+use voice::consts::*;
+
+/// `silence_s` of digital silence (or low noise), then `voice_s` of a vowel, at `rate`.
+fn silence_then_vowel(rate: u32, silence_s: f32, voice_s: f32, noise: f32) -> (Vec<f32>, usize) {
+    let mut rng = Rng(rate as u64);
+    let n0 = (rate as f32 * silence_s) as usize;
+    let mut x: Vec<f32> = (0..n0).map(|_| noise * rng.signed()).collect();
+    let v = vowel(rate as f32, (rate as f32 * voice_s) as usize, 120.0, 700.0, 1200.0, 0.3, &mut rng);
+    x.extend(v);
+    (x, n0)
+}
+
+fn run(rate: u32, hop: usize, input: &[f32], block: usize, onset: bool) -> Vec<Frame> {
+    let mut an = Analyzer::new(rate, hop).unwrap();
+    an.load(random_bank(3));
+    an.set_onset(onset);
+    let mut all = Vec::new();
+    let mut frames = Vec::new();
+    for chunk in input.chunks(block) {
+        an.push(chunk, &mut frames).unwrap();
+        all.extend_from_slice(&frames);
+    }
+    all
+}
+
+#[test]
+fn onset_frame_comes_within_one_block_of_the_voice() {
+    for &rate in &[16_000u32, 44_100, 48_000] {
+        for &hop in &[512usize, 256] {
+            // The vowel starts ~4900 samples (at 16 kHz) in: the next 128-sample boundary, 4992,
+            // is no hop boundary (at a hop boundary the scheduled frame itself opens the mouth).
+            let (x, n0) = silence_then_vowel(rate, 4900.0 / 16_000.0, 0.5, 0.0);
+            let frames = run(rate, hop, &x, 128 * rate as usize / 16_000, true);
+            let onset16 = (n0 as u64 * 16_000).div_ceil(rate as u64);
+            let first = frames.iter().position(|f| f.onset).expect("an onset frame");
+            let f = &frames[first];
+            // Its window ends at the first 128-sample boundary after the onset (the vowel's
+            // first block may be too quiet only if it starts at the block's very end: two blocks).
+            assert!(f.end > onset16, "{rate}/{hop}: onset frame before the voice");
+            assert!(
+                f.end <= onset16 + 2 * ONSET_BLOCK as u64,
+                "{rate}/{hop}: onset frame ends {} samples after the voice",
+                f.end - onset16
+            );
+            assert_eq!(f.end % ONSET_BLOCK as u64, 0);
+            assert!(f.gate >= 0.5, "{rate}/{hop}: gate {}", f.gate);
+            // Every frame before it was closed, and no scheduled frame ended inside the voice.
+            for g in &frames[..first] {
+                assert_eq!(g.gate, 0.0);
+                assert!(g.end <= f.end);
+            }
+            // Exactly one onset frame: afterwards the mouth is open and frames come every hop,
+            // counted from the onset frame.
+            assert_eq!(frames.iter().filter(|g| g.onset).count(), 1, "{rate}/{hop}");
+            for w in frames[first..].windows(2) {
+                assert_eq!(w[1].end - w[0].end, hop as u64, "{rate}/{hop}");
+            }
+        }
+    }
+}
+
+#[test]
+fn onset_frame_is_earlier_than_the_schedule() {
+    let (x, n0) = silence_then_vowel(48_000, 4900.0 / 16_000.0, 0.3, 0.0);
+    let with = run(48_000, 512, &x, 512, true);
+    let without = run(48_000, 512, &x, 512, false);
+    let onset16 = n0 as u64 / 3;
+    let first_open = |fr: &[Frame]| fr.iter().find(|f| f.gate >= 0.5).map(|f| f.end).unwrap();
+    let (a, b) = (first_open(&with), first_open(&without));
+    assert!(a < b, "onset frame at {a}, schedule at {b}");
+    assert!(a - onset16 <= ONSET_BLOCK as u64);
+    // Without onset frames the schedule is strict: frame k ends at 512 (k + 1).
+    for (k, f) in without.iter().enumerate() {
+        assert_eq!(f.end, 512 * (k as u64 + 1));
+        assert!(!f.onset);
+    }
+}
+
+#[test]
+fn silence_noise_and_steady_voice_keep_the_hop() {
+    for &rate in &[16_000u32, 48_000] {
+        // Steady low noise (the gate's floor adapts to it), then silence: no onset frame.
+        let mut rng = Rng(5);
+        let mut x: Vec<f32> = (0..rate as usize * 3).map(|_| 0.002 * rng.signed()).collect();
+        x.extend(std::iter::repeat_n(0.0, rate as usize));
+        let frames = run(rate, 512, &x, 441, true);
+        assert!(frames.iter().all(|f| !f.onset), "{rate}: onset in noise/silence");
+        let expect = x.len() as u64 * 16_000 / rate as u64 / 512;
+        assert!((frames.len() as u64).abs_diff(expect) <= 1, "{rate}: {} frames", frames.len());
+        // Speech from the first sample: the first frame opens the gate (it is no onset frame,
+        // as it comes at the first 512 samples), and then frames come every hop.
+        let mut rng = Rng(6);
+        let v = vowel(rate as f32, rate as usize * 2, 150.0, 500.0, 1500.0, 0.3, &mut rng);
+        let frames = run(rate, 512, &v, 441, true);
+        let onsets = frames.iter().filter(|f| f.onset).count();
+        assert!(onsets <= 1, "{rate}: {onsets} onset frames in steady speech");
+        let expect = v.len() as u64 * 16_000 / rate as u64 / 512;
+        assert!((frames.len() as u64).abs_diff(expect) <= 1, "{rate}: {} frames", frames.len());
+        for w in frames.windows(2).skip(1) {
+            assert_eq!(w[1].end - w[0].end, 512);
+        }
+    }
+}
+
+#[test]
+fn block_size_and_reset_do_not_change_onset_frames() {
+    let (x, _) = silence_then_vowel(44_100, 0.26, 0.3, 0.001);
+    let reference = run(44_100, 512, &x, 1, true);
+    assert!(reference.iter().any(|f| f.onset));
+    for &block in &[128usize, 441, 1000, MAX_BLOCK] {
+        assert_eq!(run(44_100, 512, &x, block, true), reference, "block {block}");
+    }
+    let mut an = Analyzer::new(44_100, 512).unwrap();
+    an.load(random_bank(3));
+    let mut frames = Vec::new();
+    let mut first = Vec::new();
+    for c in x.chunks(441) {
+        an.push(c, &mut frames).unwrap();
+        first.extend_from_slice(&frames);
+    }
+    an.reset();
+    let mut second = Vec::new();
+    for c in x.chunks(441) {
+        an.push(c, &mut frames).unwrap();
+        second.extend_from_slice(&frames);
+    }
+    assert_eq!(first, second);
+    assert_eq!(first, reference);
+}
