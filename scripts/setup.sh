@@ -2,7 +2,7 @@
 # Installs whatever is missing on a fresh machine, then returns quickly on later runs:
 #   npm packages (npm ci when the lockfile changed), the wasm32 Rust target, the wasm build
 #   (when wasm-dsp sources changed), and with --test the test tools from Debian
-#   (chromium, espeak-ng, sox, binaryen's wasm-opt, nats-server).
+#   (chromium, espeak-ng, sox, binaryen's wasm-opt, nats-server, Asterisk voice prompts).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 want_test=0
@@ -25,6 +25,11 @@ if [ "$want_test" = 1 ]; then
   command -v sox >/dev/null || missing+=(sox)
   command -v wasm-opt >/dev/null || missing+=(binaryen)
   command -v nats-server >/dev/null || missing+=(nats-server)
+  # Real test voices for the voice evaluation (bench/voice/corpora.js REAL_VOICES).
+  for v in es-wav:es_MX_f_Allison it-wav:it_IT_m_Carlo fr-wav:fr_CA_f_June; do
+    [ -d "/usr/share/asterisk/sounds/${v#*:}/letters" ] || missing+=("asterisk-core-sounds-${v%%:*}")
+  done
+  [ -d /usr/share/asterisk/sounds/it_IT_f_Menardi/letters ] || missing+=(asterisk-prompt-it-menardi-wav)
   if [ ${#missing[@]} -gt 0 ]; then
     say "installing Debian packages: ${missing[*]} (apt-get)…"
     SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"

@@ -3,7 +3,8 @@
  *  - Peterson & Barney (1952) speakers voiced by bench/voice/formant-synth.js (a synthesiser
  *    different from the trainer's), 76 speakers, token 1 for enrolment and token 2 for test;
  *  - espeak-ng Japanese voices made at eval time (`-v ja` and variants);
- *  - real recordings: Debian asterisk-core-sounds-es-wav / -it-wav, letters a e i o u.
+ *  - real recordings from Debian's Asterisk sound packages (REAL_VOICES): the letters a e i o u,
+ *    and, as held-out test tokens, letter names that are a plosive + one of our vowels.
  * Each item is {name, rateHz, enroll: Float32Array|null, test: Float32Array, spans} where spans
  * mark where each test vowel lies (input samples); everything else in `test` is silence.
  * @module bench/voice/corpora
@@ -33,7 +34,9 @@ export function join(segments, rateHz, gapSeconds) {
   let p = gap;
   for (const s of segments) {
     out.set(s.samples, p);
-    spans.push({ label: s.label, start: p, end: p + s.samples.length });
+    // `vowelStart`: where the vowel begins inside a consonant-vowel segment (default 0).
+    // `tokenStart`: where the whole token (consonant included) begins, for what counts as voice.
+    spans.push({ label: s.label, start: p + (s.vowelStart ?? 0), end: p + s.samples.length, tokenStart: p });
     p += s.samples.length + gap;
   }
   return { samples: out, spans };
@@ -126,25 +129,49 @@ export function espeak(voices) {
 }
 
 /**
- * Real recordings of the letters a e i o u from Debian's Asterisk sound packages.
- * Only one token per vowel exists, so the enrolment uses the same utterances as the test
- * (reported as such).
- * @param {string[]} langs e.g. ['es', 'it']
+ * Real voices in Debian's Asterisk sound packages (none used in training or any training choice).
+ * `vowels`: letters whose name is one of our vowels (a i u e o) for this speaker; French e (/ə/)
+ * and u (/y/) are not, so June has no five-vowel enrolment. `cv`: letter names that are a
+ * plosive + one of our vowels (checked against the speaker's own vowel letters by LPC formants),
+ * used as test tokens that are never in the enrolment. The Russian voice (asterisk-core-sounds-
+ * ru-wav, ru_RU_f_IvrvoiceRU) is not used: its letters/a,e,i,o,u.wav are the English letter names
+ * (/eɪ/, /iː/, /aɪ/, /oʊ/, /juː/ by their formant tracks), diphthongs except e = /i/, so it has
+ * no enrolment either and a single token.
  */
-export function asterisk(langs) {
+export const REAL_VOICES = Object.freeze([
+  { voice: 'es_MX_f_Allison', pkg: 'asterisk-core-sounds-es-wav', vowels: 'aeiou', cv: { k: 'a', q: 'u' } },
+  { voice: 'it_IT_m_Carlo', pkg: 'asterisk-core-sounds-it-wav', vowels: 'aeiou', cv: { b: 'i', d: 'i', p: 'i', t: 'i', q: 'u' } },
+  { voice: 'it_IT_f_Menardi', pkg: 'asterisk-prompt-it-menardi-wav', vowels: 'aeiou', cv: { b: 'i', d: 'i', p: 'i', t: 'i', q: 'u' } },
+  { voice: 'fr_CA_f_June', pkg: 'asterisk-core-sounds-fr-wav', vowels: 'aio', cv: { k: 'a', b: 'e', d: 'e', p: 'e', t: 'e' } },
+]);
+/** Part of a plosive + vowel letter name before its vowel is taken to begin (burst, transition). */
+const CV_VOWEL_FROM = 0.35;
+
+function letter(voice, name) {
+  const file = path.join('/usr/share/asterisk/sounds', voice, 'letters', `${name}.wav`);
+  if (!existsSync(file)) return null;
+  const w = parseWav(new Uint8Array(readFileSync(file)));
+  return { rateHz: w.sampleRateHz, samples: trimSilence(w.samples, w.sampleRateHz) };
+}
+
+function realVoices(voices) {
+  return REAL_VOICES.filter((v) => voices.includes(v.voice) && [...v.vowels].every((l) => existsSync(path.join('/usr/share/asterisk/sounds', v.voice, 'letters', `${l}.wav`))));
+}
+
+/**
+ * Real recordings of the letters a e i o u (speakers with all five). Only one token per vowel
+ * exists, so the enrolment uses the same utterances as the test (reported as such).
+ * @param {string[]} voices voice folders, e.g. ['es_MX_f_Allison', 'it_IT_m_Carlo']
+ */
+export function asterisk(voices) {
   const out = [];
-  for (const lang of langs) {
-    const dir = `/usr/share/asterisk/sounds/${lang}/letters`;
-    if (!VOWEL_ORDER.every((v) => existsSync(path.join(dir, `${v}.wav`)))) continue;
-    const segs = VOWEL_ORDER.map((v) => {
-      const w = parseWav(new Uint8Array(readFileSync(path.join(dir, `${v}.wav`))));
-      return { label: v, rateHz: w.sampleRateHz, samples: trimSilence(w.samples, w.sampleRateHz) };
-    });
+  for (const v of realVoices(voices).filter((r) => r.vowels.length === 5)) {
+    const segs = VOWEL_ORDER.map((l) => ({ label: l, ...letter(v.voice, l) }));
     const rateHz = segs[0].rateHz;
     const enroll = join(segs, rateHz, 0.35).samples;
-    const order = ['e', 'o', 'a', 'u', 'i'].map((v) => segs[VOWEL_ORDER.indexOf(v)]);
+    const order = ['e', 'o', 'a', 'u', 'i'].map((l) => segs[VOWEL_ORDER.indexOf(l)]);
     const test = join(order, rateHz, 0.3);
-    out.push({ name: `asterisk-${lang}`, rateHz, enroll, test: test.samples, spans: test.spans, enrollIsTest: true });
+    out.push({ name: v.voice, rateHz, enroll, test: test.samples, spans: test.spans, enrollIsTest: true });
   }
   return out;
 }
@@ -153,16 +180,13 @@ export function asterisk(langs) {
  * The same recordings split in time: enrolment on the first half of each vowel token (played
  * forward then backward, to be long enough), test on the second half (no sample is in both;
  * still the same utterance).
- * @param {string[]} langs
+ * @param {string[]} voices
  */
-export function asteriskSplit(langs) {
+export function asteriskSplit(voices) {
   const out = [];
-  for (const lang of langs) {
-    const dir = `/usr/share/asterisk/sounds/${lang}/letters`;
-    if (!VOWEL_ORDER.every((v) => existsSync(path.join(dir, `${v}.wav`)))) continue;
-    const segs = VOWEL_ORDER.map((v) => {
-      const w = parseWav(new Uint8Array(readFileSync(path.join(dir, `${v}.wav`))));
-      const x = trimSilence(w.samples, w.sampleRateHz);
+  for (const v of realVoices(voices).filter((r) => r.vowels.length === 5)) {
+    const segs = VOWEL_ORDER.map((l) => {
+      const { rateHz, samples: x } = letter(v.voice, l);
       const h = Math.floor(x.length / 2);
       // The first half followed by itself reversed: twice as long, the same short-time spectra
       // (a reversed frame has the same autocorrelation), continuous at the join.
@@ -170,13 +194,36 @@ export function asteriskSplit(langs) {
       const doubled = new Float32Array(2 * h);
       doubled.set(first);
       doubled.set(first.slice().reverse(), h);
-      return { label: v, rateHz: w.sampleRateHz, first: doubled, second: x.slice(h) };
+      return { label: l, rateHz, first: doubled, second: x.slice(h) };
     });
     const rateHz = segs[0].rateHz;
     const enroll = join(segs.map((s) => ({ label: s.label, samples: s.first })), rateHz, 0.35).samples;
-    const order = ['e', 'o', 'a', 'u', 'i'].map((v) => segs[VOWEL_ORDER.indexOf(v)]);
+    const order = ['e', 'o', 'a', 'u', 'i'].map((l) => segs[VOWEL_ORDER.indexOf(l)]);
     const test = join(order.map((s) => ({ label: s.label, samples: s.second })), rateHz, 0.3);
-    out.push({ name: `asterisk-split-${lang}`, rateHz, enroll, test: test.samples, spans: test.spans });
+    out.push({ name: `${v.voice} (split)`, rateHz, enroll, test: test.samples, spans: test.spans });
+  }
+  return out;
+}
+
+/**
+ * Held-out tokens: enrolment on the speaker's vowel letters a e i o u (when all five exist),
+ * test on other utterances only — the plosive + vowel letter names of `cv` (vowel = the last
+ * 65% of the trimmed token), plus, for a speaker without enrolment, the vowel letters.
+ * @param {string[]} voices
+ */
+export function asteriskHeldOut(voices) {
+  const out = [];
+  for (const v of realVoices(voices)) {
+    const canEnrol = v.vowels.length === 5;
+    const enrolSegs = canEnrol ? VOWEL_ORDER.map((l) => ({ label: l, ...letter(v.voice, l) })) : [];
+    const testSegs = Object.entries(v.cv).map(([name, label]) => {
+      const t = letter(v.voice, name);
+      return t && { label, ...t, vowelStart: Math.floor(CV_VOWEL_FROM * t.samples.length) };
+    }).filter(Boolean);
+    if (!canEnrol) testSegs.push(...[...v.vowels].map((l) => ({ label: l, ...letter(v.voice, l) })));
+    const rateHz = testSegs[0].rateHz;
+    const test = join(testSegs, rateHz, 0.3);
+    out.push({ name: v.voice, rateHz, enroll: canEnrol ? join(enrolSegs, rateHz, 0.35).samples : null, test: test.samples, spans: test.spans });
   }
   return out;
 }

@@ -15,7 +15,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createCore, enrollFromWav } from '../../tools/lipsync/analysis.js';
 import { ENROLLED_MEAN_WEIGHT, VOWELS } from '../../web/audio/voice-constants.js';
-import { asterisk, asteriskSplit, espeak, peterson } from './corpora.js';
+import { REAL_VOICES, asterisk, asteriskHeldOut, asteriskSplit, espeak, peterson } from './corpora.js';
 import { mulberry32 } from './formant-synth.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -26,6 +26,8 @@ const QUICK = args.includes('--quick');
 const HOP = args.includes('--hop') ? Number(args[args.indexOf('--hop') + 1]) : 512;
 const ONSET = !args.includes('--no-onset');
 const MARGIN_S = 0.03;
+/** Real voices scored (bench/voice/corpora.js REAL_VOICES; those whose package is not installed are skipped). */
+const REAL = REAL_VOICES.map((v) => v.voice);
 
 /**
  * Label of each frame from the vowel spans (null = not scored).
@@ -45,7 +47,7 @@ export function frameLabels(spans, frames, rateHz, hop = 512) {
     const a = (t - 0.016) * rateHz;
     const b = (t + 0.016) * rateHz;
     const inside = spans.find((s) => a >= s.start + m && b <= s.end - m);
-    const touches = spans.some((s) => b > s.start - m && a < s.end + m);
+    const touches = spans.some((s) => b > (s.tokenStart ?? s.start) - m && a < s.end + m);
     return inside ? inside.label : touches ? null : 'closed';
   });
 }
@@ -62,7 +64,7 @@ function newConfusion() {
 export function onsetLatencies(frames, spans, rateHz) {
   const out = [];
   for (const s of spans) {
-    const onset = s.start / rateHz;
+    const onset = (s.tokenStart ?? s.start) / rateHz;
     const end = s.end / rateHz;
     const f = frames.find((fr) => fr.t + 0.016 >= onset - 0.1 && fr.vowel !== 'closed');
     if (f && f.t - 0.016 < end) out.push(f.t + 0.016 - onset);
@@ -103,6 +105,8 @@ export function evaluate(items, { weights } = {}) {
   const chosen = [];
   for (const it of items) {
     for (const c of CONDITIONS) {
+      // A speaker without the five enrolment vowels is scored without adaptation only.
+      if (c.key !== 'generic' && !it.enroll) continue;
       let profile;
       if (c.key !== 'generic') {
         const e = enrollFromWav({ sampleRateHz: it.rateHz, samples: it.enroll }, { finetuneSteps: c.key === 'finetune' ? FINETUNE : 0, weights });
@@ -116,7 +120,7 @@ export function evaluate(items, { weights } = {}) {
       const s = score(frames, frameLabels(it.spans, frames, it.rateHz), res[c.key].conf);
       res[c.key].latencies.push(...onsetLatencies(frames, it.spans, it.rateHz));
       for (const k of ['vowelOk', 'vowelN', 'closedOk', 'closedN']) res[c.key][k] += s[k];
-      res[c.key].perItem.push({ name: it.name, vowelAccuracy: s.vowelOk / s.vowelN });
+      res[c.key].perItem.push({ name: it.name, vowelAccuracy: s.vowelOk / s.vowelN, frames: s.vowelN, closedAccuracy: s.closedOk / s.closedN });
     }
   }
   return { res, chosen };
@@ -157,21 +161,31 @@ function main() {
   const corpora = {
     'Peterson & Barney (synthetic, parallel-formant synth)': pb,
     'espeak-ng Japanese voices': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']),
-    'real recordings: asterisk es + it letters (enrolment = test tokens)': asterisk(['es', 'it']),
-    'real recordings: asterisk es + it, enrol on 1st half of each token, test on 2nd half': asteriskSplit(['es', 'it']),
+    'real recordings: asterisk letters a e i o u (enrolment = test tokens)': asterisk(REAL),
+    'real recordings: asterisk, enrol on 1st half of each token, test on 2nd half': asteriskSplit(REAL),
+    'real recordings: asterisk, enrol on the letters a e i o u, test on other letters (bi, di, ka, cu, ...)': asteriskHeldOut(REAL),
   };
   const report = { finetuneSteps: FINETUNE, corpora: {}, silence: silenceTest() };
   let md = `# Voice evaluation (held-out voices), hop ${HOP}, onset frames ${ONSET ? 'on' : 'off'}\n\nFrame vowel accuracy (a i u e o frames) and silence-between-vowels -> closed.\n\n`;
   md += `| corpus | items | scored vowel frames | ${CONDITIONS.map((c) => c.key).join(' | ')} | closed (generic / select) | median mouth-onset latency, ms (generic / select) |\n|---|---|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
   const details = [];
+  let md2 = '\n## Real voices per speaker (vowel-frame accuracy, scored frames)\n';
   for (const [name, items] of Object.entries(corpora)) {
     if (!items.length) { md += `| ${name} | 0 (not available) | - | ${CONDITIONS.map(() => '-').join(' | ')} | - | - |\n`; continue; }
     const { res, chosen } = evaluate(items);
     report.corpora[name] = { items: items.length, chosen, ...Object.fromEntries(Object.entries(res).map(([k, r]) => [k, { vowelAccuracy: r.vowelOk / r.vowelN, closedAccuracy: r.closedOk / r.closedN, frames: r.vowelN, confusion: r.conf, perItem: r.perItem, onsetLatencyMedianS: median(r.latencies), onsetsDetected: r.latencies.length }])) };
     md += `| ${name} | ${items.length} | ${res.generic.vowelN} | ${CONDITIONS.map((c) => pct(res[c.key].vowelOk, res[c.key].vowelN)).join(' | ')} | ${pct(res.generic.closedOk, res.generic.closedN)} / ${pct(res.select.closedOk, res.select.closedN)} | ${(1000 * median(res.generic.latencies)).toFixed(0)} / ${(1000 * median(res.select.latencies)).toFixed(0)} |\n`;
+    if (name.startsWith('real')) {
+      md2 += `\n### ${name}\n\n| speaker | ${CONDITIONS.map((c) => `${c.key} (frames)`).join(' | ')} | closed (generic) |\n|---|${CONDITIONS.map(() => '---').join('|')}|---|\n`;
+      for (const it of items) {
+        const cell = (k) => { const r = res[k].perItem.find((p) => p.name === it.name); return r ? `${pct(r.vowelAccuracy * r.frames, r.frames)} (${r.frames})` : 'no enrolment'; };
+        md2 += `| ${it.name} | ${CONDITIONS.map((c) => cell(c.key)).join(' | ')} | ${pct(res.generic.perItem.find((p) => p.name === it.name).closedAccuracy, 1)} |\n`;
+      }
+    }
     details.push(`\n## ${name}\n\n${CONDITIONS.map((c) => `${c.title}: ${pct(res[c.key].vowelOk, res[c.key].vowelN)} of ${res[c.key].vowelN} frames\n\n${confusionTable(res[c.key].conf)}\n`).join('\n')}`);
   }
   md += `\nSilence / ambient noise alone (10 s each, 48 kHz, generic): ${Object.entries(report.silence).map(([k, v]) => `${k} ${(100 * v).toFixed(1)}% closed`).join('; ')}.\n`;
+  md += md2;
   md += details.join('\n');
   md += `\n(${((Date.now() - t0) / 1000).toFixed(1)} s)\n`;
   process.stdout.write(md);

@@ -19,7 +19,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { encodeWav } from '../../tools/lipsync/wav.js';
 import { enrollFromWav } from '../../tools/lipsync/analysis.js';
-import { asterisk, espeak, peterson } from './corpora.js';
+import { REAL_VOICES, asterisk, espeak, peterson } from './corpora.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const PEERS = process.env.PEERS_DIR ?? path.join(ROOT, 'node_modules');
@@ -55,7 +55,7 @@ async function main() {
   const { chromium } = await import('playwright-core');
   let pb = peterson(path.join(ROOT, 'static/models/voice/pb52.csv'));
   pb = pb.filter((_, i) => i % (QUICK ? 8 : 4) === 0);
-  const corpora = { 'Peterson & Barney (synthetic)': pb, 'espeak-ng Japanese': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']), 'asterisk es + it (real)': asterisk(['es', 'it']) };
+  const corpora = { 'Peterson & Barney (synthetic)': pb, 'espeak-ng Japanese': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']), 'asterisk es, it (m + f) letters (real)': asterisk(REAL_VOICES.map((v) => v.voice)) };
   const wavs = new Map();
   const items = {};
   for (const [ci, [name, list]] of Object.entries(corpora).entries()) {

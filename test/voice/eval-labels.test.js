@@ -6,7 +6,7 @@ import { join, trimSilence } from '../../bench/voice/corpora.js';
 test('join places segments between gaps and reports their spans', () => {
   const { samples, spans } = join([{ label: 'a', samples: new Float32Array(10).fill(1) }, { label: 'o', samples: new Float32Array(5).fill(2) }], 100, 0.03);
   assert.equal(samples.length, 3 + 10 + 3 + 5 + 3);
-  assert.deepEqual(spans, [{ label: 'a', start: 3, end: 13 }, { label: 'o', start: 16, end: 21 }]);
+  assert.deepEqual(spans, [{ label: 'a', start: 3, end: 13, tokenStart: 3 }, { label: 'o', start: 16, end: 21, tokenStart: 16 }]);
   assert.equal(samples[2], 0);
   assert.equal(samples[3], 1);
   assert.equal(samples[16], 2);

@@ -85,7 +85,10 @@ test('an onset frame comes within 8 ms of a vowel onset; t is each frame\'s own 
   assert.equal(Math.round((f.t + 0.016) * 16000), 4992);
   assert.ok(f.gate >= 0.5);
   assert.equal(frames[k - 1].t, (9 * 512 - 256) / 16000, 'the scheduled frame before it');
-  assert.equal(frames[k + 1].t * 16000 - f.t * 16000, 512, 'the schedule restarts from it');
+  // (The generic network shows this buzz as the closed mouth: then the onset frame leaves the
+  // schedule alone and the next scheduled frame, voiced, ends further onset frames. That a
+  // frame which opens the mouth restarts the schedule is tested in wasm-dsp/voice/tests/onset.rs.)
+  assert.equal(frames[k + 1].t, (10 * 512 - 256) / 16000, 'the scheduled frame after it');
   assert.equal(frames.filter((g) => g.onset).length, 1);
   frames.forEach((g, i) => assert.equal(g.index, i));
   // Without onset frames: every 32 ms, and the first open frame is the one ending at 5120.

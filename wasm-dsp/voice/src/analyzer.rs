@@ -66,8 +66,10 @@ pub struct Analyzer {
     started: bool,
     /// Onset frames enabled (default on).
     onset_enabled: bool,
-    /// Gate openness of the last frame (onset detection runs while it is below VOICED_GATE).
-    last_gate: f32,
+    /// Onset detection runs while this is set: after a frame whose gate was below VOICED_GATE
+    /// (silence), or an onset frame that still showed the closed mouth (a slow rise). A voiced
+    /// scheduled frame clears it, even if the network shows the closed mouth.
+    onset_armed: bool,
     resampled: Vec<f32>,
     frame_buf: Vec<Frame>,
     /// Input block buffer written by the FFI caller.
@@ -106,7 +108,7 @@ impl Analyzer {
             mouth: [0.0; MOUTH_LEN],
             started: false,
             onset_enabled: true,
-            last_gate: 0.0,
+            onset_armed: true,
             resampled: Vec::with_capacity(cap),
             frame_buf: Vec::with_capacity(MAX_FRAMES_PER_PUSH),
             input: vec![0.0; MAX_BLOCK],
@@ -210,7 +212,7 @@ impl Analyzer {
         self.frontend.reset();
         self.gate = Gate::default();
         self.started = false;
-        self.last_gate = 0.0;
+        self.onset_armed = true;
         self.frames_total = 0;
         self.speaker_mean = self.active.in_mean;
         self.mean_count = self.mean_prior;
@@ -244,7 +246,7 @@ impl Analyzer {
             if let Some((f, end)) = scheduled {
                 let fr = self.frame(&f, &keys, f.level_db, end, false);
                 frames.push(fr);
-            } else if take == to_boundary && self.onset_enabled && self.last_gate < VOICED_GATE {
+            } else if take == to_boundary && self.onset_enabled && self.onset_armed {
                 let ms = self.frontend.recent_mean_square(ONSET_BLOCK);
                 let block_db = if ms > 1e-12 { db10(ms) as f32 } else { -120.0 };
                 if block_db >= self.gate.threshold_db() + VOICED_GATE * SOFT_WIDTH_DB {
@@ -253,6 +255,12 @@ impl Analyzer {
                     // The 512-sample window is mostly what came before the onset: gate on the
                     // onset block's level, so that the mouth opens now.
                     let fr = self.frame(&f, &keys, f.level_db.max(block_db), end, true);
+                    // Once it has opened the mouth, the schedule restarts from this frame; an
+                    // onset frame that still shows the closed mouth (a slow rise) leaves the
+                    // schedule alone, and the next block may try again.
+                    if fr.vowel != KEY_CLOSED {
+                        self.frontend.restart_schedule();
+                    }
                     frames.push(fr);
                 }
             }
@@ -302,7 +310,6 @@ impl Analyzer {
         onset: bool,
     ) -> Frame {
         let gate = self.gate.update(gate_db);
-        self.last_gate = gate;
         let mut norm = [0.0f32; CEPSTRUM_LEN];
         for i in 0..CEPSTRUM_LEN {
             norm[i] = f.cepstrum[i] - self.speaker_mean[i];
@@ -333,11 +340,13 @@ impl Analyzer {
             self.mouth[k] += self.smoothing * (target[k] - self.mouth[k]);
         }
         self.frames_total += 1;
+        let vowel = nearest_key(&self.mouth, keys);
+        self.onset_armed = gate < VOICED_GATE || (onset && vowel == KEY_CLOSED);
         Frame {
             features: *f,
             gate,
             mouth: self.mouth,
-            vowel: nearest_key(&self.mouth, keys),
+            vowel,
             end,
             onset,
         }

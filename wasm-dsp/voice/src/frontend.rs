@@ -28,7 +28,7 @@ const WORK_PAD: usize = LPC_ORDER;
 
 /// Frames a 16 kHz stream and computes [`Features`] every `hop` samples; it can also analyse the
 /// newest 512 samples on demand ([`FrontEnd::analyse_now`], the onset frame) and restart its hop
-/// schedule from there.
+/// schedule from there ([`FrontEnd::restart_schedule`]).
 pub struct FrontEnd {
     hop: usize,
     window: [f32; FRAME_LEN],
@@ -107,6 +107,7 @@ impl FrontEnd {
             self.pos += take as u64;
             self.due -= take;
             if self.due == 0 {
+                self.due = self.hop;
                 let f = self.analyse_now();
                 on_frame(&f, self.pos);
             }
@@ -125,10 +126,14 @@ impl FrontEnd {
         dot(x, x) as f64 / n as f64
     }
 
-    /// Analyses the newest 512 samples now (zeros before the first sample) and restarts the hop
-    /// schedule: the next scheduled frame ends `hop` samples from here.
-    pub fn analyse_now(&mut self) -> Features {
+    /// Restarts the hop schedule: the next scheduled frame ends `hop` samples from here.
+    pub fn restart_schedule(&mut self) {
         self.due = self.hop;
+    }
+
+    /// Analyses the newest 512 samples now (zeros before the first sample); the schedule is
+    /// unchanged (a scheduled frame restarts it itself; see [`FrontEnd::restart_schedule`]).
+    pub fn analyse_now(&mut self) -> Features {
         if self.len < FRAME_LEN + 1 {
             // Fewer than 512 samples since the last reset: left-pad with the zero history.
             let n = self.len;

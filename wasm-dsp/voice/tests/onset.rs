@@ -1,11 +1,27 @@
 //! Onset frames (issue 3: onset latency): while the mouth is closed, a 128-sample block loud
-//! enough to open the gate triggers a frame at once; otherwise frames come every hop.
+//! enough to open the gate triggers a frame at once; once one opens the mouth the hop schedule
+//! restarts from it; otherwise frames come every hop.
 
 mod common;
 
 use common::{random_bank, vowel, Rng};
 use voice::analyzer::{Analyzer, Frame, ONSET_BLOCK};
 use voice::consts::*;
+use voice::Bank;
+
+/// A bank whose network always outputs the key shape of 'a' (zero weights, offset = key a), so
+/// that an open gate means an open mouth and a closed gate the closed one.
+fn always_a() -> Bank {
+    let mut b = random_bank(3);
+    let key_a = b.keys[0];
+    let net = &mut b.sets[0];
+    net.w1 = [[0.0; CEPSTRUM_LEN]; HIDDEN_LEN];
+    net.w2 = [[0.0; HIDDEN_LEN]; MOUTH_LEN];
+    net.b2 = [0.0; MOUTH_LEN];
+    net.out_scale = [1.0; MOUTH_LEN];
+    net.out_offset = key_a;
+    b
+}
 
 /// `silence_s` of digital silence (or low noise), then `voice_s` of a vowel, at `rate`.
 fn silence_then_vowel(rate: u32, silence_s: f32, voice_s: f32, noise: f32) -> (Vec<f32>, usize) {
@@ -19,7 +35,7 @@ fn silence_then_vowel(rate: u32, silence_s: f32, voice_s: f32, noise: f32) -> (V
 
 fn run(rate: u32, hop: usize, input: &[f32], block: usize, onset: bool) -> Vec<Frame> {
     let mut an = Analyzer::new(rate, hop).unwrap();
-    an.load(random_bank(3));
+    an.load(always_a());
     an.set_onset(onset);
     let mut all = Vec::new();
     let mut frames = Vec::new();
@@ -51,6 +67,7 @@ fn onset_frame_comes_within_one_block_of_the_voice() {
             );
             assert_eq!(f.end % ONSET_BLOCK as u64, 0);
             assert!(f.gate >= 0.5, "{rate}/{hop}: gate {}", f.gate);
+            assert_eq!(f.vowel, 0, "{rate}/{hop}: the onset frame opens the mouth");
             // Every frame before it was closed, and no scheduled frame ended inside the voice.
             for g in &frames[..first] {
                 assert_eq!(g.gate, 0.0);
@@ -72,7 +89,7 @@ fn onset_frame_is_earlier_than_the_schedule() {
     let with = run(48_000, 512, &x, 512, true);
     let without = run(48_000, 512, &x, 512, false);
     let onset16 = n0 as u64 / 3;
-    let first_open = |fr: &[Frame]| fr.iter().find(|f| f.gate >= 0.5).map(|f| f.end).unwrap();
+    let first_open = |fr: &[Frame]| fr.iter().find(|f| f.vowel != KEY_CLOSED).map(|f| f.end).unwrap();
     let (a, b) = (first_open(&with), first_open(&without));
     assert!(a < b, "onset frame at {a}, schedule at {b}");
     assert!(a - onset16 <= ONSET_BLOCK as u64);
@@ -118,7 +135,7 @@ fn block_size_and_reset_do_not_change_onset_frames() {
         assert_eq!(run(44_100, 512, &x, block, true), reference, "block {block}");
     }
     let mut an = Analyzer::new(44_100, 512).unwrap();
-    an.load(random_bank(3));
+    an.load(always_a());
     let mut frames = Vec::new();
     let mut first = Vec::new();
     for c in x.chunks(441) {

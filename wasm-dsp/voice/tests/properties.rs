@@ -45,9 +45,10 @@ fn block_size_does_not_change_output() {
             let expect = ((x.len() as f64 * 16_000.0 / rate as f64) as usize)
                 .saturating_sub(FRAME_LEN)
                 / hop;
-            // One onset frame at the vowel (it restarts the schedule, which may lose a frame).
+            // Onset frames at the vowel (random weights may keep the mouth closed for a few
+            // 8 ms blocks; the one that opens it restarts the schedule, which may lose a frame).
             let onsets = reference.iter().filter(|f| f.onset).count();
-            assert_eq!(onsets, 1, "{rate}/{hop}: onset frames");
+            assert!((1..=4).contains(&onsets), "{rate}/{hop}: {onsets} onset frames");
             let scheduled = reference.len() - onsets;
             assert!(
                 scheduled + 2 >= expect && scheduled <= expect + 1,
