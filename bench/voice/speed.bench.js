@@ -44,7 +44,8 @@ function wasmUsPerFrame(rate, raw, hop = 512, reps = REPS) {
   let best = Infinity;
   let frames = 0;
   for (let rep = 0; rep < reps; rep++) {
-    const core = createCore(rate, { hop });
+    // Onset frames off: every frame is a scheduled one, 625 per 20 s as in the native bench.
+    const core = createCore(rate, { hop, onset: false });
     const ex = core.x;
     let n = 0;
     // The input view is re-created only when memory grows (which detaches it).

@@ -26,6 +26,8 @@ fn main() {
     for _ in 0..reps {
         let mut an = Analyzer::new(rate, 512).expect("analyzer");
         an.load(bank.clone());
+        // Strictly every hop (as the wasm side of the bench): no onset frames.
+        an.set_onset(false);
         let block = (rate as usize * 128) / 16_000 * 4; // ~one 128-sample render quantum x4
         let t = Instant::now();
         let mut frames = 0;
