@@ -74,6 +74,15 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   // user would: Voice setup, record, Done after one pass of the recording.
   await waitForState(A.page, () => window.cyberspace.state().audio?.sender);
   await A.page.getByRole('menuitem', { name: 'Voice setup' }).click();
+  // Like a user who starts when ready: during the long silence before "a" (the recording loops;
+  // only the silence around the loop's end lasts over 2 s), not in the middle of a vowel.
+  await A.page.waitForFunction(() => {
+    const s = window.cyberspace.state().self;
+    const now = performance.now();
+    if (s.vowel !== 'closed') window.quietSinceMs = null;
+    else window.quietSinceMs ??= now;
+    return window.quietSinceMs !== null && now - window.quietSinceMs > 2500;
+  }, null, { timeout: 40000, polling: 50 });
   await A.page.getByRole('button', { name: 'Record all five in one take' }).click();
   // Wait for the five sustained vowels (~2 s each, 31 frames/s) to have been heard.
   await A.page.waitForFunction(() => Number(document.querySelector('.voice-take-status')?.textContent.match(/(\d+) voiced frames/)?.[1] ?? 0) >= 250, null, { timeout: 40000, polling: 100 });
