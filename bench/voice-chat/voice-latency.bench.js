@@ -15,7 +15,10 @@ import path from 'node:path';
 import { launchUser, waitForState } from '../../e2e/helpers/browser.js';
 import { startTestServer } from '../../e2e/helpers/server.js';
 
-const MEASURE_MS = Number(process.env.VOICE_MEASURE_MS ?? 12000);
+const MEASURE_MS = Number(process.env.VOICE_MEASURE_MS ?? 15000);
+/** The first seconds after both pages are ready (loading faces, compiling, first decoders) are
+ * reported apart from the steady conversation that follows. */
+const WARMUP_MS = Number(process.env.VOICE_WARMUP_MS ?? 3000);
 
 function speechWav(dir) {
   const parts = [];
@@ -67,45 +70,55 @@ export async function runVoiceBench({ measureMs = MEASURE_MS } = {}) {
         const tick = (frameTime) => {
           const s = voice.speakers.get(id);
           const ts = voice.playback.getOutputTimestamp();
-          if (s && Number.isFinite(s.offsetS) && ts.contextTime > 0) {
-            const heard = voice.heardTime();
-            const m = s.mouthAt(heard);
+          // What the app drew in this very frame: the mouth for the heard time it used.
+          const drawn = window.cyberspace.debug.lastDrawn();
+          if (s && Number.isFinite(s.offsetS) && ts.contextTime > 0 && drawn?.frameMs === frameTime) {
+            const m = s.mouthAt(drawn.heardS);
             // Wall time at which playback-context time x reaches the ears.
             const ctxToWall = (x) => performance.timeOrigin + ts.performanceTime + (x - ts.contextTime) * 1000;
             const drawnWall = performance.timeOrigin + frameTime + 1000 / 60; // shown at the next vsync
             const soundWall = ctxToWall(m.captureS + s.offsetS);
             const captureWall = m.captureS * 1000 + aMap;
-            if (m.level > -50) out.push({ mouthLatency: drawnWall - captureWall, soundLatency: soundWall - captureWall, offset: drawnWall - soundWall, bufferMs: s.bufferDelayS * 1000, outputMs: (voice.playback.currentTime - ts.contextTime) * 1000 });
+            if (m.level > -50) out.push({ atMs: performance.now() - t0, mouthLatency: drawnWall - captureWall, soundLatency: soundWall - captureWall, offset: drawnWall - soundWall, bufferMs: s.bufferDelayS * 1000, outputMs: (voice.playback.currentTime - ts.contextTime) * 1000 });
           }
           if (performance.now() - t0 < ms) requestAnimationFrame(tick); else resolve();
         };
-        requestAnimationFrame(tick);
+        // Registered from inside a frame callback, after the app's: it runs after the app drew.
+        requestAnimationFrame(() => requestAnimationFrame(tick));
       });
       return out;
     }, { ms: measureMs, aMap });
     const jitter = await B.page.evaluate(() => window.cyberspace.state().peers[0]);
     const a = await A.page.evaluate(() => window.cyberspace.state().audio);
     const b = await B.page.evaluate(() => window.cyberspace.state().audio);
+    const all = samples;
+    const steady = all.filter((x) => x.atMs >= WARMUP_MS);
     const r = {
-      frames: samples.length,
-      mouthP50: q(samples.map((x) => x.mouthLatency), 0.5),
-      mouthP95: q(samples.map((x) => x.mouthLatency), 0.95),
-      soundP50: q(samples.map((x) => x.soundLatency), 0.5),
-      soundP95: q(samples.map((x) => x.soundLatency), 0.95),
-      offsetP95: q(samples.map((x) => Math.abs(x.offset)), 0.95),
+      frames: steady.length,
+      warmupMs: WARMUP_MS,
+      wholeRunMouthP50: q(all.map((x) => x.mouthLatency), 0.5),
+      wholeRunMouthP95: q(all.map((x) => x.mouthLatency), 0.95),
+      mouthP50: q(steady.map((x) => x.mouthLatency), 0.5),
+      mouthP95: q(steady.map((x) => x.mouthLatency), 0.95),
+      soundP50: q(steady.map((x) => x.soundLatency), 0.5),
+      soundP95: q(steady.map((x) => x.soundLatency), 0.95),
+      offsetP95: q(steady.map((x) => Math.abs(x.offset)), 0.95),
       // Where capture-to-sound goes: the fastest transit (capture of a packet's first sample to
       // the packet ready at B's playout worklet), the jitter buffer beyond it, and B's output.
-      bufferP50: q(samples.map((x) => x.bufferMs), 0.5),
-      bufferP95: q(samples.map((x) => x.bufferMs), 0.95),
-      outputP50: q(samples.map((x) => x.outputMs), 0.5),
-      fastestP50: q(samples.map((x) => x.soundLatency - x.bufferMs - x.outputMs), 0.5),
+      bufferP50: q(steady.map((x) => x.bufferMs), 0.5),
+      bufferP95: q(steady.map((x) => x.bufferMs), 0.95),
+      outputP50: q(steady.map((x) => x.outputMs), 0.5),
+      fastestP50: q(steady.map((x) => x.soundLatency - x.bufferMs - x.outputMs), 0.5),
       talkingKbps: a.upstreamKbps,
       silentKbps: b.upstreamKbps,
     };
-    console.log(`voice: capture-to-mouth at B p50 ${r.mouthP50.toFixed(0)} ms p95 ${r.mouthP95.toFixed(0)} ms; capture-to-sound p50 ${r.soundP50.toFixed(0)} ms p95 ${r.soundP95.toFixed(0)} ms; |voice-mouth offset| p95 ${r.offsetP95.toFixed(1)} ms (${r.frames} voiced frames)`);
+    console.log(`voice: after the first ${(WARMUP_MS / 1000).toFixed(0)} s: capture-to-mouth at B p50 ${r.mouthP50.toFixed(0)} ms p95 ${r.mouthP95.toFixed(0)} ms; capture-to-sound p50 ${r.soundP50.toFixed(0)} ms p95 ${r.soundP95.toFixed(0)} ms; |voice-mouth offset| p95 ${r.offsetP95.toFixed(1)} ms (${r.frames} voiced frames)`);
+    console.log(`voice: the whole run, first seconds included: capture-to-mouth p50 ${r.wholeRunMouthP50.toFixed(0)} ms p95 ${r.wholeRunMouthP95.toFixed(0)} ms (${all.length} voiced frames)`);
     console.log(`voice: capture-to-sound = fastest transit p50 ${r.fastestP50.toFixed(0)} ms + jitter buffer p50 ${r.bufferP50.toFixed(0)} ms (p95 ${r.bufferP95.toFixed(0)} ms) + B's output latency p50 ${r.outputP50.toFixed(0)} ms`);
     console.log(`voice: at the end the jitter buffer held ${jitter.playoutDelayMs?.toFixed(0)} ms; transit spread over its window p50 ${jitter.audioStats.transitP50Ms?.toFixed(0)} ms p95 ${jitter.audioStats.transitP95Ms?.toFixed(0)} ms; late ${jitter.audioStats.late}, concealed ${jitter.audioStats.concealed} of ${jitter.audioStats.received} packets; A's encoder ${a.sender.encodeLatencyMs?.toFixed(1)} ms`);
+    console.log(`voice: media connections attached: A ${a.mediaAttached}, B ${b.mediaAttached}; A's frames via the main connection ${a.sent.viaMain}, on its media connection ${a.sent.frames}`);
     console.log(`voice: upstream talking ${r.talkingKbps.toFixed(1)} kbit/s, silent ${r.silentKbps.toFixed(2)} kbit/s (WebSocket payloads incl. message headers)`);
+    console.log(JSON.stringify({ bench: 'voice-latency', ...r }));
     return r;
   } finally {
     await A.close();

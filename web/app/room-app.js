@@ -198,10 +198,17 @@ export async function startRoomApp() {
   let frames = 0;
   let fpsWindowStart = lastFrameMs;
   let fps = 0;
+  // A frame drawn now reaches the screen about one frame interval later: mouths are drawn for the
+  // sound heard at that moment, not at this one.
+  let frameIntervalMs = 1000 / 60;
+  const displayedHeardTime = () => voice.heardTime() + frameIntervalMs / 1000;
+  /** The rAF time of the last frame drawn and the heard time its mouths were drawn for. */
+  let lastDrawn = null;
 
   function frame(nowMs) {
     const dtS = (nowMs - lastFrameMs) / 1000;
     lastFrameMs = nowMs;
+    frameIntervalMs += 0.1 * (Math.min(100, dtS * 1000) - frameIntervalMs);
     const next = step(world.self, controls.intent(), dtS);
     if (next.moved) {
       world.self.position = next.position;
@@ -221,7 +228,8 @@ export async function startRoomApp() {
     const selfMouth = voice?.localFrame && voice.transmitting ? { mouth: voice.localFrame.mouth, speaking: voice.localSpeaking } : null;
     const list = [{ id: world.self.id, state: world.self, pose: world.self.animator.pose(nowS), emotion: world.self.expression.emotion, aus: world.self.expression.aus, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking }];
     const shown = new Map();
-    const heard = voice?.heardTime();
+    const heard = voice ? displayedHeardTime() : 0;
+    lastDrawn = { frameMs: nowMs, heardS: heard };
     for (const p of world.peers.values()) {
       const state = p.buffer.sample(nowMs);
       shown.set(p.id, state);
@@ -245,7 +253,7 @@ export async function startRoomApp() {
     state() {
       const r = world.report(performance.now());
       if (voice) {
-        const heard = voice.heardTime();
+        const heard = displayedHeardTime();
         for (const p of r.peers) {
           const v = voice.peerVoice(p.id, heard);
           Object.assign(p, { audible: v.audible, gain: v.gain, mouth: v.mouth, vowel: v.vowel, playoutDelayMs: v.playoutDelayMs, speaking: v.speaking, audioStats: v.stats ?? null });
@@ -256,7 +264,7 @@ export async function startRoomApp() {
       const audio = voice ? {
         outputLevelDb: voice.outputLevelDb(), needsGesture: voice.needsGesture, micError: voice.micError,
         transmitting: voice.transmitting, upstreamKbps: voice.upstreamKbps(), sender: voice.sender ? { ...voice.sender.stats } : null,
-        voiceLabel: voice.voiceLabel ?? null,
+        voiceLabel: voice.voiceLabel ?? null, mediaAttached: voice.mediaAttached, sent: { ...voice.sent },
       } : null;
       const selfFace = renderer.shownFace(world.self.id);
       r.self.aus = selfFace?.aus ?? {};
@@ -273,7 +281,7 @@ export async function startRoomApp() {
     },
     setMode,
     /** Internals for benchmarks only (bench/voice-chat/): the voice session, or null. */
-    debug: { renderer: () => renderer, voice: () => voice, avatarsInView: () => renderer.avatarsInView(), frameStats: () => renderer.frameStats() },
+    debug: { renderer: () => renderer, voice: () => voice, lastDrawn: () => lastDrawn, avatarsInView: () => renderer.avatarsInView(), frameStats: () => renderer.frameStats() },
   };
   setMode('walk');
   refreshPeople();

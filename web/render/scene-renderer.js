@@ -62,19 +62,15 @@ export class SceneRenderer {
 
   /**
    * The self-view: a small mirror of your own face (expression and mouth) in the top-right corner,
-   * which the paper's users lacked. Your avatar is drawn alone from in front of its face into a
-   * small render target, then shown mirrored, like a mirror or a webcam preview.
+   * which the paper's users lacked. Your avatar, mirrored (scale x = -1: three.js keeps the faces'
+   * winding right), is drawn alone from in front of its face straight into that corner of the
+   * canvas: no render target, so no extra pass to wait for on software WebGL.
    */
   initSelfView() {
     const camera = new THREE.PerspectiveCamera(26, 1, 0.1, 20);
     camera.layers.set(SELF_LAYER);
     this.scene.traverse((o) => { if (o.isLight) o.layers.enable(SELF_LAYER); });
-    const target = new THREE.WebGLRenderTarget(256, 256, { samples: this.quality === 'high' ? 4 : 0 });
-    const quad = new THREE.Mesh(new THREE.PlaneGeometry(2, 2), new THREE.MeshBasicMaterial({ map: target.texture, side: THREE.DoubleSide }));
-    quad.scale.x = -1; // mirrored
-    const quadScene = new THREE.Scene();
-    quadScene.add(quad);
-    this.selfView = { on: true, camera, target, quadScene, quadCamera: new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1), rect: null };
+    this.selfView = { on: true, camera, rect: null, centre: new THREE.Vector3() };
   }
 
   /** @param {boolean} on show the self-view */
@@ -102,22 +98,18 @@ export class SceneRenderer {
     view.root.visible = true;
     view.root.traverse((o) => o.layers.enable(SELF_LAYER));
     view.label.visible = false;
-    const c = view.body.getWorldPosition(this.tmpCentre ??= new THREE.Vector3());
+    view.root.scale.x = -1;
+    view.root.updateMatrixWorld(true);
+    const c = view.body.getWorldPosition(sv.centre);
     const fx = -Math.sin(self.heading);
     const fz = -Math.cos(self.heading);
     sv.camera.position.set(c.x + fx * 2.5, c.y + 0.05, c.z + fz * 2.5);
     sv.camera.lookAt(c.x, c.y + 0.05, c.z);
     const r = this.renderer;
-    r.setRenderTarget(sv.target);
-    r.render(this.scene, sv.camera);
-    r.setRenderTarget(null);
-    view.root.visible = wasVisible;
-    view.label.visible = true;
-    // A thin frame, then the mirrored image; viewport y counts from the bottom.
-    const y = h - top - size;
+    const y = h - top - size; // viewport y counts from the bottom
     r.setScissorTest(true);
+    // A thin white frame, then the face on the sky colour (render() clears inside the scissor).
     r.setScissor(x - 2, y - 2, size + 4, size + 4);
-    r.setViewport(x - 2, y - 2, size + 4, size + 4);
     const clear = r.getClearColor(this.tmpClear ??= new THREE.Color());
     const alpha = r.getClearAlpha();
     r.setClearColor(0xffffff, 1);
@@ -125,9 +117,12 @@ export class SceneRenderer {
     r.setClearColor(clear, alpha);
     r.setScissor(x, y, size, size);
     r.setViewport(x, y, size, size);
-    r.render(sv.quadScene, sv.quadCamera);
+    r.render(this.scene, sv.camera);
     r.setScissorTest(false);
     r.setViewport(0, 0, w, h);
+    view.root.scale.x = 1;
+    view.root.visible = wasVisible;
+    view.label.visible = true;
   }
 
   resize() {

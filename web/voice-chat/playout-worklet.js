@@ -21,7 +21,7 @@ class PlayoutProcessor extends AudioWorkletProcessor {
   constructor(options) {
     super();
     const o = options.processorOptions ?? {};
-    this.clock = new PlayoutClock({ marginS: o.marginS ?? 0.01 });
+    this.clock = new PlayoutClock({ marginS: o.marginS ?? 0.01, window: o.window ?? 150 });
     /** Decoded packets in capture order: {start, end, pcm} (capture samples at 16 kHz). */
     this.packets = [];
     this.lastEnd = -Infinity;
