@@ -13,7 +13,18 @@ import { mkdtempSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { launchUser, waitForState } from '../../e2e/helpers/browser.js';
-import { startTestServer } from '../../e2e/helpers/server.js';
+import { fork } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
+
+/** The relay in its own process, as deployed: not sharing an event loop with the browser driver. */
+async function startRelay() {
+  const child = fork(fileURLToPath(new URL('../relay/server-process.js', import.meta.url)), ['{}'], { stdio: 'inherit', env: { ...process.env, CYBERSPACE_DB: ':memory:' } });
+  const { port } = await new Promise((resolve) => child.once('message', resolve));
+  return {
+    url: `http://localhost:${port}`,
+    close: () => new Promise((resolve) => { child.once('exit', resolve); child.send('stop'); }),
+  };
+}
 
 const MEASURE_MS = Number(process.env.VOICE_MEASURE_MS ?? 15000);
 /** The first seconds after both pages are ready (loading faces, compiling, first decoders) are
@@ -46,7 +57,7 @@ const q = (arr, f) => {
 export async function runVoiceBench({ measureMs = MEASURE_MS } = {}) {
   const dir = mkdtempSync(path.join(os.tmpdir(), 'cyberspace-voicebench-'));
   const wavs = speechWav(dir);
-  const server = await startTestServer();
+  const server = await startRelay();
   const mic = (f) => ['--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream', `--use-file-for-fake-audio-capture=${f}`];
   const A = await launchUser({ viewport: { width: 480, height: 300 }, extraArgs: mic(wavs.talk) });
   const B = await launchUser({ viewport: { width: 480, height: 300 }, extraArgs: mic(wavs.quiet) });
@@ -89,6 +100,20 @@ export async function runVoiceBench({ measureMs = MEASURE_MS } = {}) {
       return out;
     }, { ms: measureMs, aMap });
     const jitter = await B.page.evaluate(() => window.cyberspace.state().peers[0]);
+    // Where packets wait: A's capture to A's media worker sending it, the network and relay, B's
+    // decoder. Both browsers run on this machine, so their wall clocks agree.
+    const sentAt = new Map((await A.page.evaluate(() => window.cyberspace.debug.voice().trace())).sent);
+    const tb = await B.page.evaluate(() => window.cyberspace.debug.voice().trace());
+    const decodedAt = new Map(tb.decoded);
+    const legs = { send: [], relay: [], decode: [] };
+    for (const [cs, recv] of tb.received) {
+      const sent = sentAt.get(cs);
+      if (sent === undefined) continue;
+      legs.send.push(sent - (aMap + cs / 16 + 20)); // after the packet's last sample was captured
+      legs.relay.push(recv - sent);
+      if (decodedAt.has(cs)) legs.decode.push(decodedAt.get(cs) - recv);
+    }
+    const leg = (k) => `${k} p50 ${q(legs[k], 0.5).toFixed(1)} p95 ${q(legs[k], 0.95).toFixed(1)} max ${q(legs[k], 1).toFixed(0)} ms`;
     const a = await A.page.evaluate(() => window.cyberspace.state().audio);
     const b = await B.page.evaluate(() => window.cyberspace.state().audio);
     const all = samples;
@@ -116,6 +141,7 @@ export async function runVoiceBench({ measureMs = MEASURE_MS } = {}) {
     console.log(`voice: the whole run, first seconds included: capture-to-mouth p50 ${r.wholeRunMouthP50.toFixed(0)} ms p95 ${r.wholeRunMouthP95.toFixed(0)} ms (${all.length} voiced frames)`);
     console.log(`voice: capture-to-sound = fastest transit p50 ${r.fastestP50.toFixed(0)} ms + jitter buffer p50 ${r.bufferP50.toFixed(0)} ms (p95 ${r.bufferP95.toFixed(0)} ms) + B's output latency p50 ${r.outputP50.toFixed(0)} ms`);
     console.log(`voice: at the end the jitter buffer held ${jitter.playoutDelayMs?.toFixed(0)} ms; transit spread over its window p50 ${jitter.audioStats.transitP50Ms?.toFixed(0)} ms p95 ${jitter.audioStats.transitP95Ms?.toFixed(0)} ms; late ${jitter.audioStats.late}, concealed ${jitter.audioStats.concealed} of ${jitter.audioStats.received} packets; A's encoder ${a.sender.encodeLatencyMs?.toFixed(1)} ms`);
+    console.log(`voice: per packet (${legs.relay.length}): A capture -> A sends ${leg('send')}; A sends -> B receives ${leg('relay')}; B receives -> decoded ${leg('decode')}`);
     console.log(`voice: media connections attached: A ${a.mediaAttached}, B ${b.mediaAttached}; A's frames via the main connection ${a.sent.viaMain}, on its media connection ${a.sent.frames}`);
     console.log(`voice: upstream talking ${r.talkingKbps.toFixed(1)} kbit/s, silent ${r.silentKbps.toFixed(2)} kbit/s (WebSocket payloads incl. message headers)`);
     console.log(JSON.stringify({ bench: 'voice-latency', ...r }));

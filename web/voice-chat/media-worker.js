@@ -45,6 +45,13 @@ let pendingMouth = [];
 let mouthTimer = null;
 let lastMouthSentMs = -Infinity;
 const sent = { audioBytes: 0, mouthBytes: 0, frames: 0, viaMain: 0 };
+/** For benchmarks: wall-clock times (ms) at which recent packets were sent / received / decoded. */
+const trace = { sent: [], received: [], decoded: [] };
+const wall = () => performance.timeOrigin + performance.now();
+const note = (list, captureSample) => {
+  list.push([captureSample, wall()]);
+  if (list.length > 2000) list.shift();
+};
 /** @type {Map<number, Speaker>} */
 const speakers = new Map();
 
@@ -75,6 +82,7 @@ class Speaker {
 
   onAudio(captureSample, opus) {
     this.stats.packets++;
+    note(trace.received, captureSample);
     this.ensureDecoder();
     // Outputs come back one per packet, in order; their own timestamps are not trusted (Chromium
     // derives them by counting, which the gaps of skipped silence would shift).
@@ -93,6 +101,7 @@ class Speaker {
     const packet = { captureSample, pcm, sampleRate: data.sampleRate };
     data.close();
     this.stats.decoded++;
+    note(trace.decoded, captureSample);
     if (this.port) this.port.postMessage(packet, [pcm.buffer]);
     else {
       this.pending.push(packet);
@@ -194,6 +203,7 @@ function flush(messages) {
 }
 
 function senderOnPacket(captureSample, opus) {
+  note(trace.sent, captureSample);
   const payload = encodeAudio({ captureSample, opus });
   sent.audioBytes += payload.length + 3;
   flush([encodeMessage(MsgType.AUDIO, payload)]);
@@ -260,6 +270,9 @@ onmessage = async (ev) => {
       break;
     case 'media':
       onMedia(m.msgType, m.id, m.payload);
+      break;
+    case 'trace':
+      postMessage({ type: 'trace', trace });
       break;
     case 'stop':
       clearTimeout(media.reconnectTimer);

@@ -111,12 +111,27 @@ export class VoiceSession extends EventTarget {
           if (s) s.decoderStats = st;
         }
         break;
+      case 'trace':
+        this.traceResolve?.(m.trace);
+        break;
       case 'captureStarted':
         this.captureStarted?.(m.error);
         break;
       default:
         break;
     }
+  }
+
+  /**
+   * For benchmarks: wall-clock times at which the media worker sent, received and decoded its
+   * recent packets, as [captureSample, wallMs] pairs.
+   * @returns {Promise<{sent:number[][], received:number[][], decoded:number[][]}>}
+   */
+  trace() {
+    return new Promise((resolve) => {
+      this.traceResolve = resolve;
+      this.worker.postMessage({ type: 'trace' });
+    });
   }
 
   onMouth(id, payload) {
