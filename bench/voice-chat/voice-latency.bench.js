@@ -9,7 +9,7 @@
 // Clocks: each page maps its AudioContext clock to the shared wall clock
 // (performance.timeOrigin + performance.now()) with getOutputTimestamp.
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, rmSync } from 'node:fs';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { launchUser, waitForState } from '../../e2e/helpers/browser.js';
@@ -105,6 +105,7 @@ export async function runVoiceBench({ measureMs = MEASURE_MS } = {}) {
     const sentAt = new Map((await A.page.evaluate(() => window.cyberspace.debug.voice().trace())).sent);
     const tb = await B.page.evaluate(() => window.cyberspace.debug.voice().trace());
     const decodedAt = new Map(tb.decoded);
+    if (process.env.VOICE_TRACE_FILE) writeFileSync(process.env.VOICE_TRACE_FILE, JSON.stringify({ decoded: tb.decoded }));
     const legs = { send: [], relay: [], decode: [] };
     for (const [cs, recv] of tb.received) {
       const sent = sentAt.get(cs);

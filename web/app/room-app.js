@@ -198,17 +198,20 @@ export async function startRoomApp() {
   let frames = 0;
   let fpsWindowStart = lastFrameMs;
   let fps = 0;
-  // A frame drawn now reaches the screen about one frame interval later: mouths are drawn for the
-  // sound heard at that moment, not at this one.
-  let frameIntervalMs = 1000 / 60;
-  const displayedHeardTime = () => voice.heardTime() + frameIntervalMs / 1000;
+  // A frame drawn now reaches the screen at the next vsync: mouths are drawn for the sound heard
+  // at that moment, not at this one. The vsync period is the shortest recent frame interval.
+  const recentIntervalsMs = [];
+  let vsyncMs = 1000 / 60;
+  const displayedHeardTime = () => voice.heardTime() + vsyncMs / 1000;
   /** The rAF time of the last frame drawn and the heard time its mouths were drawn for. */
   let lastDrawn = null;
 
   function frame(nowMs) {
     const dtS = (nowMs - lastFrameMs) / 1000;
     lastFrameMs = nowMs;
-    frameIntervalMs += 0.1 * (Math.min(100, dtS * 1000) - frameIntervalMs);
+    recentIntervalsMs.push(dtS * 1000);
+    if (recentIntervalsMs.length > 60) recentIntervalsMs.shift();
+    vsyncMs = Math.max(4, Math.min(...recentIntervalsMs));
     const next = step(world.self, controls.intent(), dtS);
     if (next.moved) {
       world.self.position = next.position;

@@ -12,9 +12,11 @@ export class PlayoutClock {
    * @param {number} [opts.spurtGapS=0.12] a pause this long starts a talk-spurt, where the delay may shrink
    * @param {number} [opts.maxJitterS=0.2] never wait longer than this beyond the fastest transit:
    *   rarer, later packets are lost (and concealed) rather than delaying everyone's voice
+   * @param {number} [opts.quantile=0.95] share of packets the delay should let arrive in time
    */
-  constructor({ window = 150, marginS = 0.015, spurtGapS = 0.12, maxJitterS = 0.2 } = {}) {
+  constructor({ window = 150, marginS = 0.015, spurtGapS = 0.12, maxJitterS = 0.2, quantile = 0.95 } = {}) {
     this.window = window;
+    this.quantile = quantile;
     this.maxJitterS = maxJitterS;
     this.marginS = marginS;
     this.spurtGapS = spurtGapS;
@@ -34,7 +36,7 @@ export class PlayoutClock {
     if (this.transits.length > this.window) this.transits.shift();
     const sorted = [...this.transits].sort((a, b) => a - b);
     const base = sorted[0];
-    const p95 = sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * 0.95))];
+    const p95 = sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * this.quantile))];
     this.baseS = base;
     const target = Math.min(p95, base + this.maxJitterS) + this.marginS;
     const spurtStart = captureS - this.lastCaptureS > this.spurtGapS;

@@ -21,7 +21,10 @@ class PlayoutProcessor extends AudioWorkletProcessor {
   constructor(options) {
     super();
     const o = options.processorOptions ?? {};
-    this.clock = new PlayoutClock({ marginS: o.marginS ?? 0.01, window: o.window ?? 150 });
+    // Waits at most 120 ms beyond the fastest transit: a stall longer than that (seen on busy
+    // machines) costs a dropout, concealed, instead of seconds of delay for everyone. Chosen on
+    // recorded arrival traces replayed offline (docs/voice-chat.md), checked on fresh runs.
+    this.clock = new PlayoutClock({ marginS: o.marginS ?? 0.01, window: o.window ?? 150, maxJitterS: o.maxJitterS ?? 0.12 });
     /** Decoded packets in capture order: {start, end, pcm} (capture samples at 16 kHz). */
     this.packets = [];
     this.lastEnd = -Infinity;
