@@ -42,7 +42,7 @@ export async function runRenderBench({ counts = COUNTS, measureMs = MEASURE_MS, 
         const frameStats = await u.page.evaluate(() => window.cyberspace.debug.frameStats());
         if (process.env.RENDER_SCREENSHOTS) await screenshot(u.page, `render-${n}`);
         await u.page.waitForTimeout(4000); // the resolution governor settles
-        const frames = await u.page.evaluate((ms) => new Promise((resolve) => {
+        const measure = () => u.page.evaluate((ms) => new Promise((resolve) => {
           let count = 0;
           const t0 = performance.now();
           const tick = (t) => {
@@ -52,10 +52,17 @@ export async function runRenderBench({ counts = COUNTS, measureMs = MEASURE_MS, 
           };
           requestAnimationFrame(tick);
         }), measureMs);
+        const frames = await measure();
         const fps = (frames.count * 1000) / frames.elapsed;
         const { renderSize } = await u.page.evaluate(() => window.cyberspace.state());
-        results.push({ avatars: n, fps, renderSize, inView, ...frameStats });
-        console.log(`render: ${String(n).padStart(2)} avatars in view, 1280x720 page: ${fps.toFixed(1)} fps (${frames.count} frames in ${(frames.elapsed / 1000).toFixed(1)} s), internal resolution ${renderSize.width}x${renderSize.height}, ${inView} avatars inside the camera frustum, ${frameStats.drawCalls} draw calls, ${frameStats.triangles} triangles a frame`);
+        // The same page with the self-view hidden (C), in the same run.
+        await u.page.keyboard.press('KeyC');
+        await u.page.waitForTimeout(3000);
+        const without = await measure();
+        const fpsWithoutSelfView = (without.count * 1000) / without.elapsed;
+        const sizeWithout = (await u.page.evaluate(() => window.cyberspace.state())).renderSize;
+        results.push({ avatars: n, fps, renderSize, inView, ...frameStats, fpsWithoutSelfView, renderSizeWithoutSelfView: sizeWithout });
+        console.log(`render: ${String(n).padStart(2)} avatars in view, 1280x720 page: ${fps.toFixed(1)} fps (${frames.count} frames in ${(frames.elapsed / 1000).toFixed(1)} s), internal resolution ${renderSize.width}x${renderSize.height}, ${inView} avatars inside the camera frustum, ${frameStats.drawCalls} draw calls, ${frameStats.triangles} triangles a frame (+ self-view ${frameStats.selfView.drawCalls} / ${frameStats.selfView.triangles}); self-view hidden: ${fpsWithoutSelfView.toFixed(1)} fps at ${sizeWithout.width}x${sizeWithout.height}`);
       } finally {
         await u.close();
         for (const b of bots) await b.close();

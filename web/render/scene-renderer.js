@@ -228,14 +228,18 @@ export class SceneRenderer {
     if (selfView) selfView.root.visible = this.mode === ViewMode.FLY;
     if (self) this.placeCamera(self);
     this.renderer.render(this.scene, this.camera);
+    const info = this.renderer.info.render;
+    this.lastFrameInfo = { drawCalls: info.calls, triangles: info.triangles };
     this.renderSelfView(self);
     if (this.governor.frame(performance.now())) this.resize();
   }
 
-  /** Draw calls and triangles of the last frame (three.js renderer.info). */
+  /** Draw calls and triangles of the last frame's main view and of its self-view (three.js renderer.info). */
   frameStats() {
+    const main = this.lastFrameInfo ?? { drawCalls: 0, triangles: 0 };
     const r = this.renderer.info.render;
-    return { drawCalls: r.calls, triangles: r.triangles };
+    const self = this.selfView.rect ? { drawCalls: r.calls, triangles: r.triangles } : { drawCalls: 0, triangles: 0 };
+    return { ...main, selfView: self };
   }
 
   /** Internal render size in pixels, and the governor's scale (1 = full resolution). */
