@@ -37,13 +37,7 @@ fn run(rate: u32, hop: usize, input: &[f32], block: usize, onset: bool) -> Vec<F
     let mut an = Analyzer::new(rate, hop).unwrap();
     an.load(always_a());
     an.set_onset(onset);
-    let mut all = Vec::new();
-    let mut frames = Vec::new();
-    for chunk in input.chunks(block) {
-        an.push(chunk, &mut frames).unwrap();
-        all.extend_from_slice(&frames);
-    }
-    all
+    common::push_all(&mut an, input, block)
 }
 
 #[test]

@@ -10,13 +10,7 @@ use voice::consts::*;
 fn run(rate: u32, hop: usize, input: &[f32], block: usize) -> Vec<Frame> {
     let mut an = Analyzer::new(rate, hop).unwrap();
     an.load(random_bank(3));
-    let mut all = Vec::new();
-    let mut frames = Vec::new();
-    for chunk in input.chunks(block) {
-        an.push(chunk, &mut frames).unwrap();
-        all.extend_from_slice(&frames);
-    }
-    all
+    common::push_all(&mut an, input, block)
 }
 
 fn signal(rate: u32, seconds: f32, seed: u64) -> Vec<f32> {

@@ -82,3 +82,14 @@ pub fn vowel(rate: f32, n: usize, f0: f32, f1: f32, f2: f32, amp: f32, rng: &mut
     let peak = out.iter().fold(0.0f32, |m, v| m.max(v.abs()));
     out.iter().map(|v| v / peak * amp).collect()
 }
+
+/// Pushes `input` through `an` in blocks of `block` samples; returns every frame produced.
+pub fn push_all(an: &mut voice::analyzer::Analyzer, input: &[f32], block: usize) -> Vec<voice::analyzer::Frame> {
+    let mut all = Vec::new();
+    let mut frames = Vec::new();
+    for chunk in input.chunks(block) {
+        an.push(chunk, &mut frames).unwrap();
+        all.extend_from_slice(&frames);
+    }
+    all
+}
