@@ -84,8 +84,17 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
     return window.quietSinceMs !== null && now - window.quietSinceMs > 2500;
   }, null, { timeout: 40000, polling: 50 });
   await A.page.getByRole('button', { name: 'Record all five in one take' }).click();
-  // Wait for the five sustained vowels (~2 s each, 31 frames/s) to have been heard.
-  await A.page.waitForFunction(() => Number(document.querySelector('.voice-take-status')?.textContent.match(/(\d+) voiced frames/)?.[1] ?? 0) >= 250, null, { timeout: 40000, polling: 100 });
+  // Done once the five sustained vowels (~2 s each) have been heard: after most of a pass has been
+  // recorded, the first silence longer than the 0.7 s between the vowels is the end of "o".
+  await A.page.waitForFunction(() => Number(document.querySelector('.voice-take-status')?.textContent.match(/(\d+) voiced frames/)?.[1] ?? 0) >= 150, null, { timeout: 40000, polling: 100 });
+  await A.page.evaluate(() => { window.quietSinceMs = null; });
+  await A.page.waitForFunction(() => {
+    const s = window.cyberspace.state().self;
+    const now = performance.now();
+    if (s.vowel !== 'closed') window.quietSinceMs = null;
+    else window.quietSinceMs ??= now;
+    return window.quietSinceMs !== null && now - window.quietSinceMs > 1500;
+  }, null, { timeout: 40000, polling: 50 });
   await A.page.getByRole('button', { name: 'Done' }).click();
   const label = await waitForState(A.page, () => window.cyberspace.state().audio.voiceLabel !== 'generic' && window.cyberspace.state().audio.voiceLabel, { timeoutMs: 20000 });
   t.diagnostic(`A enrolled as ${label}`);
