@@ -38,6 +38,17 @@ function makeSpeech(dir) {
 
 const micArgs = (file, loop = false) => ['--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream', `--use-file-for-fake-audio-capture=${file}${loop ? '' : '%noloop'}`];
 
+/** Waits until the user's own mouth has been closed for `ms` without a break. */
+async function waitForOwnSilence(page, ms) {
+  await page.evaluate(() => { window.quietSinceMs = null; });
+  return page.waitForFunction((quietMs) => {
+    const now = performance.now();
+    if (window.cyberspace.state().self.vowel !== 'closed') window.quietSinceMs = null;
+    else window.quietSinceMs ??= now;
+    return window.quietSinceMs !== null && now - window.quietSinceMs > quietMs;
+  }, ms, { timeout: 40000, polling: 50 });
+}
+
 /** Runs of the same non-closed vowel, at least `minSamples` long, in order of appearance. */
 export function vowelRuns(samples, minSamples = 3) {
   const runs = [];
@@ -76,25 +87,12 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   await A.page.getByRole('menuitem', { name: 'Voice setup' }).click();
   // Like a user who starts when ready: during the long silence before "a" (the recording loops;
   // only the silence around the loop's end lasts over 2 s), not in the middle of a vowel.
-  await A.page.waitForFunction(() => {
-    const s = window.cyberspace.state().self;
-    const now = performance.now();
-    if (s.vowel !== 'closed') window.quietSinceMs = null;
-    else window.quietSinceMs ??= now;
-    return window.quietSinceMs !== null && now - window.quietSinceMs > 2500;
-  }, null, { timeout: 40000, polling: 50 });
+  await waitForOwnSilence(A.page, 2500);
   await A.page.getByRole('button', { name: 'Record all five in one take' }).click();
   // Done once the five sustained vowels (~2 s each) have been heard: after most of a pass has been
   // recorded, the first silence longer than the 0.7 s between the vowels is the end of "o".
   await A.page.waitForFunction(() => Number(document.querySelector('.voice-take-status')?.textContent.match(/(\d+) voiced frames/)?.[1] ?? 0) >= 150, null, { timeout: 40000, polling: 100 });
-  await A.page.evaluate(() => { window.quietSinceMs = null; });
-  await A.page.waitForFunction(() => {
-    const s = window.cyberspace.state().self;
-    const now = performance.now();
-    if (s.vowel !== 'closed') window.quietSinceMs = null;
-    else window.quietSinceMs ??= now;
-    return window.quietSinceMs !== null && now - window.quietSinceMs > 1500;
-  }, null, { timeout: 40000, polling: 50 });
+  await waitForOwnSilence(A.page, 1500);
   await A.page.getByRole('button', { name: 'Done' }).click();
   const label = await waitForState(A.page, () => window.cyberspace.state().audio.voiceLabel !== 'generic' && window.cyberspace.state().audio.voiceLabel, { timeoutMs: 20000 });
   t.diagnostic(`A enrolled as ${label}`);
