@@ -7,12 +7,21 @@ use voice::consts::*;
 use voice::error::VoiceError;
 use voice::ffi::*;
 
+/// The exports share one handle table per process, as in the wasm module; tests run on parallel
+/// threads, so each holds this lock (a handle destroyed by one test may be reused by another).
+static TABLE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn table() -> std::sync::MutexGuard<'static, ()> {
+    TABLE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 fn load(h: i32, bytes: &[u8]) -> i32 {
     unsafe { voice_load_weights(h, bytes.as_ptr(), bytes.len()) }
 }
 
 #[test]
 fn create_validates_rate_and_hop() {
+    let _table = table();
     assert_eq!(voice_create(7_999, 512), VoiceError::RateUnsupported.code());
     assert_eq!(
         voice_create(44_057, 512),
@@ -28,6 +37,7 @@ fn create_validates_rate_and_hop() {
 
 #[test]
 fn bad_handles_are_rejected() {
+    let _table = table();
     for h in [0, -1, 9, 1000] {
         assert_eq!(voice_push(h, 10), VoiceError::BadHandle.code());
         assert_eq!(voice_reset(h), VoiceError::BadHandle.code());
@@ -37,6 +47,7 @@ fn bad_handles_are_rejected() {
 
 #[test]
 fn push_needs_weights_and_bounded_blocks() {
+    let _table = table();
     let h = voice_create(16_000, 512);
     assert_eq!(voice_push(h, 100), VoiceError::NoWeights.code());
     assert_eq!(load(h, &random_bank(1).to_bytes()), 1);
@@ -60,6 +71,7 @@ fn push_needs_weights_and_bounded_blocks() {
 
 #[test]
 fn malformed_weights_give_codes_and_keep_old_weights() {
+    let _table = table();
     let h = voice_create(16_000, 512);
     let good = random_bank(2).to_bytes();
     assert_eq!(load(h, &good), 1);
@@ -85,6 +97,7 @@ fn malformed_weights_give_codes_and_keep_old_weights() {
 
 #[test]
 fn error_messages_state_the_rule() {
+    let _table = table();
     let msg = |c: i32| {
         let p = voice_error_message_ptr(c);
         let n = voice_error_message_len(c) as usize;
@@ -106,6 +119,7 @@ fn error_messages_state_the_rule() {
 
 #[test]
 fn constants_are_exported() {
+    let _table = table();
     assert_eq!(voice_constant(0), 16_000);
     assert_eq!(voice_constant(1), 512);
     assert_eq!(voice_constant(8), RECORD_LEN as i32);
@@ -114,6 +128,7 @@ fn constants_are_exported() {
 
 #[test]
 fn export_round_trips_through_the_loader() {
+    let _table = table();
     let h = voice_create(16_000, 512);
     load(h, &random_bank(4).to_bytes());
     let n = voice_export_active(h);
@@ -127,6 +142,7 @@ fn export_round_trips_through_the_loader() {
 
 #[test]
 fn enrolment_errors() {
+    let _table = table();
     let h = voice_create(16_000, 512);
     load(h, &random_bank(4).to_bytes());
     assert_eq!(voice_enroll_begin(h, 7), VoiceError::VowelIndex.code());
