@@ -62,7 +62,7 @@ for (const rate of [16000, 44100, 48000]) {
   });
 }
 
-test('an onset frame comes within 8 ms of a vowel onset; t is each frame\'s own window centre', () => {
+test('an onset frame comes within 4 ms of a vowel onset; t is each frame\'s own window centre', () => {
   // 48 kHz: 0.3 s of silence, then a 200 Hz buzz; the onset is at 16 kHz sample 4800 + 100.
   const rate = 48000;
   const x = new Float32Array(rate);
@@ -78,18 +78,27 @@ test('an onset frame comes within 8 ms of a vowel onset; t is each frame\'s own 
     return frames;
   };
   const frames = run(true);
+  const end = (g) => Math.round((g.t + 0.016) * 16000);
   const k = frames.findIndex((f) => f.onset);
   assert.ok(k > 0, 'onset frame');
   const f = frames[k];
-  // Window end = t + 16 ms: the first 128-sample (8 ms) boundary after the onset, 4992.
-  assert.equal(Math.round((f.t + 0.016) * 16000), 4992);
+  // Window end = t + 16 ms: the first 64-sample (4 ms) boundary after the onset, 4928.
+  assert.equal(end(f), 4928);
   assert.ok(f.gate >= 0.5);
   assert.equal(frames[k - 1].t, (9 * 512 - 256) / 16000, 'the scheduled frame before it');
-  // (The generic network shows this buzz as the closed mouth: then the onset frame leaves the
-  // schedule alone and the next scheduled frame, voiced, ends further onset frames. That a
-  // frame which opens the mouth restarts the schedule is tested in wasm-dsp/voice/tests/onset.rs.)
-  assert.equal(frames[k + 1].t, (10 * 512 - 256) / 16000, 'the scheduled frame after it');
-  assert.equal(frames.filter((g) => g.onset).length, 1);
+  // The generic network shows this buzz as the closed mouth. Then onset frames go on every 4 ms,
+  // between the scheduled ones (an onset frame that shows the closed mouth leaves the schedule
+  // alone), for one hop after the first; then the schedule alone. (That a frame which opens the
+  // mouth restarts the schedule is tested in wasm-dsp/voice/tests/onset.rs.)
+  const onsets = frames.filter((g) => g.onset);
+  assert.ok(onsets.length >= 2 && onsets.length <= 8, `${onsets.length} onset frames`);
+  for (const g of onsets) {
+    assert.equal(end(g) % 64, 0);
+    assert.ok(end(g) >= 4928 && end(g) < 4928 + 512, `onset frame ending at ${end(g)}`);
+    assert.equal(g.vowel, 'closed');
+  }
+  const scheduled = frames.filter((g) => !g.onset);
+  scheduled.forEach((g, i) => assert.equal(g.t, (i * 512 + 256) / 16000, 'the schedule is unchanged'));
   frames.forEach((g, i) => assert.equal(g.index, i));
   // Without onset frames: every 32 ms, and the first open frame is the one ending at 5120.
   const plain = run(false);

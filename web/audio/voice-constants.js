@@ -26,7 +26,7 @@ export const RECORD_LEN = 37;
 /** Largest input block per push, samples. */
 export const MAX_BLOCK = 8192;
 /** Most frame records one push returns. */
-export const MAX_FRAMES_PER_PUSH = 130;
+export const MAX_FRAMES_PER_PUSH = 257;
 /** Weights format version. */
 export const WEIGHTS_VERSION = 1;
 /** Most analyzers per wasm instance. */

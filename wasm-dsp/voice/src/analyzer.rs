@@ -24,10 +24,10 @@ pub const MEAN_RATE_DEFAULT: f32 = 1.0 / 300.0;
 pub const PRIOR_MEAN_FRAMES: f32 = 50.0;
 /// Gate openness above which a frame counts as voiced (mean update, enrolment capture).
 pub const VOICED_GATE: f32 = 0.5;
-/// Onset detection block, 16 kHz samples (8 ms): while the mouth is closed, the level of every
+/// Onset detection block, 16 kHz samples (4 ms): while the mouth is closed, the level of every
 /// such block is checked, and a block loud enough to open the gate at least to [`VOICED_GATE`]
 /// triggers an onset frame at once on the newest 512 samples (instead of waiting up to a hop).
-pub const ONSET_BLOCK: usize = 128;
+pub const ONSET_BLOCK: usize = 64;
 
 /// One analysed frame, as written into the record buffer.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,9 +67,13 @@ pub struct Analyzer {
     /// Onset frames enabled (default on).
     onset_enabled: bool,
     /// Onset detection runs while this is set: after a frame whose gate was below VOICED_GATE
-    /// (silence), or an onset frame that still showed the closed mouth (a slow rise). A voiced
-    /// scheduled frame clears it, even if the network shows the closed mouth.
+    /// (silence), and after a voiced frame that still showed the closed mouth (a slow rise, or
+    /// an onset window still mostly silence) until one hop after the first voiced frame; then
+    /// the schedule alone goes on (a long closed-mouth sound such as /m/ triggers no more).
     onset_armed: bool,
+    /// End position before which a closed-mouth voiced frame keeps onset detection on (set by
+    /// the first voiced frame after silence).
+    onset_until: Option<u64>,
     resampled: Vec<f32>,
     frame_buf: Vec<Frame>,
     /// Input block buffer written by the FFI caller.
@@ -109,6 +113,7 @@ impl Analyzer {
             started: false,
             onset_enabled: true,
             onset_armed: true,
+            onset_until: None,
             resampled: Vec::with_capacity(cap),
             frame_buf: Vec::with_capacity(MAX_FRAMES_PER_PUSH),
             input: vec![0.0; MAX_BLOCK],
@@ -213,6 +218,7 @@ impl Analyzer {
         self.gate = Gate::default();
         self.started = false;
         self.onset_armed = true;
+        self.onset_until = None;
         self.frames_total = 0;
         self.speaker_mean = self.active.in_mean;
         self.mean_count = self.mean_prior;
@@ -336,12 +342,21 @@ impl Analyzer {
             self.mouth = *closed;
             self.started = true;
         }
+        // An onset frame follows a closed mouth: there is no jitter to smooth, and smoothing
+        // would only hold the mouth shut for another frame.
+        let alpha = if onset { 1.0 } else { self.smoothing };
         for k in 0..MOUTH_LEN {
-            self.mouth[k] += self.smoothing * (target[k] - self.mouth[k]);
+            self.mouth[k] += alpha * (target[k] - self.mouth[k]);
         }
         self.frames_total += 1;
         let vowel = nearest_key(&self.mouth, keys);
-        self.onset_armed = gate < VOICED_GATE || (onset && vowel == KEY_CLOSED);
+        self.onset_armed = if gate < VOICED_GATE {
+            self.onset_until = None;
+            true
+        } else {
+            let until = *self.onset_until.get_or_insert(end + self.frontend.hop() as u64);
+            vowel == KEY_CLOSED && end + (ONSET_BLOCK as u64) < until
+        };
         Frame {
             features: *f,
             gate,

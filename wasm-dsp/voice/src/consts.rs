@@ -31,8 +31,9 @@ pub const MAX_BLOCK: usize = 8192;
 /// Layout: [rms, gate, vowel, level_db, mouth x13, cepstrum x20].
 pub const RECORD_LEN: usize = 4 + MOUTH_LEN + CEPSTRUM_LEN;
 /// Most frames one `push` can produce: 8192 samples at 8 kHz are 16384 at 16 kHz, and frames
-/// (scheduled or onset) end at least 128 samples apart.
-pub const MAX_FRAMES_PER_PUSH: usize = 130;
+/// (scheduled or onset) end at least one onset block (64 samples) apart: 256, plus one for a
+/// frame that ends right at the start.
+pub const MAX_FRAMES_PER_PUSH: usize = 257;
 /// Lowest and highest accepted input rates in Hz.
 pub const MIN_RATE_HZ: u32 = 8_000;
 /// Highest accepted input rate in Hz.

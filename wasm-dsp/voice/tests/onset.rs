@@ -1,6 +1,7 @@
-//! Onset frames (issue 3: onset latency): while the mouth is closed, a 128-sample block loud
-//! enough to open the gate triggers a frame at once; once one opens the mouth the hop schedule
-//! restarts from it; otherwise frames come every hop.
+//! Onset frames (issue 3: onset latency): while the mouth is closed, an ONSET_BLOCK-sample block
+//! (4 ms at 16 kHz) loud enough to open the gate triggers a frame at once; once one opens the
+//! mouth the hop schedule restarts from it; while voiced frames still show the closed mouth, the
+//! blocks are checked for one hop more; otherwise frames come every hop.
 
 mod common;
 
@@ -12,8 +13,13 @@ use voice::Bank;
 /// A bank whose network always outputs the key shape of 'a' (zero weights, offset = key a), so
 /// that an open gate means an open mouth and a closed gate the closed one.
 fn always_a() -> Bank {
+    always_key(0)
+}
+
+/// A bank whose network always outputs key shape `k` (0 = a ... 5 = closed).
+fn always_key(k: usize) -> Bank {
     let mut b = random_bank(3);
-    let key_a = b.keys[0];
+    let key_a = b.keys[k];
     let net = &mut b.sets[0];
     net.w1 = [[0.0; CEPSTRUM_LEN]; HIDDEN_LEN];
     net.w2 = [[0.0; HIDDEN_LEN]; MOUTH_LEN];
@@ -44,14 +50,14 @@ fn run(rate: u32, hop: usize, input: &[f32], block: usize, onset: bool) -> Vec<F
 fn onset_frame_comes_within_one_block_of_the_voice() {
     for &rate in &[16_000u32, 44_100, 48_000] {
         for &hop in &[512usize, 256] {
-            // The vowel starts ~4900 samples (at 16 kHz) in: the next 128-sample boundary, 4992,
-            // is no hop boundary (at a hop boundary the scheduled frame itself opens the mouth).
+            // The vowel starts ~4900 samples (at 16 kHz) in: the next block boundaries (4928,
+            // 4992) are no hop boundaries (at one, the scheduled frame itself opens the mouth).
             let (x, n0) = silence_then_vowel(rate, 4900.0 / 16_000.0, 0.5, 0.0);
             let frames = run(rate, hop, &x, 128 * rate as usize / 16_000, true);
             let onset16 = (n0 as u64 * 16_000).div_ceil(rate as u64);
             let first = frames.iter().position(|f| f.onset).expect("an onset frame");
             let f = &frames[first];
-            // Its window ends at the first 128-sample boundary after the onset (the vowel's
+            // Its window ends at the first block boundary after the onset (the vowel's
             // first block may be too quiet only if it starts at the block's very end: two blocks).
             assert!(f.end > onset16, "{rate}/{hop}: onset frame before the voice");
             assert!(
@@ -91,6 +97,29 @@ fn onset_frame_is_earlier_than_the_schedule() {
     for (k, f) in without.iter().enumerate() {
         assert_eq!(f.end, 512 * (k as u64 + 1));
         assert!(!f.onset);
+    }
+}
+
+#[test]
+fn a_closed_mouth_voice_is_checked_for_one_hop_only() {
+    // A voice the network shows with the closed mouth (like a hummed /m/): onset frames come
+    // every block for one hop after the first, then the schedule alone goes on.
+    for &hop in &[512usize, 256] {
+        let (x, n0) = silence_then_vowel(16_000, 4900.0 / 16_000.0, 0.5, 0.0);
+        let mut an = Analyzer::new(16_000, hop).unwrap();
+        an.load(always_key(KEY_CLOSED));
+        let frames = common::push_all(&mut an, &x, 128);
+        let onsets: Vec<&Frame> = frames.iter().filter(|f| f.onset).collect();
+        assert!(!onsets.is_empty(), "{hop}: no onset frame");
+        assert!(onsets.iter().all(|f| f.vowel == KEY_CLOSED && f.end > n0 as u64));
+        let span = onsets.last().unwrap().end - onsets[0].end;
+        assert!(span < hop as u64, "{hop}: onset frames over {span} samples");
+        assert!(onsets.len() <= hop / ONSET_BLOCK, "{hop}: {} onset frames", onsets.len());
+        let after: Vec<&Frame> = frames.iter().filter(|f| f.end > onsets[0].end + hop as u64).collect();
+        assert!(after.len() > 10 && after.iter().all(|f| !f.onset));
+        for w in after.windows(2) {
+            assert_eq!(w[1].end - w[0].end, hop as u64);
+        }
     }
 }
 
@@ -144,4 +173,22 @@ fn block_size_and_reset_do_not_change_onset_frames() {
     }
     assert_eq!(first, second);
     assert_eq!(first, reference);
+}
+
+#[test]
+fn the_most_frames_one_push_can_make_fit_the_records() {
+    // 8192 samples at 8 kHz (16384 at 16 kHz) of 4 ms bursts and gaps, with a network that keeps
+    // the mouth closed: onset frames besides the scheduled ones. All must fit the record buffer.
+    let mut an = Analyzer::new(8_000, 256).unwrap();
+    an.load(always_key(KEY_CLOSED));
+    let mut rng = Rng(9);
+    let x: Vec<f32> = (0..MAX_BLOCK).map(|i| if (i / 32) % 2 == 0 { 0.5 * rng.signed() } else { 0.0 }).collect();
+    let mut frames = Vec::new();
+    an.push(&x, &mut frames).unwrap();
+    let onsets = frames.iter().filter(|f| f.onset).count();
+    assert!(onsets >= 4, "the input makes onset frames: {onsets}");
+    assert!(frames.len() <= MAX_FRAMES_PER_PUSH, "{} frames", frames.len());
+    an.input[..MAX_BLOCK].copy_from_slice(&x);
+    an.reset();
+    assert_eq!(an.push_input(MAX_BLOCK).unwrap(), frames.len());
 }
