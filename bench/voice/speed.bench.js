@@ -41,6 +41,9 @@ export function benchSignal(rate, seconds) {
 function wasmUsPerFrame(rate, raw, hop = 512, reps = REPS) {
   const x = benchSignal(rate, SECONDS);
   const block = Math.floor((rate * 128) / 16000) * 4;
+  // The blocks are cut before the clock starts, as the native bench's slices cost nothing.
+  const blocks = [];
+  for (let i = 0; i < x.length; i += block) blocks.push(x.subarray(i, i + block));
   let best = Infinity;
   let frames = 0;
   for (let rep = 0; rep < reps; rep++) {
@@ -52,8 +55,7 @@ function wasmUsPerFrame(rate, raw, hop = 512, reps = REPS) {
     let buffer = null;
     let view = null;
     const t = process.hrtime.bigint();
-    for (let i = 0; i < x.length; i += block) {
-      const b = x.subarray(i, i + block);
+    for (const b of blocks) {
       if (raw) {
         if (ex.memory.buffer !== buffer) {
           buffer = ex.memory.buffer;

@@ -172,17 +172,17 @@ impl Resampler {
             // and output p of a group starts 3p samples after output 0: one base, constant offsets.
             let h: &[f32; TAPS_44_48] = table[..TAPS_44_48].try_into().unwrap_or(&[0.0; TAPS_44_48]);
             let hv: [F32x4; 7] = core::array::from_fn(|j| F32x4::load(h, 4 * j));
+            // Output n of this call reads from input offset o + 3n (the phase stays 0).
+            let o = (int - base) as usize;
             for g in 0..groups {
-                let o0 = next!().0;
-                for _ in 1..4 {
-                    next!();
-                }
+                let o0 = o + 12 * g;
                 let x: &[f32; 9 + TAPS_44_48] = match buf[o0..o0 + 9 + TAPS_44_48].try_into() {
                     Ok(x) => x,
                     Err(_) => unreachable!(),
                 };
                 decim3_group(x, &hv).store(dst, g * 4);
             }
+            int += 12 * groups as u64;
         } else {
             for g in 0..groups {
                 let (o0, o1, o2, o3) = (next!(), next!(), next!(), next!());
