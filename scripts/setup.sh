@@ -2,7 +2,8 @@
 # Installs whatever is missing on a fresh machine, then returns quickly on later runs:
 #   npm packages (npm ci when the lockfile changed), the wasm32 Rust target, the wasm build
 #   (when wasm-dsp sources changed), and with --test the test tools from Debian
-#   (chromium, espeak-ng, sox, binaryen's wasm-opt, nats-server, Asterisk voice prompts).
+#   (chromium, espeak-ng, sox, binaryen's wasm-opt, nats-server, Asterisk voice prompts,
+#   KLettres' recorded letters and syllables).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 want_test=0
@@ -30,6 +31,8 @@ if [ "$want_test" = 1 ]; then
     [ -d "/usr/share/asterisk/sounds/${v#*:}/letters" ] || missing+=("asterisk-core-sounds-${v%%:*}")
   done
   [ -d /usr/share/asterisk/sounds/it_IT_f_Menardi/letters ] || missing+=(asterisk-prompt-it-menardi-wav)
+  # KLettres letters and syllables of native speakers (bench/voice/corpora.js KLETTRES_VOICES).
+  [ -f /usr/share/klettres/es/sounds.xml ] || missing+=(klettres-data)
   if [ ${#missing[@]} -gt 0 ]; then
     say "installing Debian packages: ${missing[*]} (apt-get)…"
     SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"

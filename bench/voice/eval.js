@@ -15,7 +15,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createCore, enrollFromWav } from '../../tools/lipsync/analysis.js';
 import { ENROLLED_MEAN_WEIGHT, VOWELS } from '../../web/audio/voice-constants.js';
-import { REAL_VOICES, asterisk, asteriskHeldOut, asteriskSplit, espeak, peterson } from './corpora.js';
+import { KLETTRES_VOICES, REAL_VOICES, asterisk, asteriskHeldOut, asteriskSplit, asteriskWords, espeak, klettresHeldOut, klettresLetters, peterson } from './corpora.js';
 import { mulberry32 } from './formant-synth.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -28,10 +28,14 @@ const ONSET = !args.includes('--no-onset');
 const MARGIN_S = 0.03;
 /** Real voices scored (bench/voice/corpora.js REAL_VOICES; those whose package is not installed are skipped). */
 const REAL = REAL_VOICES.map((v) => v.voice);
+/** KLettres voices scored (bench/voice/corpora.js KLETTRES_VOICES; skipped without klettres-data). */
+const KLETTRES = KLETTRES_VOICES.map((v) => v.voice);
 
 /**
  * Label of each frame from the vowel spans (null = not scored).
- * @param {{label:string,start:number,end:number}[]} spans input-sample spans
+ * @param {{label:string,start:number,end:number,tokenStart?:number,tokenEnd?:number}[]} spans input-sample
+ *   spans of the vowels; the token around a vowel (tokenStart..tokenEnd, default the span) is not
+ *   labelled closed
  * @param {number|{t:number}[]} frames the frames (each frame's window is its centre `t` +- 16 ms;
  *   onset frames make them uneven), or a count of frames evenly spaced by `hop`
  * @param {number} rateHz
@@ -47,7 +51,7 @@ export function frameLabels(spans, frames, rateHz, hop = 512) {
     const a = (t - 0.016) * rateHz;
     const b = (t + 0.016) * rateHz;
     const inside = spans.find((s) => a >= s.start + m && b <= s.end - m);
-    const touches = spans.some((s) => b > (s.tokenStart ?? s.start) - m && a < s.end + m);
+    const touches = spans.some((s) => b > (s.tokenStart ?? s.start) - m && a < (s.tokenEnd ?? s.end) + m);
     return inside ? inside.label : touches ? null : 'closed';
   });
 }
@@ -79,12 +83,16 @@ function median(xs) {
 }
 
 function score(frames, labels, conf) {
-  const s = { vowelOk: 0, vowelN: 0, closedOk: 0, closedN: 0 };
+  const s = { vowelOk: 0, vowelN: 0, closedOk: 0, closedN: 0, perVowel: {} };
   frames.forEach((f, i) => {
     const t = labels[i];
     if (!t) return;
     conf[t][f.vowel]++;
-    if (t === 'closed') { s.closedN++; s.closedOk += f.vowel === 'closed'; } else { s.vowelN++; s.vowelOk += f.vowel === t; }
+    if (t === 'closed') { s.closedN++; s.closedOk += f.vowel === 'closed'; } else {
+      s.vowelN++;
+      s.vowelOk += f.vowel === t;
+      s.perVowel[t] = (s.perVowel[t] ?? 0) + 1;
+    }
   });
   return s;
 }
@@ -120,7 +128,7 @@ export function evaluate(items, { weights } = {}) {
       const s = score(frames, frameLabels(it.spans, frames, it.rateHz), res[c.key].conf);
       res[c.key].latencies.push(...onsetLatencies(frames, it.spans, it.rateHz));
       for (const k of ['vowelOk', 'vowelN', 'closedOk', 'closedN']) res[c.key][k] += s[k];
-      res[c.key].perItem.push({ name: it.name, vowelAccuracy: s.vowelOk / s.vowelN, frames: s.vowelN, closedAccuracy: s.closedOk / s.closedN });
+      res[c.key].perItem.push({ name: it.name, speaker: it.speaker ?? it.name, vowelOk: s.vowelOk, vowelAccuracy: s.vowelOk / s.vowelN, frames: s.vowelN, framesPerVowel: s.perVowel, closedAccuracy: s.closedOk / s.closedN });
     }
   }
   return { res, chosen };
@@ -158,12 +166,19 @@ function main() {
   const t0 = Date.now();
   let pb = peterson(path.join(ROOT, 'static/models/voice/pb52.csv'));
   if (QUICK) pb = pb.filter((_, i) => i % 4 === 0);
+  const heldOut = asteriskHeldOut(REAL);
+  const words = asteriskWords(REAL);
+  const klettres = klettresHeldOut(KLETTRES);
   const corpora = {
     'Peterson & Barney (synthetic, parallel-formant synth)': pb,
     'espeak-ng Japanese voices': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']),
     'real recordings: asterisk letters a e i o u (enrolment = test tokens)': asterisk(REAL),
     'real recordings: asterisk, enrol on 1st half of each token, test on 2nd half': asteriskSplit(REAL),
-    'real recordings: asterisk, enrol on the letters a e i o u, test on other letters (bi, di, ka, cu, ...)': asteriskHeldOut(REAL),
+    'real recordings: asterisk, enrol on the letters a e i o u, test on other letters (bi, di, ka, cu, ...)': heldOut,
+    'real recordings: asterisk, enrol on the letters a e i o u, test on number, weekday and month words (dos, sette, marzo, ...)': words,
+    'real recordings: KLettres letters a e i o u (enrolment = test tokens)': klettresLetters(KLETTRES),
+    'real recordings: KLettres, enrol on the letters a e i o u, test on consonant-vowel syllables (ba, ře, лю, ...)': klettres,
+    'real recordings: all held-out tokens pooled (asterisk letters and words + KLettres), per speaker': [...heldOut, ...words, ...klettres],
   };
   const report = { finetuneSteps: FINETUNE, corpora: {}, silence: silenceTest() };
   let md = `# Voice evaluation (held-out voices), hop ${HOP}, onset frames ${ONSET ? 'on' : 'off'}\n\nFrame vowel accuracy (a i u e o frames) and silence-between-vowels -> closed.\n\n`;
@@ -176,11 +191,28 @@ function main() {
     report.corpora[name] = { items: items.length, chosen, ...Object.fromEntries(Object.entries(res).map(([k, r]) => [k, { vowelAccuracy: r.vowelOk / r.vowelN, closedAccuracy: r.closedOk / r.closedN, frames: r.vowelN, confusion: r.conf, perItem: r.perItem, onsetLatencyMedianS: median(r.latencies), onsetsDetected: r.latencies.length }])) };
     md += `| ${name} | ${items.length} | ${res.generic.vowelN} | ${CONDITIONS.map((c) => pct(res[c.key].vowelOk, res[c.key].vowelN)).join(' | ')} | ${pct(res.generic.closedOk, res.generic.closedN)} / ${pct(res.select.closedOk, res.select.closedN)} | ${(1000 * median(res.generic.latencies)).toFixed(0)} / ${(1000 * median(res.select.latencies)).toFixed(0)} |\n`;
     if (name.startsWith('real')) {
-      md2 += `\n### ${name}\n\n| speaker | ${CONDITIONS.map((c) => `${c.key} (frames)`).join(' | ')} | closed (generic) |\n|---|${CONDITIONS.map(() => '---').join('|')}|---|\n`;
-      for (const it of items) {
-        const cell = (k) => { const r = res[k].perItem.find((p) => p.name === it.name); return r ? `${pct(r.vowelAccuracy * r.frames, r.frames)} (${r.frames})` : 'no enrolment'; };
-        md2 += `| ${it.name} | ${CONDITIONS.map((c) => cell(c.key)).join(' | ')} | ${pct(res.generic.perItem.find((p) => p.name === it.name).closedAccuracy, 1)} |\n`;
+      md2 += `\n### ${name}\n\n| speaker | ${CONDITIONS.map((c) => `${c.key} (frames)`).join(' | ')} | closed (generic) | scored frames per vowel (generic) |\n|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
+      // One row per speaker (a speaker's letter and word items are summed).
+      const bySpeaker = (k, sp) => {
+        const r = res[k].perItem.filter((p) => p.speaker === sp);
+        if (!r.length) return null;
+        const perVowel = {};
+        for (const p of r) for (const [v, n] of Object.entries(p.framesPerVowel)) perVowel[v] = (perVowel[v] ?? 0) + n;
+        const frames = r.reduce((a, p) => a + p.frames, 0);
+        return { ok: r.reduce((a, p) => a + p.vowelOk, 0), frames, perVowel, closed: r.reduce((a, p) => a + p.closedAccuracy, 0) / r.length };
+      };
+      const speakers = [...new Set(items.map((it) => it.speaker ?? it.name))];
+      for (const sp of speakers) {
+        const cell = (k) => { const r = bySpeaker(k, sp); return r ? `${pct(r.ok, r.frames)} (${r.frames})` : 'no enrolment'; };
+        const g = bySpeaker('generic', sp);
+        md2 += `| ${sp} | ${CONDITIONS.map((c) => cell(c.key)).join(' | ')} | ${pct(g.closed, 1)} | ${VOWELS.filter((v) => g.perVowel[v]).map((v) => `${v} ${g.perVowel[v]}`).join(', ')} |\n`;
       }
+      // Mean over speakers (each speaker counts once, whatever its frame count).
+      const mean = (k) => {
+        const r = speakers.map((sp) => bySpeaker(k, sp)).filter((x) => x && x.frames > 0);
+        return r.length ? `${pct(r.reduce((a, x) => a + x.ok / x.frames, 0), r.length)} (${r.length} speakers)` : '-';
+      };
+      md2 += `| mean over speakers | ${CONDITIONS.map((c) => mean(c.key)).join(' | ')} | | |\n`;
     }
     details.push(`\n## ${name}\n\n${CONDITIONS.map((c) => `${c.title}: ${pct(res[c.key].vowelOk, res[c.key].vowelN)} of ${res[c.key].vowelN} frames\n\n${confusionTable(res[c.key].conf)}\n`).join('\n')}`);
   }
