@@ -487,7 +487,9 @@ function klettresItems(voices, mode) {
   let n = 0;
   const decode = (file) => {
     const out = path.join(dir, `${n++}.wav`);
-    const r = spawnSync('sox', [path.join(KLETTRES_DIR, file), '-b', '16', '-c', '1', out]);
+    // -D: no dither (sox dithers with a random seed when it reduces the bit depth, and every
+    // run would then score slightly different samples).
+    const r = spawnSync('sox', ['-D', path.join(KLETTRES_DIR, file), '-b', '16', '-c', '1', out]);
     if (r.status !== 0) throw new Error(`sox could not decode ${file}: ${r.stderr}`);
     const w = parseWav(new Uint8Array(readFileSync(out)));
     return { rateHz: w.sampleRateHz, samples: trimSilence(w.samples, w.sampleRateHz) };
