@@ -379,6 +379,14 @@ export function asteriskWords(voices) {
  * to a father and his nine-year-old son). ru and uk are not credited and may be one speaker.
  */
 export const KLETTRES_DIR = '/usr/share/klettres';
+/**
+ * Real voices for development choices (adaptation and training settings), never reported as
+ * held-out results: the Czech, Russian and Ukrainian KLettres speakers (ru and uk may be one
+ * speaker, so both are here). Fixed on 2026-12-13 before any choice was made on them;
+ * `bench/voice/dev.js --real` scores them, and `bench/voice/eval.js` keeps them out of its
+ * held-out pool and reports them on a line of their own.
+ */
+export const REAL_DEV_VOICES = Object.freeze(['klettres-cs', 'klettres-ru', 'klettres-uk']);
 const LATIN_VOWEL_LETTERS = Object.freeze({ a: 'A', i: 'I', u: 'U', e: 'E', o: 'O' });
 export const KLETTRES_VOICES = Object.freeze([
   { voice: 'klettres-es', lang: 'es', enrol: LATIN_VOWEL_LETTERS, syllables: {} },

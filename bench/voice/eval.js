@@ -15,7 +15,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createCore, enrollFromWav } from '../../tools/lipsync/analysis.js';
 import { ENROLLED_MEAN_WEIGHT, VOWELS } from '../../web/audio/voice-constants.js';
-import { KLETTRES_VOICES, REAL_VOICES, asterisk, asteriskHeldOut, asteriskSplit, asteriskWords, espeak, klettresHeldOut, klettresLetters, peterson } from './corpora.js';
+import { KLETTRES_VOICES, REAL_DEV_VOICES, REAL_VOICES, asterisk, asteriskHeldOut, asteriskSplit, asteriskWords, espeak, klettresHeldOut, klettresLetters, peterson } from './corpora.js';
 import { mulberry32 } from './formant-synth.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -141,6 +141,8 @@ function silenceTest() {
     'white -60 dBFS': () => (rand() * 2 - 1) * 0.0017,
     'white -45 dBFS': () => (rand() * 2 - 1) * 0.0097,
     'hum 50 Hz -40 dBFS': (i) => 0.014 * Math.sin(2 * Math.PI * 50 * i / 48000) + 0.004 * Math.sin(2 * Math.PI * 150 * i / 48000),
+    'brown noise ~-35 dBFS': (() => { let b = 0; return () => (b = 0.99 * b + (rand() * 2 - 1) * 0.01); })(),
+    'clicks (bursts every 150 ms)': (i) => ((i % 7200) < 240 ? (rand() * 2 - 1) * 0.3 * Math.exp(-(i % 7200) / 60) : (rand() * 2 - 1) * 0.0005),
   };
   const out = {};
   for (const [name, gen] of Object.entries(kinds)) {
@@ -168,7 +170,9 @@ function main() {
   if (QUICK) pb = pb.filter((_, i) => i % 4 === 0);
   const heldOut = asteriskHeldOut(REAL);
   const words = asteriskWords(REAL);
-  const klettres = klettresHeldOut(KLETTRES);
+  // The development voices (corpora.js REAL_DEV_VOICES) are scored on a line of their own and
+  // kept out of every held-out figure: choices were made on them.
+  const klettres = klettresHeldOut(KLETTRES.filter((v) => !REAL_DEV_VOICES.includes(v)));
   const corpora = {
     'Peterson & Barney (synthetic, parallel-formant synth)': pb,
     'espeak-ng Japanese voices': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']),
@@ -176,9 +180,10 @@ function main() {
     'real recordings: asterisk, enrol on 1st half of each token, test on 2nd half': asteriskSplit(REAL),
     'real recordings: asterisk, enrol on the letters a e i o u, test on other letters (bi, di, ka, cu, ...)': heldOut,
     'real recordings: asterisk, enrol on the letters a e i o u, test on number, weekday and month words (dos, sette, marzo, ...)': words,
-    'real recordings: KLettres letters a e i o u (enrolment = test tokens)': klettresLetters(KLETTRES),
+    'real recordings: KLettres letters a e i o u (enrolment = test tokens)': klettresLetters(KLETTRES.filter((v) => !REAL_DEV_VOICES.includes(v))),
     'real recordings: KLettres, enrol on the letters a e i o u, test on consonant-vowel syllables (ba, ře, лю, ...)': klettres,
     'real recordings: all held-out tokens pooled (asterisk letters and words + KLettres), per speaker': [...heldOut, ...words, ...klettres],
+    'development voices, NOT held out (KLettres cs, ru, uk: training and adaptation choices were made on them)': klettresHeldOut(REAL_DEV_VOICES),
   };
   const report = { finetuneSteps: FINETUNE, corpora: {}, silence: silenceTest() };
   let md = `# Voice evaluation (held-out voices), hop ${HOP}, onset frames ${ONSET ? 'on' : 'off'}\n\nFrame vowel accuracy (a i u e o frames) and silence-between-vowels -> closed.\n\n`;
@@ -190,7 +195,7 @@ function main() {
     const { res, chosen } = evaluate(items);
     report.corpora[name] = { items: items.length, chosen, ...Object.fromEntries(Object.entries(res).map(([k, r]) => [k, { vowelAccuracy: r.vowelOk / r.vowelN, closedAccuracy: r.closedOk / r.closedN, frames: r.vowelN, confusion: r.conf, perItem: r.perItem, onsetLatencyMedianS: median(r.latencies), onsetsDetected: r.latencies.length }])) };
     md += `| ${name} | ${items.length} | ${res.generic.vowelN} | ${CONDITIONS.map((c) => pct(res[c.key].vowelOk, res[c.key].vowelN)).join(' | ')} | ${pct(res.generic.closedOk, res.generic.closedN)} / ${pct(res.select.closedOk, res.select.closedN)} | ${(1000 * median(res.generic.latencies)).toFixed(0)} / ${(1000 * median(res.select.latencies)).toFixed(0)} |\n`;
-    if (name.startsWith('real')) {
+    if (name.startsWith('real') || name.startsWith('development')) {
       md2 += `\n### ${name}\n\n| speaker | ${CONDITIONS.map((c) => `${c.key} (frames)`).join(' | ')} | closed (generic) | scored frames per vowel (generic) |\n|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
       // One row per speaker (a speaker's letter and word items are summed).
       const bySpeaker = (k, sp) => {

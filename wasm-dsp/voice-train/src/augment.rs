@@ -172,6 +172,11 @@ fn butter(x: &mut [f32], fc: f64, high: bool) {
     );
 }
 
+/// 2nd-order Butterworth low-pass at `fc` Hz (a microphone's or codec's roll-off).
+pub fn lowpass(x: &mut [f32], fc: f64) {
+    butter(x, fc, false);
+}
+
 /// Telephone channel: 4th-order 300 Hz high-pass and 3400 Hz low-pass.
 pub fn telephone(x: &mut [f32]) {
     butter(x, 300.0, true);

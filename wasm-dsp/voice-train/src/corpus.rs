@@ -164,17 +164,53 @@ fn mix(a: &[f32; MOUTH_LEN], b: &[f32; MOUTH_LEN], w: f32) -> [f32; MOUTH_LEN] {
     core::array::from_fn(|i| a[i] + w * (b[i] - a[i]))
 }
 
-fn control(t: f64, fm: [f64; 3], sex: char, f0: f64, av: f64, an: f64, bwj: f64) -> Control {
-    let f4 = (fm[2] + 600.0).max(if sex == 'f' { 4000.0 } else { 3500.0 });
+/// The upper formants F4 and F5 of a session (not in the tables): F4 = max(F3 + gap4, floor4),
+/// F5 = min(F4 + gap5, 7500 Hz).
+#[derive(Clone, Copy, Debug)]
+struct Upper {
+    floor4: f64,
+    gap4: f64,
+    gap5: f64,
+    bw4: f64,
+    bw5: f64,
+}
+
+impl Upper {
+    /// The fixed upper formants used without [`Variation::hf`].
+    fn fixed(sex: char) -> Upper {
+        Upper {
+            floor4: if sex == 'f' { 4000.0 } else { 3500.0 },
+            gap4: 600.0,
+            gap5: 1000.0,
+            bw4: 250.0,
+            bw5: 300.0,
+        }
+    }
+
+    /// Drawn at random: real voices differ most above F3.
+    fn random(sex: char, rng: &mut Pcg) -> Upper {
+        let (lo, hi) = if sex == 'f' { (3700.0, 4600.0) } else { (3200.0, 4000.0) };
+        Upper {
+            floor4: rng.range(lo, hi),
+            gap4: rng.range(400.0, 1100.0),
+            gap5: rng.range(700.0, 1700.0),
+            bw4: rng.range(150.0, 450.0),
+            bw5: rng.range(200.0, 700.0),
+        }
+    }
+}
+
+fn control(t: f64, fm: [f64; 3], up: &Upper, f0: f64, av: f64, an: f64, bwj: f64) -> Control {
+    let f4 = (fm[2] + up.gap4).max(up.floor4);
     Control {
         t,
-        f: [fm[0], fm[1], fm[2], f4, (f4 + 1000.0).min(7000.0)],
+        f: [fm[0], fm[1], fm[2], f4, (f4 + up.gap5).min(7500.0)],
         bw: [
             60.0 * bwj + fm[0] * 0.05,
             80.0 * bwj + fm[1] * 0.02,
             120.0 * bwj,
-            250.0,
-            300.0,
+            up.bw4,
+            up.bw5,
         ],
         f0,
         av,
@@ -191,6 +227,10 @@ pub struct Variation {
     pub formant_scale: f64,
     /// A first-order tilt `y = x - a x[n-1]`, `a` drawn from +- this (0 = none).
     pub tilt: f64,
+    /// Variation above F3: random F4/F5 and their bandwidths per session, and with this
+    /// probability a 2nd-order low-pass between 3.8 and 7.5 kHz (microphone, codec); 0 = the
+    /// fixed upper formants and no low-pass.
+    pub hf: f64,
 }
 
 /// Session variation used by default (tilt 0.5 chosen on the espeak development set of
@@ -198,6 +238,7 @@ pub struct Variation {
 pub const VARIATION_DEFAULT: Variation = Variation {
     formant_scale: 0.03,
     tilt: 0.5,
+    hf: 0.0,
 };
 
 /// [`session_with`] with [`VARIATION_DEFAULT`].
@@ -231,6 +272,11 @@ pub fn session_with(
         open_quotient: rng.range(0.45, 0.7),
     };
     let scale = rng.range(1.0 - var.formant_scale, 1.0 + var.formant_scale);
+    let upper = if var.hf > 0.0 {
+        Upper::random(sp.sex, rng)
+    } else {
+        Upper::fixed(sp.sex)
+    };
     let bwj = rng.range(0.8, 1.4);
     let mut order: Vec<usize> = (0..events)
         .map(|i| if i < 5 { i } else { rng.below(5) })
@@ -242,7 +288,7 @@ pub fn session_with(
     let mut track: Vec<Control> = Vec::new();
     let mut targets: Vec<Key> = Vec::new();
     let mut t = rng.range(0.15, 0.4);
-    let silent = |t: f64, fm: [f64; 3], f0: f64| control(t, fm, sp.sex, f0, 0.0, 0.0, bwj);
+    let silent = |t: f64, fm: [f64; 3], f0: f64| control(t, fm, &upper, f0, 0.0, 0.0, bwj);
     let fm_of = |v: usize, rng: &mut Pcg| -> [f64; 3] {
         let j = rng.range(0.96, 1.04);
         [
@@ -297,14 +343,14 @@ pub fn session_with(
                     let c = [250.0, pfm[1].min(fm[1]) * 0.8, pfm[2] * 0.95];
                     let murmur = if rng.chance(0.5) { 0.08 } else { 0.0 };
                     t += 0.04;
-                    track.push(control(t, c, sp.sex, f0, murmur, 0.0, bwj));
+                    track.push(control(t, c, &upper, f0, murmur, 0.0, bwj));
                     targets.push(Key {
                         t,
                         mouth: closed,
                         label: 6,
                     });
                     t += rng.range(0.03, 0.09);
-                    track.push(control(t, c, sp.sex, f0, murmur, 0.3, bwj));
+                    track.push(control(t, c, &upper, f0, murmur, 0.3, bwj));
                     targets.push(Key {
                         t,
                         mouth: closed,
@@ -317,14 +363,14 @@ pub fn session_with(
                     let c = [300.0, locus, pfm[2]];
                     let half = mix(&mix(&keys[pv], &keys[v], 0.5), &closed, 0.5);
                     t += 0.04;
-                    track.push(control(t, c, sp.sex, f0, 0.1, rng.range(0.0, 1.0), bwj));
+                    track.push(control(t, c, &upper, f0, 0.1, rng.range(0.0, 1.0), bwj));
                     targets.push(Key {
                         t,
                         mouth: half,
                         label: 6,
                     });
                     t += rng.range(0.03, 0.08);
-                    track.push(control(t, c, sp.sex, f0, 0.1, 0.2, bwj));
+                    track.push(control(t, c, &upper, f0, 0.1, 0.2, bwj));
                     targets.push(Key {
                         t,
                         mouth: half,
@@ -337,7 +383,7 @@ pub fn session_with(
                 }
             }
         }
-        track.push(control(t, fm, sp.sex, f0, amp, 0.0, bwj));
+        track.push(control(t, fm, &upper, f0, amp, 0.0, bwj));
         targets.push(Key {
             t,
             mouth: keys[v],
@@ -347,7 +393,7 @@ pub fn session_with(
         track.push(control(
             t,
             fm,
-            sp.sex,
+            &upper,
             f0 * rng.range(0.9, 1.05),
             amp * rng.range(0.7, 1.0),
             0.0,
@@ -391,6 +437,8 @@ pub fn session_with(
     }
     if rng.chance(0.15) {
         augment::telephone(&mut audio);
+    } else if var.hf > 0.0 && rng.chance(var.hf) {
+        augment::lowpass(&mut audio, rng.range(3800.0, 7500.0));
     }
     let level = rng.range(-30.0, -6.0);
     let g = 10f64.powf(level / 20.0) / speech_rms.max(1e-9);

@@ -1,7 +1,11 @@
 //! `voice-train`: builds `static/models/voice/voices.vxw` (generic set + one per speaker).
 //!
 //! Usage: `voice-train [--tiny] [--seed N] [--speakers N] [--holdout K] [--threads N]
+//!         [--epochs N] [--sessions N] [--formant-scale F] [--tilt A] [--hf P]
+//!         [--closed-keep P] [--noise-seconds S]
 //!         [--data CSV] [--mouth mouth.json] [--out FILE.vxw] [--quiet]`
+//! (the training-data options are described at `corpus::Variation` and `train::Config`; their
+//! defaults build the shipped weights, and docs/voice.md records what the others gave).
 
 use std::process::ExitCode;
 
@@ -56,6 +60,18 @@ fn main() -> ExitCode {
             }
             "--tilt" => {
                 cfg.variation.tilt = val(i).parse().unwrap_or(cfg.variation.tilt);
+                i += 1;
+            }
+            "--closed-keep" => {
+                cfg.closed_keep = val(i).parse().unwrap_or(cfg.closed_keep);
+                i += 1;
+            }
+            "--noise-seconds" => {
+                cfg.noise_seconds = val(i).parse().unwrap_or(cfg.noise_seconds);
+                i += 1;
+            }
+            "--hf" => {
+                cfg.variation.hf = val(i).parse().unwrap_or(cfg.variation.hf);
                 i += 1;
             }
             "--data" => {

@@ -33,6 +33,11 @@ pub struct Config {
     pub progress: bool,
     /// Per-session variation of the synthesis.
     pub variation: corpus::Variation,
+    /// Share of a session's silent frames (before, between and after its vowels; target
+    /// closed, label 5) kept (1 = all).
+    pub closed_keep: f64,
+    /// Seconds of ambient noise alone (target closed) per session.
+    pub noise_seconds: f64,
 }
 
 impl Config {
@@ -49,6 +54,8 @@ impl Config {
             threads: 2,
             progress: true,
             variation: corpus::VARIATION_DEFAULT,
+            closed_keep: 1.0,
+            noise_seconds: 0.6,
         }
     }
 
@@ -65,6 +72,8 @@ impl Config {
             threads: 2,
             progress: false,
             variation: corpus::VARIATION_DEFAULT,
+            closed_keep: 1.0,
+            noise_seconds: 0.6,
         }
     }
 }
@@ -116,10 +125,15 @@ fn synth_speaker(
     let mut rng = Pcg::new(cfg.seed, 1000 + index as u64);
     let mut samples = Vec::new();
     let mut means = Vec::new();
+    let mut keep = Pcg::new(cfg.seed, 5000 + index as u64);
     for _ in 0..cfg.sessions {
         let s = corpus::session_with(sp, keys, cfg.events, cfg.variation, &mut rng);
-        samples.extend(corpus::noise_samples(keys, &s.mean, 0.6, &mut rng));
-        samples.extend(s.samples);
+        samples.extend(corpus::noise_samples(keys, &s.mean, cfg.noise_seconds, &mut rng));
+        let mut speech = s.samples;
+        if cfg.closed_keep < 1.0 {
+            speech.retain(|x| x.label != 5 || keep.chance(cfg.closed_keep));
+        }
+        samples.extend(speech);
         means.push(s.mean);
     }
     let mean =
