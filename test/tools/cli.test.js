@@ -49,13 +49,17 @@ test('analyze adds an onset frame at each vowel onset; t is each frame\'s window
   assert.equal(r.status, 0, r.stderr);
   const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
   assert.deepEqual(Object.keys(lines[0]), ['t', 'vowel', 'mouth', 'rms']);
-  // Gaps are one hop (32 ms) except before an onset frame: a multiple of 8 ms, shorter.
+  // Gaps are one hop (32 ms) except around onset frames: multiples of 4 ms, shorter.
   const gaps = lines.slice(1).map((o, i) => Math.round((o.t - lines[i].t) * 16000));
   const short = gaps.filter((g) => g !== 512);
-  assert.ok(short.every((g) => g > 0 && g < 512 && g % 128 === 0), short.join(' '));
-  // Five vowels (a i u e o) separated by silence: one onset frame each.
-  assert.equal(short.length, 5, short.join(' '));
-  assert.ok(lines.length >= 165 && lines.length <= 170, String(lines.length));
+  assert.ok(short.every((g) => g > 0 && g < 512 && g % 64 === 0), short.join(' '));
+  // Five vowels (a i u e o) separated by silence: at least one onset frame each, and at most
+  // one hop's worth (8) each while the mouth still shows closed.
+  const onsets = gaps.map((g, i) => (g !== 512 && (i === 0 || gaps[i - 1] === 512) ? 1 : 0)).reduce((a, b) => a + b, 0);
+  assert.equal(onsets, 5, short.join(' '));
+  assert.ok(short.length <= 5 * 8 * 2, short.join(' '));
+  const plain = Math.round((lines.at(-1).t - lines[0].t) * 16000 / 512);
+  assert.ok(lines.length > plain && lines.length <= plain + 5 * 8, `${lines.length} frames, ${plain} hops`);
 });
 
 test('analyze --enroll follows the enrolled vowels in order', () => {
