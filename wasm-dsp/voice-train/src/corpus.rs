@@ -189,7 +189,11 @@ impl Upper {
 
     /// Drawn at random: real voices differ most above F3.
     fn random(sex: char, rng: &mut Pcg) -> Upper {
-        let (lo, hi) = if sex == 'f' { (3700.0, 4600.0) } else { (3200.0, 4000.0) };
+        let (lo, hi) = if sex == 'f' {
+            (3700.0, 4600.0)
+        } else {
+            (3200.0, 4000.0)
+        };
         Upper {
             floor4: rng.range(lo, hi),
             gap4: rng.range(400.0, 1100.0),

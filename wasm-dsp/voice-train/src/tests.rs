@@ -57,6 +57,53 @@ fn tiny_training_is_deterministic_and_learns() {
 }
 
 #[test]
+fn training_data_options_change_the_data_as_documented() {
+    let speakers = parse_speakers(CSV, &DUTCH).unwrap();
+    let keys = parse_keys(MOUTH).unwrap();
+    let base = run(&speakers, &keys, &Config::tiny());
+    // Fewer silent frames: fewer frames in all; no noise-only frames: fewer still.
+    let fewer = run(
+        &speakers,
+        &keys,
+        &Config {
+            closed_keep: 0.1,
+            ..Config::tiny()
+        },
+    );
+    assert!(
+        fewer.frames < base.frames,
+        "{} vs {}",
+        fewer.frames,
+        base.frames
+    );
+    let quiet = run(
+        &speakers,
+        &keys,
+        &Config {
+            closed_keep: 0.1,
+            noise_seconds: 0.0,
+            ..Config::tiny()
+        },
+    );
+    assert!(
+        quiet.frames < fewer.frames,
+        "{} vs {}",
+        quiet.frames,
+        fewer.frames
+    );
+    // Varied upper formants: other weights from the same seed.
+    let mut cfg = Config::tiny();
+    cfg.variation.hf = 0.5;
+    let hf = run(&speakers, &keys, &cfg);
+    assert_ne!(hf.bank.to_bytes(), base.bank.to_bytes());
+    assert!(
+        hf.train_accuracy > 0.5,
+        "train accuracy {}",
+        hf.train_accuracy
+    );
+}
+
+#[test]
 fn csv_errors_are_reported() {
     assert!(parse_speakers("", &DUTCH).is_err());
     assert_eq!(

@@ -128,7 +128,12 @@ fn synth_speaker(
     let mut keep = Pcg::new(cfg.seed, 5000 + index as u64);
     for _ in 0..cfg.sessions {
         let s = corpus::session_with(sp, keys, cfg.events, cfg.variation, &mut rng);
-        samples.extend(corpus::noise_samples(keys, &s.mean, cfg.noise_seconds, &mut rng));
+        samples.extend(corpus::noise_samples(
+            keys,
+            &s.mean,
+            cfg.noise_seconds,
+            &mut rng,
+        ));
         let mut speech = s.samples;
         if cfg.closed_keep < 1.0 {
             speech.retain(|x| x.label != 5 || keep.chance(cfg.closed_keep));

@@ -5,9 +5,9 @@ use crate::adapt::Enrolment;
 use crate::consts::*;
 use crate::error::VoiceError;
 use crate::frontend::{Features, FrontEnd};
+use crate::mathf::db10;
 use crate::mlp::Net;
 use crate::resample::Resampler;
-use crate::mathf::db10;
 use crate::vad::{Gate, SOFT_WIDTH_DB};
 use crate::weights::Bank;
 use alloc::vec;
@@ -242,7 +242,8 @@ impl Analyzer {
         // (hops are multiples of it, so scheduled frames end on boundaries too).
         let mut rest = &resampled[..];
         while !rest.is_empty() {
-            let to_boundary = ONSET_BLOCK - (self.frontend.position() % ONSET_BLOCK as u64) as usize;
+            let to_boundary =
+                ONSET_BLOCK - (self.frontend.position() % ONSET_BLOCK as u64) as usize;
             let take = to_boundary.min(rest.len());
             // At most one scheduled frame per piece (hop >= 256 > ONSET_BLOCK).
             let mut scheduled = None;
@@ -342,8 +343,8 @@ impl Analyzer {
             self.mouth = *closed;
             self.started = true;
         }
-        // An onset frame follows a closed mouth: there is no jitter to smooth, and smoothing
-        // would only hold the mouth shut for another frame.
+        // An onset frame follows frames that showed the closed mouth: there is no jitter to
+        // smooth, and smoothing would only hold the mouth shut for another frame.
         let alpha = if onset { 1.0 } else { self.smoothing };
         for k in 0..MOUTH_LEN {
             self.mouth[k] += alpha * (target[k] - self.mouth[k]);
@@ -354,7 +355,9 @@ impl Analyzer {
             self.onset_until = None;
             true
         } else {
-            let until = *self.onset_until.get_or_insert(end + self.frontend.hop() as u64);
+            let until = *self
+                .onset_until
+                .get_or_insert(end + self.frontend.hop() as u64);
             vowel == KEY_CLOSED && end + (ONSET_BLOCK as u64) < until
         };
         Frame {

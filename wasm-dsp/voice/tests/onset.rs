@@ -34,7 +34,15 @@ fn silence_then_vowel(rate: u32, silence_s: f32, voice_s: f32, noise: f32) -> (V
     let mut rng = Rng(rate as u64);
     let n0 = (rate as f32 * silence_s) as usize;
     let mut x: Vec<f32> = (0..n0).map(|_| noise * rng.signed()).collect();
-    let v = vowel(rate as f32, (rate as f32 * voice_s) as usize, 120.0, 700.0, 1200.0, 0.3, &mut rng);
+    let v = vowel(
+        rate as f32,
+        (rate as f32 * voice_s) as usize,
+        120.0,
+        700.0,
+        1200.0,
+        0.3,
+        &mut rng,
+    );
     x.extend(v);
     (x, n0)
 }
@@ -59,7 +67,10 @@ fn onset_frame_comes_within_one_block_of_the_voice() {
             let f = &frames[first];
             // Its window ends at the first block boundary after the onset (the vowel's
             // first block may be too quiet only if it starts at the block's very end: two blocks).
-            assert!(f.end > onset16, "{rate}/{hop}: onset frame before the voice");
+            assert!(
+                f.end > onset16,
+                "{rate}/{hop}: onset frame before the voice"
+            );
             assert!(
                 f.end <= onset16 + 2 * ONSET_BLOCK as u64,
                 "{rate}/{hop}: onset frame ends {} samples after the voice",
@@ -89,7 +100,12 @@ fn onset_frame_is_earlier_than_the_schedule() {
     let with = run(48_000, 512, &x, 512, true);
     let without = run(48_000, 512, &x, 512, false);
     let onset16 = n0 as u64 / 3;
-    let first_open = |fr: &[Frame]| fr.iter().find(|f| f.vowel != KEY_CLOSED).map(|f| f.end).unwrap();
+    let first_open = |fr: &[Frame]| {
+        fr.iter()
+            .find(|f| f.vowel != KEY_CLOSED)
+            .map(|f| f.end)
+            .unwrap()
+    };
     let (a, b) = (first_open(&with), first_open(&without));
     assert!(a < b, "onset frame at {a}, schedule at {b}");
     assert!(a - onset16 <= ONSET_BLOCK as u64);
@@ -111,11 +127,20 @@ fn a_closed_mouth_voice_is_checked_for_one_hop_only() {
         let frames = common::push_all(&mut an, &x, 128);
         let onsets: Vec<&Frame> = frames.iter().filter(|f| f.onset).collect();
         assert!(!onsets.is_empty(), "{hop}: no onset frame");
-        assert!(onsets.iter().all(|f| f.vowel == KEY_CLOSED && f.end > n0 as u64));
+        assert!(onsets
+            .iter()
+            .all(|f| f.vowel == KEY_CLOSED && f.end > n0 as u64));
         let span = onsets.last().unwrap().end - onsets[0].end;
         assert!(span < hop as u64, "{hop}: onset frames over {span} samples");
-        assert!(onsets.len() <= hop / ONSET_BLOCK, "{hop}: {} onset frames", onsets.len());
-        let after: Vec<&Frame> = frames.iter().filter(|f| f.end > onsets[0].end + hop as u64).collect();
+        assert!(
+            onsets.len() <= hop / ONSET_BLOCK,
+            "{hop}: {} onset frames",
+            onsets.len()
+        );
+        let after: Vec<&Frame> = frames
+            .iter()
+            .filter(|f| f.end > onsets[0].end + hop as u64)
+            .collect();
         assert!(after.len() > 10 && after.iter().all(|f| !f.onset));
         for w in after.windows(2) {
             assert_eq!(w[1].end - w[0].end, hop as u64);
@@ -128,21 +153,45 @@ fn silence_noise_and_steady_voice_keep_the_hop() {
     for &rate in &[16_000u32, 48_000] {
         // Steady low noise (the gate's floor adapts to it), then silence: no onset frame.
         let mut rng = Rng(5);
-        let mut x: Vec<f32> = (0..rate as usize * 3).map(|_| 0.002 * rng.signed()).collect();
+        let mut x: Vec<f32> = (0..rate as usize * 3)
+            .map(|_| 0.002 * rng.signed())
+            .collect();
         x.extend(std::iter::repeat_n(0.0, rate as usize));
         let frames = run(rate, 512, &x, 441, true);
-        assert!(frames.iter().all(|f| !f.onset), "{rate}: onset in noise/silence");
+        assert!(
+            frames.iter().all(|f| !f.onset),
+            "{rate}: onset in noise/silence"
+        );
         let expect = x.len() as u64 * 16_000 / rate as u64 / 512;
-        assert!((frames.len() as u64).abs_diff(expect) <= 1, "{rate}: {} frames", frames.len());
+        assert!(
+            (frames.len() as u64).abs_diff(expect) <= 1,
+            "{rate}: {} frames",
+            frames.len()
+        );
         // Speech from the first sample: the first frame opens the gate (it is no onset frame,
         // as it comes at the first 512 samples), and then frames come every hop.
         let mut rng = Rng(6);
-        let v = vowel(rate as f32, rate as usize * 2, 150.0, 500.0, 1500.0, 0.3, &mut rng);
+        let v = vowel(
+            rate as f32,
+            rate as usize * 2,
+            150.0,
+            500.0,
+            1500.0,
+            0.3,
+            &mut rng,
+        );
         let frames = run(rate, 512, &v, 441, true);
         let onsets = frames.iter().filter(|f| f.onset).count();
-        assert!(onsets <= 1, "{rate}: {onsets} onset frames in steady speech");
+        assert!(
+            onsets <= 1,
+            "{rate}: {onsets} onset frames in steady speech"
+        );
         let expect = v.len() as u64 * 16_000 / rate as u64 / 512;
-        assert!((frames.len() as u64).abs_diff(expect) <= 1, "{rate}: {} frames", frames.len());
+        assert!(
+            (frames.len() as u64).abs_diff(expect) <= 1,
+            "{rate}: {} frames",
+            frames.len()
+        );
         for w in frames.windows(2).skip(1) {
             assert_eq!(w[1].end - w[0].end, 512);
         }
@@ -155,7 +204,11 @@ fn block_size_and_reset_do_not_change_onset_frames() {
     let reference = run(44_100, 512, &x, 1, true);
     assert!(reference.iter().any(|f| f.onset));
     for &block in &[128usize, 441, 1000, MAX_BLOCK] {
-        assert_eq!(run(44_100, 512, &x, block, true), reference, "block {block}");
+        assert_eq!(
+            run(44_100, 512, &x, block, true),
+            reference,
+            "block {block}"
+        );
     }
     let mut an = Analyzer::new(44_100, 512).unwrap();
     an.load(always_a());
@@ -182,12 +235,24 @@ fn the_most_frames_one_push_can_make_fit_the_records() {
     let mut an = Analyzer::new(8_000, 256).unwrap();
     an.load(always_key(KEY_CLOSED));
     let mut rng = Rng(9);
-    let x: Vec<f32> = (0..MAX_BLOCK).map(|i| if (i / 32) % 2 == 0 { 0.5 * rng.signed() } else { 0.0 }).collect();
+    let x: Vec<f32> = (0..MAX_BLOCK)
+        .map(|i| {
+            if (i / 32) % 2 == 0 {
+                0.5 * rng.signed()
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let mut frames = Vec::new();
     an.push(&x, &mut frames).unwrap();
     let onsets = frames.iter().filter(|f| f.onset).count();
     assert!(onsets >= 4, "the input makes onset frames: {onsets}");
-    assert!(frames.len() <= MAX_FRAMES_PER_PUSH, "{} frames", frames.len());
+    assert!(
+        frames.len() <= MAX_FRAMES_PER_PUSH,
+        "{} frames",
+        frames.len()
+    );
     an.input[..MAX_BLOCK].copy_from_slice(&x);
     an.reset();
     assert_eq!(an.push_input(MAX_BLOCK).unwrap(), frames.len());
