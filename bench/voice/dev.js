@@ -4,9 +4,9 @@
  * five clear vowels (es, it, fi, el, id, sw, hr; never Japanese, which the evaluation uses).
  * With `--real`: the real development voices instead (KLettres cs, ru, uk; corpora.js
  * REAL_DEV_VOICES), held out of every reported result. `--finetune N`: enrolment fine-tune steps.
- * Usage: node bench/voice/dev.js [--real] [--finetune N] [WEIGHTS.vxw ...] — prints, per weights file, vowel accuracy, closed
- * share between vowels and mouth-onset latency (median / 90th percentile) without adaptation,
- * with enrolment and with enrolment + fine-tune.
+ * Usage: node bench/voice/dev.js [--real] [--finetune N] [WEIGHTS.vxw ...] — prints, per
+ * weights file, vowel accuracy, closed share between vowels and mouth-onset latency (median /
+ * 90th percentile) without adaptation, with enrolment and with enrolment + fine-tune.
  * @module bench/voice/dev
  */
 import { readFileSync } from 'node:fs';
@@ -17,7 +17,7 @@ import { DEFAULTS } from '../../tools/lipsync/analysis.js';
 const args = process.argv.slice(2);
 const REAL = args.includes('--real');
 // Weights files: every argument that is neither a flag nor a flag's value.
-const files = args.filter((a, i) => !a.startsWith('--') && !['--finetune'].includes(args[i - 1]));
+const files = args.filter((a, i) => !a.startsWith('--') && args[i - 1] !== '--finetune');
 const items = REAL
   ? klettresHeldOut(REAL_DEV_VOICES)
   : espeak(['es', 'it', 'fi', 'el', 'id', 'sw', 'hr', 'es+f2', 'it+m3', 'fi+f4']);

@@ -141,7 +141,7 @@ function silenceTest() {
     'white -60 dBFS': () => (rand() * 2 - 1) * 0.0017,
     'white -45 dBFS': () => (rand() * 2 - 1) * 0.0097,
     'hum 50 Hz -40 dBFS': (i) => 0.014 * Math.sin(2 * Math.PI * 50 * i / 48000) + 0.004 * Math.sin(2 * Math.PI * 150 * i / 48000),
-    'brown noise ~-35 dBFS': (() => { let b = 0; return () => (b = 0.99 * b + (rand() * 2 - 1) * 0.01); })(),
+    'brown noise ~-28 dBFS': (() => { let b = 0; return () => (b = 0.99 * b + (rand() * 2 - 1) * 0.01); })(),
     'clicks (bursts every 150 ms)': (i) => ((i % 7200) < 240 ? (rand() * 2 - 1) * 0.3 * Math.exp(-(i % 7200) / 60) : (rand() * 2 - 1) * 0.0005),
   };
   const out = {};
