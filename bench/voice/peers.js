@@ -6,8 +6,10 @@
  * wlipsync@1.3.1 needs a uLipSync profile made in Unity, which its package does not ship: it is
  * listed as not runnable. Visemes map aa->a, I->i, U->u, E->e, O->o, sil/PP->closed, others->other.
  * Every method is sampled every 10 ms of AudioContext time; a sample is scored like a frame in
- * eval.js (inside a vowel 30 ms clear of its edges, or in clear silence). Onset latency: first
- * non-closed sample from 100 ms before a vowel onset, minus the onset.
+ * eval.js (inside a vowel 30 ms clear of its edges, or in clear silence outside every token).
+ * Onset latency: first non-closed sample from 100 ms before a token's onset, minus the onset.
+ * Corpora: every 4th Peterson & Barney speaker, espeak-ng Japanese, the Asterisk letters, and
+ * (not with --quick) the first 20 s of each held-out KLettres voice's syllables.
  * Usage: node bench/voice/peers.js [--quick] [--hop 256] [--no-onset]   (our hop and onset frames;
  * PEERS_DIR overrides node_modules)
  * @module bench/voice/peers
@@ -19,7 +21,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { encodeWav } from '../../tools/lipsync/wav.js';
 import { enrollFromWav } from '../../tools/lipsync/analysis.js';
-import { REAL_VOICES, asterisk, espeak, peterson } from './corpora.js';
+import { KLETTRES_VOICES, REAL_DEV_VOICES, REAL_VOICES, asterisk, espeak, klettresHeldOut, peterson } from './corpora.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const PEERS = process.env.PEERS_DIR ?? path.join(ROOT, 'node_modules');
@@ -32,10 +34,12 @@ const TYPES = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'a
 function score(samples, spans, rateHz) {
   const m = 0.03;
   const r = Object.fromEntries(METHODS.map((k) => [k, { ok: 0, n: 0, cok: 0, cn: 0, lat: [] }]));
-  const sp = spans.map((s) => ({ label: s.label, a: s.start / rateHz, b: s.end / rateHz }));
+  // As in eval.js: a vowel span's token (a consonant before it, others after it in a word) is
+  // neither vowel nor closed; onset latency counts from the token's start.
+  const sp = spans.map((s) => ({ label: s.label, a: s.start / rateHz, b: s.end / rateHz, ta: (s.tokenStart ?? s.start) / rateHz, tb: (s.tokenEnd ?? s.end) / rateHz }));
   for (const s of samples) {
     const inside = sp.find((x) => s.t - 0.016 >= x.a + m && s.t + 0.016 <= x.b - m);
-    const touches = sp.some((x) => s.t + 0.016 > x.a - m && s.t - 0.016 < x.b + m);
+    const touches = sp.some((x) => s.t + 0.016 > x.ta - m && s.t - 0.016 < x.tb + m);
     const label = inside ? inside.label : touches ? null : 'closed';
     if (!label) continue;
     for (const k of METHODS) {
@@ -44,8 +48,8 @@ function score(samples, spans, rateHz) {
   }
   for (const x of sp) {
     for (const k of METHODS) {
-      const f = samples.find((s) => s.t >= x.a - 0.1 && s[k] !== 'closed');
-      if (f && f.t < x.b) r[k].lat.push(f.t - x.a);
+      const f = samples.find((s) => s.t >= x.ta - 0.1 && s[k] !== 'closed');
+      if (f && f.t < x.b) r[k].lat.push(f.t - x.ta);
     }
   }
   return r;
@@ -55,7 +59,20 @@ async function main() {
   const { chromium } = await import('playwright-core');
   let pb = peterson(path.join(ROOT, 'static/models/voice/pb52.csv'));
   pb = pb.filter((_, i) => i % (QUICK ? 8 : 4) === 0);
-  const corpora = { 'Peterson & Barney (synthetic)': pb, 'espeak-ng Japanese': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']), 'asterisk es, it (m + f) letters (real)': asterisk(REAL_VOICES.map((v) => v.voice)) };
+  // KLettres held-out voices (not the development ones), the first 20 s of each voice's test
+  // tokens (the page plays everything in real time).
+  const klettres = klettresHeldOut(KLETTRES_VOICES.map((v) => v.voice).filter((v) => !REAL_DEV_VOICES.includes(v)))
+    .filter((it) => it.enroll)
+    .map((it) => {
+      const n = Math.min(it.test.length, 20 * it.rateHz);
+      return { ...it, test: it.test.slice(0, n), spans: it.spans.filter((s) => (s.tokenEnd ?? s.end) <= n) };
+    });
+  const corpora = {
+    'Peterson & Barney (synthetic)': pb,
+    'espeak-ng Japanese': espeak(['ja', 'ja+f1', 'ja+f3', 'ja+m2', 'ja+m4', 'ja+klatt', 'ja+klatt3']),
+    'asterisk es, it (m + f) letters (real)': asterisk(REAL_VOICES.map((v) => v.voice)),
+    'KLettres syllables, first 20 s per voice (real, held out)': QUICK ? [] : klettres,
+  };
   const wavs = new Map();
   const items = {};
   for (const [ci, [name, list]] of Object.entries(corpora).entries()) {
