@@ -2,7 +2,7 @@
 //! synthetic sessions (vowel sequences with glides, consonant-like closures and pauses, then
 //! augmentation), and their frames (mean-normalised cepstrum, mouth target, vowel label).
 
-use crate::augment::{self, COLOURS};
+use crate::augment::{self, Noise, COLOURS};
 use crate::rng::Pcg;
 use crate::synth::{synthesize, Control, Source, FS};
 use voice::consts::{CEPSTRUM_LEN, KEY_CLOSED, KEY_COUNT, MOUTH_LEN};
@@ -523,9 +523,10 @@ pub fn noise_samples(
     keys: &[[f32; MOUTH_LEN]; KEY_COUNT],
     mean: &[f32; CEPSTRUM_LEN],
     seconds: f64,
+    colours: &[Noise],
     rng: &mut Pcg,
 ) -> Vec<Sample> {
-    let colour = COLOURS[rng.below(COLOURS.len())];
+    let colour = colours[rng.below(colours.len())];
     let n = (seconds * FS) as usize;
     let mut x = augment::noise(colour, n, rng);
     augment::gain(&mut x, rng.range(-75.0, -30.0));

@@ -2,7 +2,7 @@
 //!
 //! Usage: `voice-train [--tiny] [--seed N] [--speakers N] [--holdout K] [--threads N]
 //!         [--epochs N] [--sessions N] [--formant-scale F] [--tilt A] [--hf P]
-//!         [--closed-keep P] [--noise-seconds S]
+//!         [--closed-keep P] [--noise-seconds S] [--murmur-noise]
 //!         [--data CSV] [--mouth mouth.json] [--out FILE.vxw] [--quiet]`
 //! (the training-data options are described at `corpus::Variation` and `train::Config`; their
 //! defaults build the shipped weights, and docs/voice.md records what the others gave).
@@ -70,6 +70,7 @@ fn main() -> ExitCode {
                 cfg.noise_seconds = val(i).parse().unwrap_or(cfg.noise_seconds);
                 i += 1;
             }
+            "--murmur-noise" => cfg.murmur_noise = true,
             "--hf" => {
                 cfg.variation.hf = val(i).parse().unwrap_or(cfg.variation.hf);
                 i += 1;

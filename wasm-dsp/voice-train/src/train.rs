@@ -4,6 +4,7 @@
 use std::io::Write;
 use std::time::Instant;
 
+use crate::augment::{Noise, COLOURS};
 use crate::corpus::{self, Sample, Speaker};
 use crate::rng::Pcg;
 use voice::consts::{CEPSTRUM_LEN, KEY_COUNT, MOUTH_LEN};
@@ -38,6 +39,11 @@ pub struct Config {
     pub closed_keep: f64,
     /// Seconds of ambient noise alone (target closed) per session.
     pub noise_seconds: f64,
+    /// Whether that noise may also be murmur (a resonance wandering over 200-3000 Hz, like a
+    /// formant); by default it is white, pink, brown or hum only: murmur taught the network that
+    /// vowel-like spectra mean a closed mouth (docs/voice.md, Training). Murmur is still added to
+    /// speech as background noise.
+    pub murmur_noise: bool,
 }
 
 impl Config {
@@ -56,6 +62,7 @@ impl Config {
             variation: corpus::VARIATION_DEFAULT,
             closed_keep: 1.0,
             noise_seconds: 0.6,
+            murmur_noise: false,
         }
     }
 
@@ -74,6 +81,7 @@ impl Config {
             variation: corpus::VARIATION_DEFAULT,
             closed_keep: 1.0,
             noise_seconds: 0.6,
+            murmur_noise: false,
         }
     }
 }
@@ -128,10 +136,16 @@ fn synth_speaker(
     let mut keep = Pcg::new(cfg.seed, 5000 + index as u64);
     for _ in 0..cfg.sessions {
         let s = corpus::session_with(sp, keys, cfg.events, cfg.variation, &mut rng);
+        let colours: &[Noise] = if cfg.murmur_noise {
+            &COLOURS
+        } else {
+            &COLOURS[..4]
+        };
         samples.extend(corpus::noise_samples(
             keys,
             &s.mean,
             cfg.noise_seconds,
+            colours,
             &mut rng,
         ));
         let mut speech = s.samples;
