@@ -28,6 +28,10 @@ pub const COLOURS: [Noise; 5] = [
     Noise::Murmur,
 ];
 
+/// The colours of ambient noise used alone (target closed) by default: all but murmur, whose
+/// wandering formant-like resonance taught the network that vowel-like spectra mean closed.
+pub const AMBIENT: [Noise; 4] = [Noise::White, Noise::Pink, Noise::Brown, Noise::Hum];
+
 /// `n` samples of noise of colour `c`, unit RMS.
 pub fn noise(c: Noise, n: usize, rng: &mut Pcg) -> Vec<f32> {
     let mut out = vec![0.0f64; n];

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::time::Instant;
 
-use crate::augment::{Noise, COLOURS};
+use crate::augment::{Noise, AMBIENT, COLOURS};
 use crate::corpus::{self, Sample, Speaker};
 use crate::rng::Pcg;
 use voice::consts::{CEPSTRUM_LEN, KEY_COUNT, MOUTH_LEN};
@@ -134,13 +134,9 @@ fn synth_speaker(
     let mut samples = Vec::new();
     let mut means = Vec::new();
     let mut keep = Pcg::new(cfg.seed, 5000 + index as u64);
+    let colours: &[Noise] = if cfg.murmur_noise { &COLOURS } else { &AMBIENT };
     for _ in 0..cfg.sessions {
         let s = corpus::session_with(sp, keys, cfg.events, cfg.variation, &mut rng);
-        let colours: &[Noise] = if cfg.murmur_noise {
-            &COLOURS
-        } else {
-            &COLOURS[..4]
-        };
         samples.extend(corpus::noise_samples(
             keys,
             &s.mean,
