@@ -7,20 +7,20 @@
  * Frame labels: a frame (512 samples at 16 kHz, hop 512) whose span lies inside a test vowel,
  * 30 ms clear of its edges, is labelled with that vowel; one lying entirely in the silence
  * between vowels, 30 ms clear of them, is labelled closed; the rest (onsets, offsets) is not scored.
- * Options: --finetune N (default 30), --quick (fewer Peterson & Barney speakers), --hop 256|512.
+ * Options: --finetune N (default FINETUNE_STEPS_DEFAULT of web/audio/voice-constants.js), --quick (fewer Peterson & Barney speakers), --hop 256|512.
  * @module bench/voice/eval
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createCore, enrollFromWav } from '../../tools/lipsync/analysis.js';
-import { ENROLLED_MEAN_WEIGHT, VOWELS } from '../../web/audio/voice-constants.js';
+import { ENROLLED_MEAN_WEIGHT, FINETUNE_STEPS_DEFAULT, VOWELS } from '../../web/audio/voice-constants.js';
 import { KLETTRES_VOICES, REAL_DEV_VOICES, REAL_VOICES, asterisk, asteriskHeldOut, asteriskSplit, asteriskWords, espeak, klettresHeldOut, klettresLetters, peterson } from './corpora.js';
 import { mulberry32 } from './formant-synth.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const args = process.argv.slice(2);
-const FINETUNE = args.includes('--finetune') ? Number(args[args.indexOf('--finetune') + 1]) : 30;
+const FINETUNE = args.includes('--finetune') ? Number(args[args.indexOf('--finetune') + 1]) : FINETUNE_STEPS_DEFAULT;
 if (!Number.isInteger(FINETUNE) || FINETUNE < 0) throw new Error('--finetune needs a non-negative integer');
 const QUICK = args.includes('--quick');
 const HOP = args.includes('--hop') ? Number(args[args.indexOf('--hop') + 1]) : 512;

@@ -21,6 +21,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { encodeWav } from '../../tools/lipsync/wav.js';
 import { enrollFromWav } from '../../tools/lipsync/analysis.js';
+import { FINETUNE_STEPS_DEFAULT } from '../../web/audio/voice-constants.js';
 import { KLETTRES_VOICES, REAL_DEV_VOICES, REAL_VOICES, asterisk, espeak, klettresHeldOut, peterson } from './corpora.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -79,7 +80,7 @@ async function main() {
     items[name] = list.map((it, i) => {
       const url = `/item/${ci}-${i}.wav`;
       wavs.set(url, encodeWav(it.test, it.rateHz, { encoding: 'float32' }));
-      const { profile } = enrollFromWav({ sampleRateHz: it.rateHz, samples: it.enroll }, { finetuneSteps: 30 });
+      const { profile } = enrollFromWav({ sampleRateHz: it.rateHz, samples: it.enroll }, { finetuneSteps: FINETUNE_STEPS_DEFAULT });
       return { url, profile: Array.from(profile), spans: it.spans, rateHz: it.rateHz };
     });
   }

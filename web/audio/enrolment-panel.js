@@ -9,7 +9,7 @@
  *
  * @module web/audio/enrolment-panel
  */
-import { ENROL_VOWELS } from './voice-constants.js';
+import { ENROL_VOWELS, FINETUNE_STEPS_DEFAULT } from './voice-constants.js';
 
 /** Voiced frames (32 ms each) collected per vowel before moving on: about 1 s. */
 export const FRAMES_PER_VOWEL = 30;
@@ -55,9 +55,9 @@ export class EnrolmentPanel extends EventTarget {
    * @param {import('./voice-capture.js').VoiceCapture} capture a started capture
    * @param {object} [options]
    * @param {number} [options.framesPerVowel=30]
-   * @param {number} [options.finetuneSteps=30]
+   * @param {number} [options.finetuneSteps=FINETUNE_STEPS_DEFAULT]
    */
-  constructor(capture, { framesPerVowel = FRAMES_PER_VOWEL, finetuneSteps = 30 } = {}) {
+  constructor(capture, { framesPerVowel = FRAMES_PER_VOWEL, finetuneSteps = FINETUNE_STEPS_DEFAULT } = {}) {
     super();
     this.capture = capture;
     this.framesPerVowel = framesPerVowel;

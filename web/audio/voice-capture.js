@@ -9,7 +9,7 @@
  *
  * @module web/audio/voice-capture
  */
-import { HOP_DEFAULT } from './voice-constants.js';
+import { FINETUNE_STEPS_DEFAULT, HOP_DEFAULT } from './voice-constants.js';
 import { MSG, PROCESSOR_NAME } from './worklet-messages.js';
 
 /**
@@ -155,10 +155,10 @@ export class VoiceCapture extends EventTarget {
 
   /**
    * Ends enrolment in the worklet: chooses the best stored set, installs the enrolment mean.
-   * @param {number} [finetuneSteps=30] Adam steps of fine-tuning on the enrolment frames
+   * @param {number} [finetuneSteps=FINETUNE_STEPS_DEFAULT] Adam steps of fine-tuning on the enrolment frames
    * @returns {Promise<{result: object, profile: ArrayBuffer}>} profile: keep it for the user
    */
-  enrollFinish(finetuneSteps = 30) {
+  enrollFinish(finetuneSteps = FINETUNE_STEPS_DEFAULT) {
     return new Promise((resolve, reject) => {
       this.pendingEnrol = { resolve, reject };
       this.post({ type: MSG.ENROLL_FINISH, finetuneSteps });

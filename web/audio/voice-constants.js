@@ -35,6 +35,14 @@ export const MAX_INSTANCES = 16;
 export const ENROL_RESULT_HEAD = 18;
 /** Weight (voiced frames) given to an enrolled profile's cepstral mean when it is loaded. */
 export const ENROLLED_MEAN_WEIGHT = 300;
+/**
+ * Adam steps of fine-tuning on the enrolment frames used by the browser and the evaluation
+ * (JavaScript only). Chosen on the real development voices (bench/voice/dev.js --real
+ * --finetune N, three seeds of the shipped training, 2026-12-13): 5 steps 74.3%, 10 73.4%,
+ * 15 72.1%, 30 68.9%; selection alone 73.4%. The isolated enrolment vowels differ from vowels in
+ * words, and longer fine-tuning fits the network to them.
+ */
+export const FINETUNE_STEPS_DEFAULT = 5;
 /** Key-shape names in index order. */
 export const VOWELS = Object.freeze(['a', 'i', 'u', 'e', 'o', 'closed']);
 /** The enrolment vowels in prompt order. */

@@ -153,14 +153,7 @@ pub struct Session {
     pub mean: [f32; CEPSTRUM_LEN],
 }
 
-#[derive(Clone, Copy)]
-struct Key {
-    t: f64,
-    mouth: [f32; MOUTH_LEN],
-    label: u8,
-}
-
-fn mix(a: &[f32; MOUTH_LEN], b: &[f32; MOUTH_LEN], w: f32) -> [f32; MOUTH_LEN] {
+pub(crate) fn mix(a: &[f32; MOUTH_LEN], b: &[f32; MOUTH_LEN], w: f32) -> [f32; MOUTH_LEN] {
     core::array::from_fn(|i| a[i] + w * (b[i] - a[i]))
 }
 
@@ -425,7 +418,26 @@ pub fn session_with(
         label: 5,
     });
 
-    let mut audio = synthesize(&track, &src, rng);
+    let audio = synthesize(&track, &src, rng);
+    finish(audio, &targets, var, rng)
+}
+
+/// A mouth target at time `t` of a session.
+#[derive(Clone, Copy)]
+pub(crate) struct Key {
+    pub(crate) t: f64,
+    pub(crate) mouth: [f32; MOUTH_LEN],
+    pub(crate) label: u8,
+}
+
+/// Augments a session's audio (tilt, reverb, telephone band or low-pass, level, noise) and cuts
+/// its frames against `targets`.
+pub(crate) fn finish(
+    mut audio: Vec<f32>,
+    targets: &[Key],
+    var: Variation,
+    rng: &mut Pcg,
+) -> Session {
     if var.tilt > 0.0 {
         let a = rng.range(-var.tilt, var.tilt) as f32;
         let mut prev = 0.0f32;
@@ -461,7 +473,7 @@ pub fn session_with(
         let nz = augment::noise(augment::Noise::White, audio.len(), rng);
         augment::add_noise(&mut audio, &nz, 1.0, rng.range(70.0, 90.0));
     }
-    frames(&audio, &targets)
+    frames(&audio, targets)
 }
 
 fn target_at(keys: &[Key], t: f64) -> ([f32; MOUTH_LEN], u8) {

@@ -7,6 +7,7 @@
 
 pub mod augment;
 pub mod corpus;
+pub mod diphone;
 pub mod rng;
 pub mod synth;
 pub mod train;

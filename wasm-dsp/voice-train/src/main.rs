@@ -3,6 +3,7 @@
 //! Usage: `voice-train [--tiny] [--seed N] [--speakers N] [--holdout K] [--threads N]
 //!         [--epochs N] [--sessions N] [--formant-scale F] [--tilt A] [--hf P]
 //!         [--closed-keep P] [--noise-seconds S] [--murmur-noise]
+//!         [--diphone DIR] [--diphone-sessions N] [--speaker-mix R] [--diphone-sets]
 //!         [--data CSV] [--mouth mouth.json] [--out FILE.vxw] [--quiet]`
 //! (the training-data options are described at `corpus::Variation` and `train::Config`; their
 //! defaults build the shipped weights, and docs/voice.md records what the others gave).
@@ -10,7 +11,8 @@
 use std::process::ExitCode;
 
 use voice_train::corpus::{parse_keys, parse_speakers, DUTCH};
-use voice_train::train::{run, Config};
+use voice_train::diphone::load;
+use voice_train::train::{run_with, Config};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -18,6 +20,7 @@ fn main() -> ExitCode {
     let mut data = "static/models/voice/polsvannierop73.csv".to_string();
     let mut mouth = "static/models/mouth.json".to_string();
     let mut out = "static/models/voice/voices.vxw".to_string();
+    let mut diphone_dir: Option<String> = None;
     let mut i = 0;
     let val = |i: usize| args.get(i + 1).cloned().unwrap_or_default();
     while i < args.len() {
@@ -71,6 +74,19 @@ fn main() -> ExitCode {
                 i += 1;
             }
             "--murmur-noise" => cfg.murmur_noise = true,
+            "--diphone" => {
+                diphone_dir = Some(val(i));
+                i += 1;
+            }
+            "--diphone-sessions" => {
+                cfg.diphone_sessions = val(i).parse().unwrap_or(cfg.diphone_sessions);
+                i += 1;
+            }
+            "--diphone-sets" => cfg.diphone_sets = true,
+            "--speaker-mix" => {
+                cfg.speaker_mix = val(i).parse().unwrap_or(cfg.speaker_mix);
+                i += 1;
+            }
             "--hf" => {
                 cfg.variation.hf = val(i).parse().unwrap_or(cfg.variation.hf);
                 i += 1;
@@ -103,7 +119,23 @@ fn main() -> ExitCode {
             speakers.len(),
             cfg.seed
         );
-        let o = run(&speakers, &keys, &cfg);
+        let voices = match &diphone_dir {
+            Some(d) => load(std::path::Path::new(d))?,
+            None => Vec::new(),
+        };
+        if !voices.is_empty() {
+            eprintln!(
+                "[train] {} diphone voices from {}: {}",
+                voices.len(),
+                diphone_dir.as_deref().unwrap_or(""),
+                voices
+                    .iter()
+                    .map(|v| format!("{} ({} words)", v.name, v.words.len()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        let o = run_with(&speakers, &voices, &keys, &cfg);
         let bytes = o.bank.to_bytes();
         std::fs::write(&out, &bytes).map_err(|e| format!("{out}: {e}"))?;
         let labels: Vec<String> = o
@@ -122,6 +154,7 @@ fn main() -> ExitCode {
             "holdoutAccuracy": o.holdout_accuracy,
             "closedAccuracy": o.closed_accuracy,
             "speakersFrom": data,
+            "diphoneVoices": voices.iter().map(|v| v.name.clone()).collect::<Vec<_>>(),
             "keyShapesFrom": mouth,
         });
         let mpath = out.trim_end_matches(".vxw").to_string() + ".json";

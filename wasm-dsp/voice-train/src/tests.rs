@@ -196,3 +196,106 @@ fn enrolment_picks_the_matching_speaker() {
         r[17]
     );
 }
+
+/// A diphone-like voice made with the synthesiser: words "ba", "mi", "tu", "le", "ko" of
+/// speaker 0 with phone timings, written as the corpus generator writes them.
+fn fake_diphone_dir(dir: &std::path::Path) {
+    let speakers = parse_speakers(CSV, &DUTCH).unwrap();
+    let f = speakers[0].formants;
+    let v = dir.join("fake_diphone");
+    std::fs::create_dir_all(&v).unwrap();
+    let src = Source {
+        jitter: 0.005,
+        shimmer_db: 0.3,
+        breath: 0.05,
+        open_quotient: 0.6,
+    };
+    let cons = ["lab b", "lab m", "cons t", "cons l", "cons k"];
+    let names = ["a", "i", "u", "e", "o"];
+    for (w, fm) in f.iter().enumerate() {
+        let c = |t: f64, av: f64| Control {
+            t,
+            f: [fm[0], fm[1], fm[2], 3500.0, 4500.0],
+            bw: [80.0, 100.0, 150.0, 250.0, 300.0],
+            f0: 120.0,
+            av,
+            an: 0.0,
+        };
+        let track = [
+            c(0.0, 0.0),
+            c(0.3, 0.0),
+            c(0.38, 1.0),
+            c(0.7, 1.0),
+            c(0.72, 0.0),
+            c(1.0, 0.0),
+        ];
+        let x = synthesize(&track, &src, &mut Pcg::new(4, w as u64));
+        let bytes: Vec<u8> = x.iter().flat_map(|s| (0.3 * s).to_le_bytes()).collect();
+        std::fs::write(v.join(format!("{w:03}.f32")), bytes).unwrap();
+        let lab = format!(
+            "0.0 0.3 sil #\n0.3 0.38 {}\n0.38 0.72 {} {}\n0.72 1.0 sil #\n",
+            cons[w], names[w], names[w]
+        );
+        std::fs::write(v.join(format!("{w:03}.lab")), lab).unwrap();
+    }
+}
+
+#[test]
+fn diphone_voices_load_make_sessions_and_train() {
+    use crate::diphone::{load, parse_lab, session as diphone_session, Class};
+    use crate::train::run_with;
+    let dir = std::env::temp_dir().join(format!("voice-train-diphone-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    fake_diphone_dir(&dir);
+    let voices = load(&dir).unwrap();
+    assert_eq!(voices.len(), 1);
+    assert_eq!(voices[0].words.len(), 5);
+    assert_eq!(voices[0].words[0].phones[1].class, Class::Labial);
+    assert_eq!(voices[0].words[2].phones[2].class, Class::Vowel(2));
+    let keys = parse_keys(MOUTH).unwrap();
+    let s = diphone_session(
+        &voices[0],
+        &keys,
+        6,
+        crate::corpus::VARIATION_DEFAULT,
+        &mut Pcg::new(1, 1),
+    );
+    for label in 0..6u8 {
+        assert!(
+            s.samples.iter().any(|x| x.label == label),
+            "label {label} missing"
+        );
+    }
+    // Training with the voice: same bank size without per-voice sets, one more with them.
+    let speakers = parse_speakers(CSV, &DUTCH).unwrap();
+    let a = run_with(&speakers, &voices, &keys, &Config::tiny());
+    assert_eq!(a.bank.sets.len(), 4);
+    let b = run_with(
+        &speakers,
+        &voices,
+        &keys,
+        &Config {
+            diphone_sets: true,
+            ..Config::tiny()
+        },
+    );
+    assert_eq!(b.bank.sets.len(), 5);
+    assert_eq!(b.bank.sets[4].label_str(), "diphone-fake");
+    assert_ne!(
+        a.bank.to_bytes(),
+        run(&speakers, &keys, &Config::tiny()).bank.to_bytes()
+    );
+    // Errors name the file and the problem.
+    assert!(parse_lab("0.1 0.2 vowel x\n")
+        .unwrap_err()
+        .contains("unknown class vowel"));
+    assert!(parse_lab("0.1 zz sil #\n")
+        .unwrap_err()
+        .contains("bad time zz"));
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    assert!(load(&empty).unwrap_err().contains("no diphone voices"));
+    std::fs::write(dir.join("fake_diphone/009.lab"), "0 1 sil #\n").unwrap();
+    assert!(load(&dir).unwrap_err().contains("009.f32"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use crate::augment::{Noise, AMBIENT, COLOURS};
 use crate::corpus::{self, Sample, Speaker};
+use crate::diphone::{self, Voice};
 use crate::rng::Pcg;
 use voice::consts::{CEPSTRUM_LEN, KEY_COUNT, MOUTH_LEN};
 use voice::mlp::{Adam, Grad, Net};
@@ -44,6 +45,16 @@ pub struct Config {
     /// vowel-like spectra mean a closed mouth (docs/voice.md, Training). Murmur is still added to
     /// speech as background noise.
     pub murmur_noise: bool,
+    /// Sessions made per diphone voice (when diphone voices are given to [`run_with`]).
+    pub diphone_sessions: usize,
+    /// Words per diphone session (at least; more until all five vowels occur).
+    pub diphone_words: usize,
+    /// Whether each diphone voice also gets a weight set of its own in the bank (after the 75).
+    pub diphone_sets: bool,
+    /// Per-speaker fine-tuning also sees diphone frames: this many per own frame (0 = none),
+    /// drawn at random from all diphone voices, so a selected set keeps what the generic one
+    /// learnt from real spectra.
+    pub speaker_mix: f64,
 }
 
 impl Config {
@@ -63,6 +74,10 @@ impl Config {
             closed_keep: 1.0,
             noise_seconds: 0.6,
             murmur_noise: false,
+            diphone_sessions: 80,
+            diphone_words: 10,
+            diphone_sets: false,
+            speaker_mix: 1.0,
         }
     }
 
@@ -82,6 +97,10 @@ impl Config {
             closed_keep: 1.0,
             noise_seconds: 0.6,
             murmur_noise: false,
+            diphone_sessions: 2,
+            diphone_words: 6,
+            diphone_sets: false,
+            speaker_mix: 0.0,
         }
     }
 }
@@ -153,6 +172,34 @@ fn synth_speaker(
     }
     let mean =
         core::array::from_fn(|i| means.iter().map(|m| m[i]).sum::<f32>() / means.len() as f32);
+    SpeakerData { samples, mean }
+}
+
+fn diphone_voice(
+    voice: &Voice,
+    index: usize,
+    keys: &[[f32; MOUTH_LEN]; KEY_COUNT],
+    cfg: &Config,
+) -> SpeakerData {
+    let mut rng = Pcg::new(cfg.seed, 9000 + index as u64);
+    let colours: &[Noise] = if cfg.murmur_noise { &COLOURS } else { &AMBIENT };
+    let mut samples = Vec::new();
+    let mut means = Vec::new();
+    for _ in 0..cfg.diphone_sessions {
+        let s = diphone::session(voice, keys, cfg.diphone_words, cfg.variation, &mut rng);
+        samples.extend(corpus::noise_samples(
+            keys,
+            &s.mean,
+            cfg.noise_seconds,
+            colours,
+            &mut rng,
+        ));
+        samples.extend(s.samples);
+        means.push(s.mean);
+    }
+    let mean = core::array::from_fn(|i| {
+        means.iter().map(|m| m[i]).sum::<f32>() / means.len().max(1) as f32
+    });
     SpeakerData { samples, mean }
 }
 
@@ -248,6 +295,14 @@ fn fit(
     }
 }
 
+/// Bank label of a diphone voice, e.g. `lp_diphone` -> `diphone-lp` (at most 16 bytes).
+pub fn voice_label(name: &str) -> String {
+    let short = name.trim_end_matches("_diphone").replace('_', "-");
+    let mut l = format!("diphone-{short}");
+    l.truncate(16);
+    l
+}
+
 /// (steady-vowel accuracy, closed accuracy) of `net` on samples, by nearest key shape.
 pub fn accuracy(net: &Net, data: &[&Sample], keys: &[[f32; MOUTH_LEN]; KEY_COUNT]) -> (f64, f64) {
     let (mut ok, mut n, mut cok, mut cn) = (0usize, 0usize, 0usize, 0usize);
@@ -267,17 +322,38 @@ pub fn accuracy(net: &Net, data: &[&Sample], keys: &[[f32; MOUTH_LEN]; KEY_COUNT
     (ok as f64 / n.max(1) as f64, cok as f64 / cn.max(1) as f64)
 }
 
-/// Runs the whole training.
+/// Runs the whole training on the synthetic speakers alone.
 pub fn run(speakers: &[Speaker], keys: &[[f32; MOUTH_LEN]; KEY_COUNT], cfg: &Config) -> Outcome {
+    run_with(speakers, &[], keys, cfg)
+}
+
+/// Runs the whole training: the generic network learns from the synthetic speakers and the
+/// diphone voices; the bank holds it, one set per synthetic speaker and, with
+/// [`Config::diphone_sets`], one per diphone voice.
+pub fn run_with(
+    speakers: &[Speaker],
+    voices: &[Voice],
+    keys: &[[f32; MOUTH_LEN]; KEY_COUNT],
+    cfg: &Config,
+) -> Outcome {
     let t0 = Instant::now();
     let speakers = &speakers[..cfg.speakers.unwrap_or(speakers.len()).min(speakers.len())];
-    let data = parallel(
+    let mut data = parallel(
         speakers.len(),
         cfg.threads,
         cfg.progress,
         "synthesising speakers",
         |i| synth_speaker(&speakers[i], i, keys, cfg),
     );
+    if !voices.is_empty() {
+        data.extend(parallel(
+            voices.len(),
+            cfg.threads,
+            cfg.progress,
+            "diphone voices",
+            |i| diphone_voice(&voices[i], i, keys, cfg),
+        ));
+    }
     let is_held = |i: usize| cfg.holdout > 0 && i % cfg.holdout == cfg.holdout - 1;
     let train: Vec<&Sample> = data
         .iter()
@@ -333,20 +409,45 @@ pub fn run(speakers: &[Speaker], keys: &[[f32; MOUTH_LEN]; KEY_COUNT], cfg: &Con
         (Some(a), c)
     };
 
+    let own_sets = speakers.len() + if cfg.diphone_sets { voices.len() } else { 0 };
     let per_speaker = parallel(
-        speakers.len(),
+        own_sets,
         cfg.threads,
         cfg.progress,
         "per-speaker networks",
         |i| {
             let mut net = generic.clone();
             net.label = [0; 16];
-            for (d, s) in net.label.iter_mut().zip(speakers[i].label().bytes()) {
+            let label = if i < speakers.len() {
+                speakers[i].label()
+            } else {
+                voice_label(&voices[i - speakers.len()].name)
+            };
+            for (d, s) in net.label.iter_mut().zip(label.bytes()) {
                 *d = s;
             }
             net.in_mean = data[i].mean;
             let mut r = Pcg::new(cfg.seed, 5000 + i as u64);
-            let own: Vec<&Sample> = data[i].samples.iter().collect();
+            let mut own: Vec<&Sample> = data[i].samples.iter().collect();
+            let pool = &data[speakers.len()..];
+            let pool_len: usize = pool.iter().map(|d| d.samples.len()).sum();
+            if cfg.speaker_mix > 0.0 && pool_len > 0 {
+                let n = (own.len() as f64 * cfg.speaker_mix) as usize;
+                for _ in 0..n {
+                    let mut k = r.below(pool_len);
+                    let d = pool.iter().find(|d| {
+                        if k < d.samples.len() {
+                            true
+                        } else {
+                            k -= d.samples.len();
+                            false
+                        }
+                    });
+                    if let Some(d) = d {
+                        own.push(&d.samples[k]);
+                    }
+                }
+            }
             fit(&mut net, &own, cfg.speaker_epochs, 1e-3, &mut r, false, "");
             net
         },

@@ -321,9 +321,16 @@ impl Analyzer {
         for i in 0..CEPSTRUM_LEN {
             norm[i] = f.cepstrum[i] - self.speaker_mean[i];
         }
+        let net = self.active.mouth(&norm);
         // Onset frames are mostly the silence before the onset: they drive the mouth but stay
-        // out of the speaker mean and the enrolment.
-        if gate > VOICED_GATE && self.mean_rate > 0.0 && !onset {
+        // out of the speaker mean and the enrolment. So do frames the network maps to the
+        // closed mouth: loud steady noise keeps the gate open for seconds, and letting it pull
+        // the mean would make it look like the average vowel.
+        if gate > VOICED_GATE
+            && self.mean_rate > 0.0
+            && !onset
+            && nearest_key(&net, keys) != KEY_CLOSED
+        {
             self.mean_count += 1.0;
             let rate = (1.0 / self.mean_count).max(self.mean_rate);
             for i in 0..CEPSTRUM_LEN {
@@ -333,7 +340,6 @@ impl Analyzer {
         if !onset {
             self.enrol.capture(self.frames_total, &f.cepstrum, gate);
         }
-        let net = self.active.mouth(&norm);
         let closed = &keys[KEY_CLOSED];
         let mut target = [0.0f32; MOUTH_LEN];
         for k in 0..MOUTH_LEN {

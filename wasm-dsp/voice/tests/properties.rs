@@ -42,7 +42,10 @@ fn block_size_does_not_change_output() {
             // Onset frames at the vowel (random weights may keep the mouth closed for a few
             // 8 ms blocks; the one that opens it restarts the schedule, which may lose a frame).
             let onsets = reference.iter().filter(|f| f.onset).count();
-            assert!((1..=4).contains(&onsets), "{rate}/{hop}: {onsets} onset frames");
+            assert!(
+                (1..=4).contains(&onsets),
+                "{rate}/{hop}: {onsets} onset frames"
+            );
             let scheduled = reference.len() - onsets;
             assert!(
                 scheduled + 2 >= expect && scheduled <= expect + 1,
@@ -128,4 +131,43 @@ fn non_finite_input_is_treated_as_zero() {
     x[100] = 0.0;
     assert_eq!(run(16_000, 512, &y, 512), run(16_000, 512, &x, 512));
     assert!(!clean.is_empty());
+}
+
+/// A one-set bank whose network always outputs key shape `key` (zero weights, offset = the key).
+fn constant_bank(key: usize) -> voice::Bank {
+    let mut bank = random_bank(5);
+    let net = &mut bank.sets[0];
+    for row in net.w2.iter_mut() {
+        row.iter_mut().for_each(|w| *w = 0.0);
+    }
+    net.b2.iter_mut().for_each(|b| *b = 0.0);
+    net.out_offset = bank.keys[key];
+    bank
+}
+
+#[test]
+fn speaker_mean_follows_only_frames_shown_open() {
+    let mut rng = Rng(11);
+    let x = vowel(16_000.0, 16_000, 140.0, 700.0, 1200.0, 0.3, &mut rng);
+    for (key, moves) in [(0usize, true), (KEY_CLOSED, false)] {
+        let mut an = Analyzer::new(16_000, 512).unwrap();
+        an.load(constant_bank(key));
+        let before = *an.speaker_mean();
+        let frames = common::push_all(&mut an, &x, 512);
+        assert!(
+            frames.iter().any(|f| f.gate > 0.9),
+            "the vowel opens the gate"
+        );
+        let moved = an
+            .speaker_mean()
+            .iter()
+            .zip(&before)
+            .any(|(a, b)| (a - b).abs() > 1e-4);
+        assert_eq!(
+            moved,
+            moves,
+            "network output {key}: the speaker mean should {}move",
+            if moves { "" } else { "not " }
+        );
+    }
 }

@@ -1,0 +1,50 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdtempSync, readFileSync, readdirSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { DIPHONE_VOICES, buildCorpus, parseSegs, phoneClass, wordList } from '../../tools/lipsync/diphone-corpus.js';
+
+test('phone classes: our vowels (Italian stressed and open ones too), pauses, lip closures, other consonants', () => {
+  for (const [p, c] of [['a1', 'a'], ['a:', 'a'], ['E1', 'e'], ['O', 'o'], ['u', 'u'], ['i1', 'i'], ['#', 'sil'], ['pau', 'sil'], ['m', 'lab'], ['b', 'lab'], ['p', 'lab'], ['k', 'cons'], ['d~', 'cons'], ['y', 'cons']]) {
+    assert.equal(phoneClass(p), c, p);
+  }
+});
+
+test('Festival segment lists become spans from the previous end to this end', () => {
+  const spans = parseSegs('#\n0.3000 100 #\n0.3617 100 b\n0.4953 100 a1\n');
+  assert.deepEqual(spans.map((s) => [s.start, s.end, s.cls]), [[0, 0.3, 'sil'], [0.3, 0.3617, 'lab'], [0.3617, 0.4953, 'a']]);
+});
+
+test('the word list is fixed by its seed and holds every vowel alone and in syllables', () => {
+  const a = wordList(300, 1);
+  assert.deepEqual(a, wordList(300, 1));
+  assert.notDeepEqual(a, wordList(300, 2));
+  for (const v of 'aiueo') assert.ok(a.includes(v), `bare ${v}`);
+  assert.ok(a.every((w) => /^[a-z]+$/.test(w)));
+});
+
+test('Festival speaks a few words with a real diphone voice; every vowel phone is labelled', () => {
+  const dir = mkdtempSync(path.join(tmpdir(), 'diphone-'));
+  try {
+    const voice = DIPHONE_VOICES.find((v) => v.voice === 'lp_diphone');
+    const res = buildCorpus({ out: dir, words: 12, quiet: true, voices: [voice] });
+    assert.equal(res.voices[0].words, 12);
+    const files = readdirSync(path.join(dir, 'lp_diphone'));
+    assert.equal(files.filter((f) => f.endsWith('.f32')).length, 12);
+    const labs = files.filter((f) => f.endsWith('.lab')).map((f) => readFileSync(path.join(dir, 'lp_diphone', f), 'utf8'));
+    const classes = new Set(labs.flatMap((l) => l.trim().split('\n').map((x) => x.split(' ')[2])));
+    for (const c of ['a', 'sil']) assert.ok(classes.has(c), `class ${c} in ${[...classes]}`);
+    // The audio is 16 kHz float32 and as long as the phones say.
+    const raw = readFileSync(path.join(dir, 'lp_diphone', '001.f32'));
+    const last = Number(labs[1].trim().split('\n').pop().split(' ')[1]);
+    assert.ok(Math.abs(raw.length / 4 / 16000 - last) < 0.05, `${raw.length / 4 / 16000} s vs ${last} s`);
+    // A second run finds the voice up to date and does not speak again.
+    const t = Date.now();
+    buildCorpus({ out: dir, words: 12, quiet: true, voices: [voice] });
+    assert.ok(Date.now() - t < 500);
+    assert.throws(() => buildCorpus({ out: dir, words: 2, quiet: true, voices: [{ ...voice, voice: 'no_such_diphone' }] }), /festival could not speak "a" with no_such_diphone/);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});

@@ -1,0 +1,185 @@
+#!/usr/bin/env node
+/**
+ * Training words spoken by real speakers' diphones: Festival's diphone voices (Debian festvox-*)
+ * are cut from recordings of one real speaker each, so their vowels have that speaker's real
+ * spectral envelope, not a formant synthesiser's. This writes, per voice, a few hundred short
+ * nonsense words (a vowel alone, CV, CVCV, CVCVCV, VCV) with Festival's own phone timings, for
+ * the trainer's `--diphone DIR` (wasm-dsp/voice-train/src/diphone.rs).
+ *
+ * Output, per voice: DIR/<voice>/NNN.f32 (16 kHz mono little-endian float32) and NNN.lab (one line
+ * per phone: `start end class phone`, seconds; class a|i|u|e|o|sil|lab|cons), and DIR/manifest.json.
+ * Deterministic: the word list comes from --seed; Festival and sox are deterministic.
+ * Usage: node tools/lipsync/diphone-corpus.js [--out DIR] [--words N] [--seed S] [--quiet]
+ * @module tools/lipsync/diphone-corpus
+ */
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+export const DEFAULT_DIR = path.join(ROOT, 'var/voice-train/diphone');
+
+/**
+ * Voices used for training, by Festival voice name, with the Debian package that holds it. The
+ * development voices (bench/voice/corpora.js REAL_DEV_VOICES) are other speakers; Festival's
+ * Russian voice is a unit-selection voice with a reduced-vowel phone set, not used.
+ */
+export const DIPHONE_VOICES = Object.freeze([
+  { voice: 'lp_diphone', lang: 'it', pkg: 'festvox-italp16k', speaker: 'Italian woman' },
+  { voice: 'pc_diphone', lang: 'it', pkg: 'festvox-itapc16k', speaker: 'Italian man' },
+  { voice: 'suo_fi_lj_diphone', lang: 'fi', pkg: 'festvox-suopuhe-lj', speaker: 'Finnish woman' },
+  { voice: 'hy_fi_mv_diphone', lang: 'fi', pkg: 'festvox-suopuhe-mv', speaker: 'Finnish man' },
+  { voice: 'czech_dita', lang: 'cs', pkg: 'festvox-czech-dita', speaker: 'Czech woman' },
+  { voice: 'czech_krb', lang: 'cs', pkg: 'festvox-czech-krb', speaker: 'Czech boy' },
+  { voice: 'czech_machac', lang: 'cs', pkg: 'festvox-czech-machac', speaker: 'Czech man' },
+  { voice: 'czech_ph', lang: 'cs', pkg: 'festvox-czech-ph', speaker: 'Czech man' },
+]);
+
+const CONSONANTS = ['p', 'b', 'm', 't', 'd', 'n', 'k', 'g', 'l', 'r', 's', 'v'];
+const VOWELS = ['a', 'i', 'u', 'e', 'o'];
+
+/** Class of a Festival phone name: one of our vowels, silence, a lip closure, or another consonant. */
+export function phoneClass(phone) {
+  if (phone === '#' || phone === 'pau' || phone === 'sil' || phone === '_') return 'sil';
+  const base = phone.replace(/[0-9:]+$/u, '');
+  const v = { a: 'a', i: 'i', u: 'u', e: 'e', o: 'o', E: 'e', O: 'o' }[base];
+  if (v) return v;
+  if (['p', 'b', 'm'].includes(base)) return 'lab';
+  return 'cons';
+}
+
+function mulberry32(a) {
+  return () => {
+    a = (a + 0x6d2b79f5) | 0;
+    let t = Math.imul(a ^ (a >>> 15), 1 | a);
+    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+/**
+ * The word list: each word is plain lower-case letters that every voice's letter-to-sound reads
+ * as written (a e i o u and common consonants).
+ * @param {number} n
+ * @param {number} seed
+ * @returns {string[]}
+ */
+export function wordList(n, seed) {
+  const r = mulberry32(seed);
+  const pick = (xs) => xs[Math.floor(r() * xs.length)];
+  const words = [];
+  for (let i = 0; i < n; i++) {
+    const kind = i % 10;
+    const syl = () => pick(CONSONANTS) + pick(VOWELS);
+    if (kind === 0) words.push(VOWELS[(i / 10) % 5 | 0]);
+    else if (kind <= 4) words.push(syl());
+    else if (kind <= 7) words.push(syl() + syl());
+    else if (kind === 8) words.push(syl() + syl() + syl());
+    else words.push(pick(VOWELS) + syl());
+  }
+  return words;
+}
+
+function scheme(voice, words, dir, stretch, from, to) {
+  const lines = [`(voice_${voice})`];
+  words.forEach((w, i) => {
+    if (i < from || i >= to) return;
+    const id = String(i).padStart(3, '0');
+    lines.push(`(Parameter.set 'Duration_Stretch ${stretch[i].toFixed(2)})`);
+    lines.push(`(set! utt (SynthText "${w}"))`);
+    lines.push(`(utt.save.wave utt "${dir}/${id}.wav" 'riff)`);
+    lines.push(`(utt.save.segs utt "${dir}/${id}.segs")`);
+  });
+  return lines.join('\n') + '\n';
+}
+
+/** Parses Festival's .segs (end time per phone) into labelled spans. */
+export function parseSegs(text) {
+  const out = [];
+  let start = 0;
+  for (const line of text.split('\n')) {
+    const m = /^\s*([0-9.]+)\s+\S+\s+(\S+)\s*$/.exec(line);
+    if (!m) continue;
+    const end = Number(m[1]);
+    out.push({ start, end, phone: m[2], cls: phoneClass(m[2]) });
+    start = end;
+  }
+  return out;
+}
+
+/**
+ * Writes the corpus (skips a voice whose directory already holds a complete set for the same
+ * word list).
+ * @param {{out?: string, words?: number, seed?: number, quiet?: boolean, voices?: object[]}} [o]
+ *   `voices`: entries of DIPHONE_VOICES to make (default all)
+ * @returns {{dir: string, voices: {voice: string, words: number, seconds: number}[]}}
+ */
+export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = false, voices = DIPHONE_VOICES } = {}) {
+  for (const [cmd, pkg] of [['festival', 'festival'], ['sox', 'sox']]) {
+    if (spawnSync(cmd, ['--version']).error) throw new Error(`${cmd} is not installed (Debian package ${pkg}); run: bash scripts/setup.sh --train`);
+  }
+  mkdirSync(out, { recursive: true });
+  const list = wordList(words, seed);
+  const key = JSON.stringify({ words: list, version: 1 });
+  const manifest = { source: 'Festival diphone voices (Debian festvox-*), see docs/sources.md', seed, voices: [] };
+  for (const v of voices) {
+    const dir = path.join(out, v.voice);
+    const stamp = path.join(dir, 'stamp.json');
+    if (existsSync(stamp) && readFileSync(stamp, 'utf8') === key) {
+      const seconds = readdirSync(dir).filter((f) => f.endsWith('.f32')).reduce((a, f) => a + readFileSync(path.join(dir, f)).length / 4 / 16000, 0);
+      manifest.voices.push({ ...v, words: list.length, seconds });
+      continue;
+    }
+    rmSync(dir, { recursive: true, force: true });
+    mkdirSync(dir, { recursive: true });
+    const r = mulberry32(seed * 7919 + v.voice.length);
+    const stretch = list.map(() => 0.9 + 0.8 * r());
+    if (!quiet) process.stderr.write(`[diphone] ${v.voice} (${v.speaker}): ${list.length} words…\n`);
+    // One Festival process per 40 words: a long run of utterances in one process can crash it.
+    // Festival also crashes on a few (word, duration stretch) pairs (e.g. lp_diphone "a" at
+    // 0.97): such a word is spoken again at stretch 1.
+    let from = 0;
+    let retried = -1;
+    while (from < list.length) {
+      const to = Math.min(list.length, from + 40);
+      const scm = path.join(dir, 'make.scm');
+      writeFileSync(scm, scheme(v.voice, list, dir, stretch, from, to));
+      const f = spawnSync('festival', ['-b', scm], { encoding: 'utf8' });
+      rmSync(scm);
+      let done = from;
+      while (done < to && existsSync(path.join(dir, `${String(done).padStart(3, '0')}.segs`))) done++;
+      if (done === to && f.status === 0) { from = to; continue; }
+      if (retried === done) {
+        throw new Error(`festival could not speak "${list[done]}" with ${v.voice} (package ${v.pkg}; run: bash scripts/setup.sh --train): status ${f.status ?? f.signal} ${(f.stderr ?? '').slice(-400)}`);
+      }
+      retried = done;
+      stretch[done] = 1;
+      from = done;
+    }
+    let seconds = 0;
+    list.forEach((_, i) => {
+      const id = String(i).padStart(3, '0');
+      const wav = path.join(dir, `${id}.wav`);
+      const raw = path.join(dir, `${id}.f32`);
+      const s = spawnSync('sox', ['-D', wav, '-t', 'raw', '-e', 'floating-point', '-b', '32', '-c', '1', '-r', '16000', raw]);
+      if (s.status !== 0) throw new Error(`sox could not convert ${wav}: ${s.stderr}`);
+      const segs = parseSegs(readFileSync(path.join(dir, `${id}.segs`), 'utf8'));
+      writeFileSync(path.join(dir, `${id}.lab`), segs.map((g) => `${g.start.toFixed(4)} ${g.end.toFixed(4)} ${g.cls} ${g.phone}`).join('\n') + '\n');
+      rmSync(wav);
+      rmSync(path.join(dir, `${id}.segs`));
+      seconds += readFileSync(raw).length / 4 / 16000;
+    });
+    writeFileSync(stamp, key);
+    manifest.voices.push({ ...v, words: list.length, seconds });
+  }
+  writeFileSync(path.join(out, 'manifest.json'), JSON.stringify(manifest, null, 1));
+  return { dir: out, voices: manifest.voices };
+}
+
+if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
+  const args = process.argv.slice(2);
+  const opt = (name, d) => (args.includes(name) ? args[args.indexOf(name) + 1] : d);
+  const res = buildCorpus({ out: path.resolve(opt('--out', DEFAULT_DIR)), words: Number(opt('--words', 300)), seed: Number(opt('--seed', 1)), quiet: args.includes('--quiet') });
+  for (const v of res.voices) process.stderr.write(`[diphone] ${v.voice}: ${v.words} words, ${v.seconds.toFixed(1)} s\n`);
+}
