@@ -143,25 +143,27 @@ struct SpeakerData {
     mean: [f32; CEPSTRUM_LEN],
 }
 
-fn synth_speaker(
-    sp: &Speaker,
-    index: usize,
+/// `count` sessions made by `make`, each followed by ambient-noise-only frames normalised by its
+/// mean, with [`Config::closed_keep`] of its silent frames kept; the mean of the session means.
+fn sessions_data(
+    count: usize,
     keys: &[[f32; MOUTH_LEN]; KEY_COUNT],
     cfg: &Config,
+    rng: &mut Pcg,
+    keep: &mut Pcg,
+    mut make: impl FnMut(&mut Pcg) -> corpus::Session,
 ) -> SpeakerData {
-    let mut rng = Pcg::new(cfg.seed, 1000 + index as u64);
+    let colours: &[Noise] = if cfg.murmur_noise { &COLOURS } else { &AMBIENT };
     let mut samples = Vec::new();
     let mut means = Vec::new();
-    let mut keep = Pcg::new(cfg.seed, 5000 + index as u64);
-    let colours: &[Noise] = if cfg.murmur_noise { &COLOURS } else { &AMBIENT };
-    for _ in 0..cfg.sessions {
-        let s = corpus::session_with(sp, keys, cfg.events, cfg.variation, &mut rng);
+    for _ in 0..count {
+        let s = make(rng);
         samples.extend(corpus::noise_samples(
             keys,
             &s.mean,
             cfg.noise_seconds,
             colours,
-            &mut rng,
+            rng,
         ));
         let mut speech = s.samples;
         if cfg.closed_keep < 1.0 {
@@ -170,9 +172,23 @@ fn synth_speaker(
         samples.extend(speech);
         means.push(s.mean);
     }
-    let mean =
-        core::array::from_fn(|i| means.iter().map(|m| m[i]).sum::<f32>() / means.len() as f32);
+    let mean = core::array::from_fn(|i| {
+        means.iter().map(|m| m[i]).sum::<f32>() / means.len().max(1) as f32
+    });
     SpeakerData { samples, mean }
+}
+
+fn synth_speaker(
+    sp: &Speaker,
+    index: usize,
+    keys: &[[f32; MOUTH_LEN]; KEY_COUNT],
+    cfg: &Config,
+) -> SpeakerData {
+    let mut rng = Pcg::new(cfg.seed, 1000 + index as u64);
+    let mut keep = Pcg::new(cfg.seed, 5000 + index as u64);
+    sessions_data(cfg.sessions, keys, cfg, &mut rng, &mut keep, |r| {
+        corpus::session_with(sp, keys, cfg.events, cfg.variation, r)
+    })
 }
 
 fn diphone_voice(
@@ -182,25 +198,10 @@ fn diphone_voice(
     cfg: &Config,
 ) -> SpeakerData {
     let mut rng = Pcg::new(cfg.seed, 9000 + index as u64);
-    let colours: &[Noise] = if cfg.murmur_noise { &COLOURS } else { &AMBIENT };
-    let mut samples = Vec::new();
-    let mut means = Vec::new();
-    for _ in 0..cfg.diphone_sessions {
-        let s = diphone::session(voice, keys, cfg.diphone_words, cfg.variation, &mut rng);
-        samples.extend(corpus::noise_samples(
-            keys,
-            &s.mean,
-            cfg.noise_seconds,
-            colours,
-            &mut rng,
-        ));
-        samples.extend(s.samples);
-        means.push(s.mean);
-    }
-    let mean = core::array::from_fn(|i| {
-        means.iter().map(|m| m[i]).sum::<f32>() / means.len().max(1) as f32
-    });
-    SpeakerData { samples, mean }
+    let mut keep = Pcg::new(cfg.seed, 9500 + index as u64);
+    sessions_data(cfg.diphone_sessions, keys, cfg, &mut rng, &mut keep, |r| {
+        diphone::session(voice, keys, cfg.diphone_words, cfg.variation, r)
+    })
 }
 
 /// Runs `f(i)` for i in 0..n on `threads` threads; results in index order (deterministic).
