@@ -173,6 +173,11 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
     writeFileSync(stamp, key);
     manifest.voices.push({ ...v, words: list.length, seconds });
   }
+  // The trainer reads every voice directory here: remove any left from another voice list.
+  const names = new Set(voices.map((v) => v.voice));
+  for (const e of readdirSync(out, { withFileTypes: true })) {
+    if (e.isDirectory() && !names.has(e.name)) rmSync(path.join(out, e.name), { recursive: true, force: true });
+  }
   writeFileSync(path.join(out, 'manifest.json'), JSON.stringify(manifest, null, 1));
   return { dir: out, voices: manifest.voices };
 }
