@@ -148,7 +148,8 @@ fn main() -> ExitCode {
             "format": "VOXW v1 (docs/weights-format.md)",
             "sets": labels,
             "seed": cfg.seed,
-            "config": format!("{cfg:?}"),
+            // Only what shapes the weights: showing progress does not.
+            "config": format!("{:?}", Config { progress: false, ..cfg.clone() }),
             "trainingFrames": o.frames,
             "trainAccuracy": o.train_accuracy,
             "holdoutAccuracy": o.holdout_accuracy,
