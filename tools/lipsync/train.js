@@ -14,9 +14,11 @@ import { DEFAULT_DIR, buildCorpus } from './diphone-corpus.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const args = process.argv.slice(2);
-const noDiphone = args.includes('--no-diphone') || args.includes('--tiny') || args.includes('--diphone');
+// The default corpus is made and passed unless asked not to, or for --tiny, or when the caller
+// names its own with --diphone DIR.
+const useDefaultCorpus = !args.includes('--no-diphone') && !args.includes('--tiny') && !args.includes('--diphone');
 const trainerArgs = args.filter((a) => a !== '--no-diphone');
-if (!noDiphone) {
+if (useDefaultCorpus) {
   try {
     buildCorpus({ out: DEFAULT_DIR, quiet: args.includes('--quiet') });
   } catch (e) {
