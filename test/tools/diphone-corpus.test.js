@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, statSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { DIPHONE_VOICES, buildCorpus, parseSegs, phoneClass, wordList } from '../../tools/lipsync/diphone-corpus.js';
@@ -42,9 +42,10 @@ test('Festival speaks a few words with a real diphone voice; every vowel phone i
     // A second run finds the voice up to date and does not speak again, and removes a voice
     // directory that is not in its list (the trainer would read it).
     mkdirSync(path.join(dir, 'stale_diphone'));
-    const t = Date.now();
+    const mtime = () => statSync(path.join(dir, 'lp_diphone', '001.f32')).mtimeMs;
+    const before = mtime();
     buildCorpus({ out: dir, words: 12, quiet: true, voices: [voice] });
-    assert.ok(Date.now() - t < 500);
+    assert.equal(mtime(), before, 'the words were written again');
     assert.ok(!existsSync(path.join(dir, 'stale_diphone')));
     assert.throws(() => buildCorpus({ out: dir, words: 2, quiet: true, voices: [{ ...voice, voice: 'no_such_diphone' }] }), /festival could not speak "a" with no_such_diphone/);
   } finally {

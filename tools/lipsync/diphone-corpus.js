@@ -16,6 +16,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { seededRandom } from '../../web/world/seeded-random.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const DEFAULT_DIR = path.join(ROOT, 'var/voice-train/diphone');
@@ -49,15 +50,6 @@ export function phoneClass(phone) {
   return 'cons';
 }
 
-function mulberry32(a) {
-  return () => {
-    a = (a + 0x6d2b79f5) | 0;
-    let t = Math.imul(a ^ (a >>> 15), 1 | a);
-    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-
 /**
  * The word list: each word is plain lower-case letters that every voice's letter-to-sound reads
  * as written (a e i o u and common consonants).
@@ -66,7 +58,7 @@ function mulberry32(a) {
  * @returns {string[]}
  */
 export function wordList(n, seed) {
-  const r = mulberry32(seed);
+  const r = seededRandom(seed);
   const pick = (xs) => xs[Math.floor(r() * xs.length)];
   const words = [];
   for (let i = 0; i < n; i++) {
@@ -133,7 +125,7 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
     }
     rmSync(dir, { recursive: true, force: true });
     mkdirSync(dir, { recursive: true });
-    const r = mulberry32(seed * 7919 + v.voice.length);
+    const r = seededRandom(seed * 7919 + v.voice.length);
     const stretch = list.map(() => 0.9 + 0.8 * r());
     if (!quiet) process.stderr.write(`[diphone] ${v.voice} (${v.speaker}): ${list.length} words…\n`);
     // One Festival process per 40 words: a long run of utterances in one process can crash it.

@@ -45,13 +45,21 @@ let pendingMouth = [];
 let mouthTimer = null;
 let lastMouthSentMs = -Infinity;
 const sent = { audioBytes: 0, mouthBytes: 0, frames: 0, viaMain: 0 };
-/** For benchmarks: wall-clock times (ms) at which recent packets were sent / received / decoded. */
-const trace = { sent: [], received: [], decoded: [] };
-const wall = () => performance.timeOrigin + performance.now();
-const note = (list, captureSample) => {
-  list.push([captureSample, wall()]);
-  if (list.length > 2000) list.shift();
+/**
+ * For benchmarks: wall-clock times (ms) at which the last TRACE_LEN packets were sent / received /
+ * decoded, as [captureSample, wallMs] pairs in rings (constant work per packet).
+ */
+const TRACE_LEN = 2000;
+const ring = () => ({ items: [], next: 0 });
+const trace = { sent: ring(), received: ring(), decoded: ring() };
+const note = (r, captureSample) => {
+  const item = [captureSample, performance.timeOrigin + performance.now()];
+  if (r.items.length < TRACE_LEN) r.items.push(item);
+  else r.items[r.next] = item;
+  r.next = (r.next + 1) % TRACE_LEN;
 };
+/** A ring's items, oldest first. */
+const ordered = (r) => (r.items.length < TRACE_LEN ? r.items : [...r.items.slice(r.next), ...r.items.slice(0, r.next)]);
 /** @type {Map<number, Speaker>} */
 const speakers = new Map();
 
@@ -272,7 +280,7 @@ onmessage = async (ev) => {
       onMedia(m.msgType, m.id, m.payload);
       break;
     case 'trace':
-      postMessage({ type: 'trace', trace });
+      postMessage({ type: 'trace', trace: { sent: ordered(trace.sent), received: ordered(trace.received), decoded: ordered(trace.decoded) } });
       break;
     case 'stop':
       clearTimeout(media.reconnectTimer);

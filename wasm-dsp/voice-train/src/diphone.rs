@@ -117,6 +117,19 @@ pub fn load(dir: &Path) -> Result<Vec<Voice>, String> {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
+            // A session draws words until every vowel has occurred: each must occur somewhere.
+            for v in 0..5u8 {
+                if !words
+                    .iter()
+                    .any(|w| w.phones.iter().any(|p| p.class == Class::Vowel(v)))
+                {
+                    return Err(format!(
+                        "{}: no word has the vowel {}",
+                        vd.display(),
+                        ["a", "i", "u", "e", "o"][v as usize]
+                    ));
+                }
+            }
             voices.push(Voice { name, words });
         }
     }

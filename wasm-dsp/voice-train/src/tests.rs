@@ -297,5 +297,13 @@ fn diphone_voices_load_make_sessions_and_train() {
     assert!(load(&empty).unwrap_err().contains("no diphone voices"));
     std::fs::write(dir.join("fake_diphone/009.lab"), "0 1 sil #\n").unwrap();
     assert!(load(&dir).unwrap_err().contains("009.f32"));
+    std::fs::remove_file(dir.join("fake_diphone/009.lab")).unwrap();
+    // A voice without one of the vowels could never finish a session: refused at load.
+    std::fs::write(
+        dir.join("fake_diphone/002.lab"),
+        "0.0 0.3 sil #\n0.3 0.38 cons t\n0.38 0.72 o o\n0.72 1.0 sil #\n",
+    )
+    .unwrap();
+    assert!(load(&dir).unwrap_err().contains("no word has the vowel u"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
