@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, statSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { DIPHONE_VOICES, buildCorpus, parseSegs, phoneClass, wordList } from '../../tools/lipsync/diphone-corpus.js';
+import { CHILD_PITCH_SETS, DIPHONE_VOICES, buildCorpus, parseSegs, phoneClass, wordList } from '../../tools/lipsync/diphone-corpus.js';
 
 test('phone classes: our vowels (Italian stressed and open ones too), pauses, lip closures, other consonants', () => {
   for (const [p, c] of [['a1', 'a'], ['a:', 'a'], ['E1', 'e'], ['O', 'o'], ['u', 'u'], ['i1', 'i'], ['#', 'sil'], ['pau', 'sil'], ['m', 'lab'], ['b', 'lab'], ['p', 'lab'], ['k', 'cons'], ['d~', 'cons'], ['y', 'cons']]) {
@@ -48,6 +48,48 @@ test('Festival speaks a few words with a real diphone voice; every vowel phone i
     assert.equal(mtime(), before, 'the words were written again');
     assert.ok(!existsSync(path.join(dir, 'stale_diphone')));
     assert.throws(() => buildCorpus({ out: dir, words: 2, quiet: true, voices: [{ ...voice, voice: 'no_such_diphone' }] }), /festival could not speak "a" with no_such_diphone/);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});
+
+/** Median F0 (Hz) over the vowel phones of a written word: autocorrelation peak, 60-600 Hz. */
+function vowelF0(dir, id) {
+  const raw = readFileSync(path.join(dir, `${id}.f32`));
+  const x = new Float32Array(raw.buffer, raw.byteOffset, raw.length / 4);
+  const f0 = [];
+  for (const line of readFileSync(path.join(dir, `${id}.lab`), 'utf8').trim().split('\n')) {
+    const [s, e, c] = line.split(' ');
+    if (!'aiueo'.includes(c)) continue;
+    const mid = Math.round(((Number(s) + Number(e)) / 2) * 16000);
+    const seg = x.subarray(mid - 320, mid + 320);
+    let best = -Infinity;
+    let lagAt = 0;
+    for (let lag = 27; lag <= 267; lag++) {
+      let c2 = 0;
+      for (let i = 0; i + lag < seg.length; i++) c2 += seg[i] * seg[i + lag];
+      c2 /= seg.length - lag;
+      if (c2 > best) { best = c2; lagAt = lag; }
+    }
+    f0.push(16000 / lagAt);
+  }
+  return f0.sort((a, b) => a - b)[f0.length >> 1];
+}
+
+test('a set at a child\'s pitch: the same voice and words, each vowel near the pitch asked for', () => {
+  const dir = mkdtempSync(path.join(tmpdir(), 'diphone-pitch-'));
+  try {
+    const own = DIPHONE_VOICES.find((v) => v.voice === 'lp_diphone');
+    const child = { ...CHILD_PITCH_SETS.find((v) => v.voice === 'lp_diphone'), words: 4, pitch: { lo: 380, hi: 400 } };
+    assert.equal(child.dir, 'lp_diphone-child');
+    const res = buildCorpus({ out: dir, words: 4, quiet: true, voices: [{ ...own, seed: 3 }, child] });
+    assert.deepEqual(res.voices.map((v) => v.dir ?? v.voice), ['lp_diphone', 'lp_diphone-child']);
+    // Word 1 is a consonant-vowel syllable in both sets (same list seed). Each syllable falls from
+    // the drawn pitch to 0.9 times it, so the middle of the vowel lies within 340-400 Hz.
+    const high = vowelF0(path.join(dir, 'lp_diphone-child'), '001');
+    const low = vowelF0(path.join(dir, 'lp_diphone'), '001');
+    assert.ok(high > 320 && high < 420, `child pitch ${high} Hz`);
+    assert.ok(low < 300, `own pitch ${low} Hz`);
   } finally {
     rmSync(dir, { recursive: true, force: true });
   }

@@ -4,9 +4,10 @@
  * are cut from recordings of one real speaker each, so their vowels have that speaker's real
  * spectral envelope, not a formant synthesiser's. This writes, per voice, a few hundred short
  * nonsense words (a vowel alone, CV, CVCV, CVCVCV, VCV) with Festival's own phone timings, for
- * the trainer's `--diphone DIR` (wasm-dsp/voice-train/src/diphone.rs).
+ * the trainer's `--diphone DIR` (wasm-dsp/voice-train/src/diphone.rs); optionally also at a
+ * child's pitch ({@link CHILD_PITCH_SETS}).
  *
- * Output, per voice: DIR/<voice>/NNN.f32 (16 kHz mono little-endian float32) and NNN.lab (one line
+ * Output, per set: DIR/<voice>[-child]/NNN.f32 (16 kHz mono little-endian float32) and NNN.lab (one line
  * per phone: `start end class phone`, seconds; class a|i|u|e|o|sil|lab|cons), and DIR/manifest.json.
  * Deterministic: the word list comes from --seed; Festival and sox are deterministic.
  * Usage: node tools/lipsync/diphone-corpus.js [--out DIR] [--words N] [--seed S] [--quiet]
@@ -36,6 +37,20 @@ export const DIPHONE_VOICES = Object.freeze([
   { voice: 'czech_machac', lang: 'cs', pkg: 'festvox-czech-machac', speaker: 'Czech man' },
   { voice: 'czech_ph', lang: 'cs', pkg: 'festvox-czech-ph', speaker: 'Czech man' },
 ]);
+
+/** Pitch range of the child-pitch sets, Hz: a young child's (most adult voices stay below 300 Hz). */
+export const CHILD_PITCH_HZ = Object.freeze({ lo: 260, hi: 460 });
+
+/**
+ * The voices again at a child's pitch ({@link CHILD_PITCH_HZ}; 150 words of list seed 3, in
+ * `<voice>-child`): the same real vocal tracts, their spectra sampled by harmonics as far apart as
+ * a child's (the synthetic speakers and the voices' own pitch stay below about 300 Hz). Not in the
+ * default corpus: `node tools/lipsync/train.js --child-pitch` adds them (docs/voice.md says what
+ * they gave).
+ */
+export const CHILD_PITCH_SETS = Object.freeze(
+  DIPHONE_VOICES.map((v) => Object.freeze({ ...v, dir: `${v.voice}-child`, words: 150, seed: 3, pitch: CHILD_PITCH_HZ })),
+);
 
 const CONSONANTS = ['p', 'b', 'm', 't', 'd', 'n', 'k', 'g', 'l', 'r', 's', 'v'];
 const VOWELS = ['a', 'i', 'u', 'e', 'o'];
@@ -73,12 +88,24 @@ export function wordList(n, seed) {
   return words;
 }
 
-function scheme(voice, words, dir, stretch, from, to) {
+function scheme(voice, words, dir, stretch, from, to, f0) {
   const lines = [`(voice_${voice})`];
+  if (f0) {
+    // Each syllable falls from `word_f0` to 0.9 times it (Festival's general intonation method;
+    // the "Duff" method fails with some voices).
+    lines.push(
+      '(defvar word_f0 200)',
+      "(define (word_targets utt syl) (list (list (item.feat syl 'syllable_start) word_f0) (list (item.feat syl 'syllable_end) (* 0.9 word_f0))))",
+      "(Parameter.set 'Int_Method 'General)",
+      "(Parameter.set 'Int_Target_Method Int_Targets_General)",
+      "(set! int_general_params (list (list 'targ_func word_targets)))",
+    );
+  }
   words.forEach((w, i) => {
     if (i < from || i >= to) return;
     const id = String(i).padStart(3, '0');
     lines.push(`(Parameter.set 'Duration_Stretch ${stretch[i].toFixed(2)})`);
+    if (f0) lines.push(`(set! word_f0 ${f0[i].toFixed(0)})`);
     lines.push(`(set! utt (SynthText "${w}"))`);
     lines.push(`(utt.save.wave utt "${dir}/${id}.wav" 'riff)`);
     lines.push(`(utt.save.segs utt "${dir}/${id}.segs")`);
@@ -104,7 +131,10 @@ export function parseSegs(text) {
  * Writes the corpus (skips a voice whose directory already holds a complete set for the same
  * word list).
  * @param {{out?: string, words?: number, seed?: number, quiet?: boolean, voices?: object[]}} [o]
- *   `voices`: entries of DIPHONE_VOICES to make (default all)
+ *   `voices`: entries of DIPHONE_VOICES to make (default all). An entry may also name its own
+ *   `dir` (default its voice), `words` and `seed`, and a `pitch` range `{lo, hi}` in Hz: each
+ *   word's syllables then fall from a pitch drawn in that range to 0.9 times it, instead of the voice's own
+ *   intonation (the same speaker's vowels at a child's pitch).
  * @returns {{dir: string, voices: {voice: string, words: number, seconds: number}[]}}
  */
 export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = false, voices = DIPHONE_VOICES } = {}) {
@@ -112,11 +142,11 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
     if (spawnSync(cmd, ['--version']).error) throw new Error(`${cmd} is not installed (Debian package ${pkg}); run: bash scripts/setup.sh --train`);
   }
   mkdirSync(out, { recursive: true });
-  const list = wordList(words, seed);
-  const key = JSON.stringify({ words: list, version: 1 });
   const manifest = { source: 'Festival diphone voices (Debian festvox-*), see docs/sources.md', seed, voices: [] };
   for (const v of voices) {
-    const dir = path.join(out, v.voice);
+    const list = wordList(v.words ?? words, v.seed ?? seed);
+    const key = JSON.stringify(v.pitch ? { words: list, pitch: v.pitch, version: 1 } : { words: list, version: 1 });
+    const dir = path.join(out, v.dir ?? v.voice);
     const stamp = path.join(dir, 'stamp.json');
     if (existsSync(stamp) && readFileSync(stamp, 'utf8') === key) {
       const seconds = readdirSync(dir).filter((f) => f.endsWith('.f32')).reduce((a, f) => a + readFileSync(path.join(dir, f)).length / 4 / 16000, 0);
@@ -125,9 +155,10 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
     }
     rmSync(dir, { recursive: true, force: true });
     mkdirSync(dir, { recursive: true });
-    const r = seededRandom(seed * 7919 + v.voice.length);
+    const r = seededRandom((v.seed ?? seed) * 7919 + v.voice.length);
     const stretch = list.map(() => 0.9 + 0.8 * r());
-    if (!quiet) process.stderr.write(`[diphone] ${v.voice} (${v.speaker}): ${list.length} words…\n`);
+    const f0 = v.pitch && list.map(() => v.pitch.lo + (v.pitch.hi - v.pitch.lo) * r());
+    if (!quiet) process.stderr.write(`[diphone] ${v.dir ?? v.voice} (${v.speaker}${v.pitch ? `, pitch ${v.pitch.lo}-${v.pitch.hi} Hz` : ''}): ${list.length} words…\n`);
     // One Festival process per 40 words: a long run of utterances in one process can crash it.
     // Festival also crashes on a few (word, duration stretch) pairs (e.g. lp_diphone "a" at
     // 0.97): such a word is spoken again at stretch 1.
@@ -136,7 +167,7 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
     while (from < list.length) {
       const to = Math.min(list.length, from + 40);
       const scm = path.join(dir, 'make.scm');
-      writeFileSync(scm, scheme(v.voice, list, dir, stretch, from, to));
+      writeFileSync(scm, scheme(v.voice, list, dir, stretch, from, to, f0));
       const f = spawnSync('festival', ['-b', scm], { encoding: 'utf8' });
       rmSync(scm);
       let done = from;
@@ -166,7 +197,7 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
     manifest.voices.push({ ...v, words: list.length, seconds });
   }
   // The trainer reads every voice directory here: remove any left from another voice list.
-  const names = new Set(voices.map((v) => v.voice));
+  const names = new Set(voices.map((v) => v.dir ?? v.voice));
   for (const e of readdirSync(out, { withFileTypes: true })) {
     if (e.isDirectory() && !names.has(e.name)) rmSync(path.join(out, e.name), { recursive: true, force: true });
   }
@@ -178,5 +209,5 @@ if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.a
   const args = process.argv.slice(2);
   const opt = (name, d) => (args.includes(name) ? args[args.indexOf(name) + 1] : d);
   const res = buildCorpus({ out: path.resolve(opt('--out', DEFAULT_DIR)), words: Number(opt('--words', 300)), seed: Number(opt('--seed', 1)), quiet: args.includes('--quiet') });
-  for (const v of res.voices) process.stderr.write(`[diphone] ${v.voice}: ${v.words} words, ${v.seconds.toFixed(1)} s\n`);
+  for (const v of res.voices) process.stderr.write(`[diphone] ${v.dir ?? v.voice}: ${v.words} words, ${v.seconds.toFixed(1)} s\n`);
 }
