@@ -144,7 +144,7 @@ pub fn load(dir: &Path) -> Result<Vec<Voice>, String> {
 
 /// Input rates that play 16 kHz audio back faster or slower (formants and pitch scaled by
 /// rate / 16000), chosen so that the resampler accepts them (16000 / gcd <= 1024).
-const WARP_RATES: [u32; 9] = [
+pub const WARP_RATES: [u32; 9] = [
     14_400, 15_000, 15_200, 16_000, 16_800, 17_000, 17_600, 18_000, 18_400,
 ];
 

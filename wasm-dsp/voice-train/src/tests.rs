@@ -241,6 +241,27 @@ fn fake_diphone_dir(dir: &std::path::Path) {
 }
 
 #[test]
+fn every_diphone_warp_rate_is_accepted_and_scales_formants() {
+    use crate::diphone::WARP_RATES;
+    // The warp reads 16 kHz audio as if it were at `rate`: a 1 kHz tone comes out at
+    // 1000 * rate / 16000 Hz. Count zero crossings of one second of output.
+    let tone: Vec<f32> = (0..24_000)
+        .map(|i| (2.0 * std::f64::consts::PI * 1000.0 * i as f64 / 16_000.0).sin() as f32)
+        .collect();
+    assert!(WARP_RATES.contains(&16_000));
+    for &rate in &WARP_RATES {
+        let mut rs = voice::resample::Resampler::new(rate).expect("accepted");
+        let mut out = Vec::new();
+        rs.process(&tone, &mut out);
+        let x = &out[1000..17_000];
+        let crossings = x.windows(2).filter(|w| (w[0] < 0.0) != (w[1] < 0.0)).count();
+        let f = crossings as f64 / 2.0;
+        let want = 1000.0 * rate as f64 / 16_000.0;
+        assert!((f - want).abs() < 3.0, "{rate}: {f} Hz, want {want}");
+    }
+}
+
+#[test]
 fn diphone_voices_load_make_sessions_and_train() {
     use crate::diphone::{load, parse_lab, session as diphone_session, Class};
     use crate::train::run_with;
