@@ -6,6 +6,7 @@ const BENCHES = {
   relay: async () => (await import('./relay/relay.bench.js')).runRelayBench(),
   render: async () => (await import('./render/render.bench.js')).runRenderBench(),
   voice: async () => (await import('./voice-chat/voice-latency.bench.js')).runVoiceBench(),
+  'voice-speed': async () => (await import('./voice/speed.bench.js')).runSpeedBench(),
   crowd: async () => (await import('./relay/crowd.bench.js')).runCrowdBench(),
   fit: async () => (await import('./fit/fit.bench.js')).runFitBench(),
 };
