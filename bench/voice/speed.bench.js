@@ -37,16 +37,22 @@ export function benchSignal(rate, seconds) {
   return out;
 }
 
+/** The bench input cut into pushes of four render quanta (before any clock starts, as the native
+ * bench's slices cost nothing). Also run inside the Chromium page, from its source. */
+export function benchBlocks(rate, seconds) {
+  const x = benchSignal(rate, seconds);
+  const block = Math.floor((rate * 128) / 16000) * 4;
+  const blocks = [];
+  for (let i = 0; i < x.length; i += block) blocks.push(x.subarray(i, i + block));
+  return blocks;
+}
+
 /**
  * Best-of-5 microseconds per frame in wasm: `raw` calls the exports directly (what the native
  * bench measures), otherwise through VoiceCore.push, which also builds the per-frame JS objects.
  */
 function wasmUsPerFrame(rate, raw, hop = 512, reps = REPS) {
-  const x = benchSignal(rate, SECONDS);
-  const block = Math.floor((rate * 128) / 16000) * 4;
-  // The blocks are cut before the clock starts, as the native bench's slices cost nothing.
-  const blocks = [];
-  for (let i = 0; i < x.length; i += block) blocks.push(x.subarray(i, i + block));
+  const blocks = benchBlocks(rate, SECONDS);
   let best = Infinity;
   let frames = 0;
   for (let rep = 0; rep < reps; rep++) {
@@ -95,17 +101,14 @@ async function chromiumUsPerFrame(rates) {
   const user = await launchUser();
   try {
     await user.page.goto('about:blank');
-    return await user.page.evaluate(async ({ wasm, weights, signalSrc, rates, seconds, loops, reps }) => {
+    return await user.page.evaluate(async ({ wasm, weights, inputSrc, rates, seconds, loops, reps }) => {
       const bytes = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
       const module = await WebAssembly.compile(bytes(wasm));
       const w = bytes(weights);
-      const signal = new Function(`return ${signalSrc}`)();
+      const cut = new Function(`${inputSrc}\nreturn benchBlocks;`)();
       const rows = {};
       for (const rate of rates) {
-        const x = signal(rate, seconds);
-        const block = Math.floor((rate * 128) / 16000) * 4;
-        const blocks = [];
-        for (let i = 0; i < x.length; i += block) blocks.push(x.subarray(i, i + block));
+        const blocks = cut(rate, seconds);
         let best = Infinity;
         let frames = 0;
         for (let rep = 0; rep < reps; rep++) {
@@ -144,7 +147,7 @@ async function chromiumUsPerFrame(rates) {
     }, {
       wasm: readFileSync(DEFAULTS.wasm).toString('base64'),
       weights: readFileSync(DEFAULTS.weights).toString('base64'),
-      signalSrc: benchSignal.toString(),
+      inputSrc: `${benchSignal}\n${benchBlocks}`,
       rates,
       seconds: SECONDS,
       loops: CHROMIUM_LOOPS,

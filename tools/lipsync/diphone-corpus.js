@@ -7,8 +7,9 @@
  * the trainer's `--diphone DIR` (wasm-dsp/voice-train/src/diphone.rs); optionally also at a
  * child's pitch ({@link CHILD_PITCH_SETS}).
  *
- * Output, per set: DIR/<voice>[-child]/NNN.f32 (16 kHz mono little-endian float32) and NNN.lab (one line
- * per phone: `start end class phone`, seconds; class a|i|u|e|o|sil|lab|cons), and DIR/manifest.json.
+ * Output, per set: DIR/<voice>[-child]/NNN.f32 (16 kHz mono little-endian float32) and NNN.lab
+ * (one line per phone: `start end class phone`, seconds; class a|i|u|e|o|sil|lab|cons), and
+ * DIR/manifest.json.
  * Deterministic: the word list comes from --seed; Festival and sox are deterministic.
  * Usage: node tools/lipsync/diphone-corpus.js [--out DIR] [--words N] [--seed S] [--quiet]
  * @module tools/lipsync/diphone-corpus
@@ -133,8 +134,8 @@ export function parseSegs(text) {
  * @param {{out?: string, words?: number, seed?: number, quiet?: boolean, voices?: object[]}} [o]
  *   `voices`: entries of DIPHONE_VOICES to make (default all). An entry may also name its own
  *   `dir` (default its voice), `words` and `seed`, and a `pitch` range `{lo, hi}` in Hz: each
- *   word's syllables then fall from a pitch drawn in that range to 0.9 times it, instead of the voice's own
- *   intonation (the same speaker's vowels at a child's pitch).
+ *   word's syllables then fall from a pitch drawn in that range to 0.9 times it, instead of the
+ *   voice's own intonation (the same speaker's vowels at a child's pitch).
  * @returns {{dir: string, voices: {voice: string, words: number, seconds: number}[]}}
  */
 export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = false, voices = DIPHONE_VOICES } = {}) {
