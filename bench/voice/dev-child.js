@@ -14,6 +14,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { DIPHONE_VOICES, buildCorpus } from '../../tools/lipsync/diphone-corpus.js';
 import { DEFAULTS } from '../../tools/lipsync/analysis.js';
+import { join } from './corpora.js';
 import { evaluate } from './eval.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -37,25 +38,13 @@ function readWords(dir) {
   });
 }
 
-/** Words joined with `gap` s of silence, each cut to its phones (40 ms margins); vowel spans. */
-function join(words, gap) {
-  const g = Math.round(gap * RATE);
-  const parts = [];
-  const spans = [];
-  let n = g;
-  for (const w of words) {
-    const voiced = w.phones.filter((p) => p.c !== 'sil');
-    const a = Math.max(0, Math.floor((voiced[0].s - 0.04) * RATE));
-    const z = Math.min(w.audio.length, Math.ceil((voiced[voiced.length - 1].e + 0.04) * RATE));
-    for (const p of w.phones) {
-      if (V.includes(p.c)) spans.push({ label: p.c, start: n + p.s * RATE - a, end: n + p.e * RATE - a, tokenStart: n, tokenEnd: n + z - a });
-    }
-    parts.push([n, w.audio.subarray(a, z)]);
-    n += z - a + g;
-  }
-  const samples = new Float32Array(n);
-  for (const [o, x] of parts) samples.set(x, o);
-  return { samples, spans };
+/** A word cut to its phones (40 ms margins) as a segment for {@link join}, one span per vowel. */
+function segment(w) {
+  const voiced = w.phones.filter((p) => p.c !== 'sil');
+  const a = Math.max(0, Math.floor((voiced[0].s - 0.04) * RATE));
+  const z = Math.min(w.audio.length, Math.ceil((voiced[voiced.length - 1].e + 0.04) * RATE));
+  const vowels = w.phones.filter((p) => V.includes(p.c)).map((p) => ({ label: p.c, start: p.s * RATE - a, end: p.e * RATE - a }));
+  return { label: vowels[0]?.label, samples: w.audio.subarray(a, z), vowels };
 }
 
 function item(name, dir) {
@@ -65,8 +54,8 @@ function item(name, dir) {
     return voiced.length === 1 && voiced[0].c === v;
   }));
   if (bare.some((w) => !w)) throw new Error(`${dir}: a bare vowel is missing`);
-  const test = join(words.filter((w) => !bare.includes(w) && w.phones.some((p) => V.includes(p.c))), 0.3);
-  return { name, rateHz: RATE, enroll: join(bare, 0.35).samples, test: test.samples, spans: test.spans };
+  const test = join(words.filter((w) => !bare.includes(w) && w.phones.some((p) => V.includes(p.c))).map(segment), RATE, 0.3);
+  return { name, rateHz: RATE, enroll: join(bare.map(segment), RATE, 0.35).samples, test: test.samples, spans: test.spans };
 }
 
 buildCorpus({ out: OUT, voices: SETS, quiet: true });
