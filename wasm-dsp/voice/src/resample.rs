@@ -121,10 +121,12 @@ impl Resampler {
 
     /// Resamples `input`, appending the 16 kHz output to `out`. Returns the number appended.
     ///
-    /// Outputs are computed four at a time: four independent [`F32x4`] accumulators (one per
-    /// output, each over its own phase's taps) and one transposed horizontal sum, so that no
-    /// output pays for its own reduction. Each output's arithmetic is the same whether it is
-    /// computed in a group of four or alone, so block sizes do not change a bit of the output.
+    /// At 44.1 kHz (28 padded taps, 160 phases) outputs are computed one at a time with the taps
+    /// unrolled ([`dot28`]); at other rates four at a time: four independent [`F32x4`]
+    /// accumulators (one per output, each over its own phase's taps) and one transposed
+    /// horizontal sum, so that no output pays for its own reduction. Each output's arithmetic is
+    /// the same whichever way it is computed (lane `j % 4` sums taps j in order, then
+    /// `(l0 + l1) + (l2 + l3)`), so block sizes do not change a bit of the output.
     pub fn process(&mut self, input: &[f32], out: &mut Vec<f32>) -> usize {
         if self.taps == 0 {
             out.extend_from_slice(input);
@@ -165,12 +167,41 @@ impl Resampler {
             }};
         }
         // Every output read below lies inside `buf` and `table` (by the count above); one
-        // checked slice per output, unchecked loads inside.
+        // checked slice per output and unchecked loads inside, or (44.1 kHz) raw pointers.
         let groups = count / 4;
-        if self.up == 1 && self.down == 3 && stride == TAPS_44_48 {
+        // Outputs computed by the kernels below; any left are computed one at a time after them.
+        let done = if stride == TAPS_44_48 && self.up != 1 {
+            // 28 padded taps and several phases (44.1 kHz): one output at a time, its seven tap
+            // vectors unrolled with constant offsets from one input and one table pointer, the
+            // offsets kept as word-size integers. Four outputs at once (eight pointers) made V8
+            // recompute eight addresses per tap vector, or, unrolled, spill; one output's
+            // fourteen loads stay in registers (docs/benchmarks-voice.md, seventh pass).
+            let (mut rel, mut hoff) = ((int - base) as usize, phase as usize * stride);
+            let (si, hstep, hwrap) = (
+                step_int as usize,
+                step_frac as usize * stride,
+                up as usize * stride,
+            );
+            let (bp, tp) = (buf.as_ptr(), table.as_ptr());
+            for d in dst.iter_mut() {
+                // SAFETY: by the count above, every output's window (stride samples from `rel`)
+                // lies inside `buf`, and `hoff` is the start of a row of `table`.
+                *d = unsafe { dot28(bp.add(rel), tp.add(hoff)) };
+                rel += si;
+                hoff += hstep;
+                if hoff >= hwrap {
+                    hoff -= hwrap;
+                    rel += 1;
+                }
+            }
+            int = base + rel as u64;
+            phase = (hoff / stride) as u64;
+            count
+        } else if self.up == 1 && self.down == 3 && stride == TAPS_44_48 {
             // 48 kHz: every output uses phase 0, so the seven tap vectors stay in registers,
             // and output p of a group starts 3p samples after output 0: one base, constant offsets.
-            let h: &[f32; TAPS_44_48] = table[..TAPS_44_48].try_into().unwrap_or(&[0.0; TAPS_44_48]);
+            let h: &[f32; TAPS_44_48] =
+                table[..TAPS_44_48].try_into().unwrap_or(&[0.0; TAPS_44_48]);
             let hv: [F32x4; 7] = core::array::from_fn(|j| F32x4::load(h, 4 * j));
             // Output n of this call reads from input offset o + 3n (the phase stays 0).
             let o = (int - base) as usize;
@@ -183,6 +214,7 @@ impl Resampler {
                 decim3_group(x, &hv).store(dst, g * 4);
             }
             int += 12 * groups as u64;
+            groups * 4
         } else {
             for g in 0..groups {
                 let (o0, o1, o2, o3) = (next!(), next!(), next!(), next!());
@@ -193,8 +225,9 @@ impl Resampler {
                 let y = group_any([x0, x1, x2, x3], [h0, h1, h2, h3]);
                 y.store(dst, g * 4);
             }
-        }
-        for d in dst[count / 4 * 4..].iter_mut() {
+            groups * 4
+        };
+        for d in dst[done..].iter_mut() {
             let o = next!();
             let (x, h) = (&buf[o.0..o.0 + stride], &table[o.1..o.1 + stride]);
             let mut a = F32x4::zero();
@@ -249,6 +282,23 @@ fn group_any(x: [&[f32]; 4], h: [&[f32]; 4]) -> F32x4 {
     F32x4::sums4(a0, a1, a2, a3)
 }
 
+/// One output over 28 padded taps from `x` and `h` (28 readable values each), with the
+/// arithmetic of every other output: lane `j % 4` sums the products of taps j in order, then
+/// `(l0 + l1) + (l2 + l3)`.
+#[inline(always)]
+unsafe fn dot28(x: *const f32, h: *const f32) -> f32 {
+    let (xs, hs) = (
+        core::slice::from_raw_parts(x, TAPS_44_48),
+        core::slice::from_raw_parts(h, TAPS_44_48),
+    );
+    let mut a = F32x4::zero();
+    macro_rules! taps {
+        ($($j:expr),*) => {$( a = a.mul_add(F32x4::load_unchecked(xs, 4 * $j), F32x4::load_unchecked(hs, 4 * $j)); )*};
+    }
+    taps!(0, 1, 2, 3, 4, 5, 6);
+    a.sum()
+}
+
 /// Four consecutive outputs of the 48 kHz (factor 3) decimator: output p reads `x[3p..3p + 28]`
 /// with the taps `hv` (phase 0). Same arithmetic per output as [`group_any`].
 #[inline(always)]
@@ -299,6 +349,49 @@ mod tests {
         ));
         assert!(Resampler::new(44_100).is_ok());
         assert!(Resampler::new(11_025).is_ok());
+    }
+
+    /// Every output, whichever kernel computes it (44.1 kHz: one at a time, unrolled; other
+    /// rates: four at a time; the tail: one at a time, looped), equals output n computed on its
+    /// own from the kernel table: window at input index floor(n * down / up) - lead, phase
+    /// (n * down) mod up, lanes summed in tap order, then (l0 + l1) + (l2 + l3). Bit for bit.
+    #[test]
+    fn every_kernel_matches_the_direct_definition_bit_for_bit() {
+        for &rate in &[44_100u32, 48_000, 22_050, 46_000, 96_000] {
+            let mut r = Resampler::new(rate).unwrap();
+            let (up, down, stride, lead) = (r.up as usize, r.down as usize, r.taps, r.lead);
+            let table = r.table.clone();
+            let mut s = 7u32;
+            let x: Vec<f32> = (0..rate as usize / 5)
+                .map(|_| {
+                    s = s.wrapping_mul(1664525).wrapping_add(1013904223);
+                    (s >> 8) as f32 / 16777216.0 - 0.5
+                })
+                .collect();
+            let mut out = Vec::new();
+            for chunk in x.chunks(777) {
+                r.process(chunk, &mut out);
+            }
+            // The input as the resampler sees it: `lead` zeros of history first.
+            let padded: Vec<f32> = core::iter::repeat(0.0)
+                .take(lead)
+                .chain(x.iter().copied())
+                .collect();
+            assert!(out.len() > 3000, "{rate}: {}", out.len());
+            for (n, &y) in out.iter().enumerate() {
+                let (o, p) = ((n * down) / up, (n * down) % up);
+                let mut l = [0.0f32; 4];
+                for j in 0..stride {
+                    l[j % 4] += padded[o + j] * table[p * stride + j];
+                }
+                let want = (l[0] + l[1]) + (l[2] + l[3]);
+                assert_eq!(
+                    y.to_bits(),
+                    want.to_bits(),
+                    "{rate} Hz, output {n}: {y} != {want}"
+                );
+            }
+        }
     }
 
     #[test]
