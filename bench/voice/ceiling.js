@@ -341,13 +341,14 @@ export function perSpeaker(frames, makers, byPos) {
     for (const [k, make] of Object.entries(makers)) {
       const cls = make(train);
       for (const f of test) {
-        const ok = cls(f.x) === f.y ? 1 : 0;
+        const out = cls(f.x);
+        const ok = out === f.y ? 1 : 0;
         res[k][0] += ok;
         res[k][1]++;
         if (k === 'lda' && byPos) {
           byPos[f.pos][0] += ok;
           byPos[f.pos][1]++;
-          byPos.conf[f.y][cls(f.x)]++;
+          byPos.conf[f.y][out]++;
         }
       }
     }
