@@ -2,6 +2,8 @@
 // references, with a pixel budget. Regenerate the references after a deliberate change with
 //   UPDATE_FACE_REFERENCE=1 node --test e2e/face/contact-sheet.test.js
 // and look at them (e2e/face/reference/*.png) before committing.
+// Only the face renders are compared: the cell labels sit in strips below the faces and are drawn
+// with the machine's own fonts, which differ between machines (issue 17 §1).
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdir, writeFile, readFile } from 'node:fs/promises';
@@ -68,4 +70,23 @@ test('the pixel budget catches a wrong expression (the check can fail)', { timeo
   t.diagnostic(`happiness without AU12: ${one.cells[2]} pixels differ in its cell, ${one.differing} in all`);
   assert.ok(one.cells[2] / one.cellPixels > BUDGET, `dropping AU12 changed only ${one.cells[2]} pixels of the happiness cell`);
   assert.equal(one.cells[0], 0, 'anger (no AU12) is unchanged');
+});
+
+test('the labels do not count: labels in another font leave the comparison unchanged', { timeout: 60000 }, async (t) => {
+  const server = await startTestServer();
+  const user = await launchUser({ viewport: { width: 1100, height: 820 } });
+  t.after(async () => { await user.close(); await server.close(); });
+  const ref = path.join(REFERENCE, 'contact-sheet-neutral.png');
+  const refUrl = `data:image/png;base64,${(await readFile(ref)).toString('base64')}`;
+  // threshold 0: not a single face pixel may change when only the label font does
+  const diffs = [];
+  for (const font of ['sans-serif', 'monospace']) {
+    await user.page.goto(`${server.url}/editor/contact-sheet.html?style=neutral&labelFont=${font}`);
+    await user.page.evaluate(() => window.contactSheet.ready);
+    diffs.push(await user.page.evaluate((u) => window.contactSheet.compare(u, { threshold: 0 }), refUrl));
+  }
+  const [sans, mono] = diffs;
+  t.diagnostic(`face pixels differing from the reference at threshold 0: ${sans.differing} (sans-serif labels), ${mono.differing} (monospace labels)`);
+  assert.equal(mono.differing, sans.differing);
+  assert.deepEqual(mono.cells, sans.cells);
 });

@@ -2,8 +2,10 @@
  * Contact sheet of the default face: the six basic emotions at their apex and the six mouth key
  * shapes, one labelled cell each, on one canvas. Used by e2e/face/contact-sheet.test.js (screenshot
  * against a committed reference) and handy for eyeballing the AU and mouth data.
+ * Each cell is the face render (cell x cell pixels) with its label in a strip below it; compare()
+ * looks at the face renders only, so the machine's fonts never change the result (issue 17 §1).
  * Query: ?style=neutral|cartoon|cartoon-blue|cartoon-clown  ?cell=256 (pixels)  ?drop=AU12
- *   ?cells=anger,/a/ (only these cells)  ?deform=gpu|cpu
+ *   ?cells=anger,/a/ (only these cells)  ?deform=gpu|cpu  ?labelFont=serif (CSS font family of the labels)
  * Exposes window.contactSheet = {ready, cells, png(), compare(url, {threshold})}.
  */
 import * as THREE from 'three';
@@ -15,12 +17,16 @@ import { createFaceStage } from '../render/face/face-preview.js';
 const EMOTIONS = ['anger', 'sadness', 'happiness', 'disgust', 'surprise', 'fear'];
 const VOWELS = ['a', 'i', 'u', 'e', 'o', 'closed'];
 const COLS = 4;
+/** Height of the label strip under each face, CSS pixels; compare() skips it. */
+const LABEL_STRIP_PX = 24;
 
 const params = new URLSearchParams(location.search);
 const style = params.get('style') ?? 'neutral';
 const cell = Number(params.get('cell') ?? 256);
 // ?drop=AU12 removes an AU from every emotion (used to prove the screenshot test can fail)
 const drop = params.get('drop');
+// ?labelFont=monospace draws the labels in another family (the test shows they do not count)
+const labelFont = params.get('labelFont') ?? 'sans-serif';
 
 async function main() {
   const face = await loadStandardFace();
@@ -46,7 +52,7 @@ async function main() {
 
   const sheet = document.getElementById('sheet');
   sheet.width = COLS * cell;
-  sheet.height = rows * cell;
+  sheet.height = rows * (cell + LABEL_STRIP_PX);
   const g = sheet.getContext('2d', { willReadFrequently: true });
   g.fillStyle = '#111';
   g.fillRect(0, 0, sheet.width, sheet.height);
@@ -54,21 +60,23 @@ async function main() {
     avatar.setExpression({ aus: c.aus, mouth: c.mouth });
     renderer.render(scene, camera);
     const x = (i % COLS) * cell;
-    const y = Math.floor(i / COLS) * cell;
+    const y = Math.floor(i / COLS) * (cell + LABEL_STRIP_PX);
     g.drawImage(gl, x, y);
-    g.fillStyle = 'rgba(0,0,0,0.55)';
-    g.fillRect(x, y + cell - 24, cell, 24);
+    // The label goes below the face, outside what compare() counts: text is drawn with the
+    // machine's own fonts.
     g.fillStyle = '#fff';
-    g.font = '16px sans-serif';
+    g.font = `16px ${labelFont}`;
     g.textAlign = 'center';
-    g.fillText(c.label, x + cell / 2, y + cell - 7);
+    g.fillText(c.label, x + cell / 2, y + cell + LABEL_STRIP_PX - 7);
   });
   return { cells: cells.map((c) => c.label), setupMs: face.setupMs };
 }
 
 /**
  * Counts pixels whose largest channel difference from the image at `url` exceeds `threshold`, in
- * total and per cell (a wrong expression is local to one cell, so budgets apply per cell).
+ * total and per cell (a wrong expression is local to one cell, so budgets apply per cell). Only the
+ * face renders count; the label strips (system-font text) are skipped. `total` is the number of
+ * face pixels compared.
  * @param {string} url reference PNG
  * @param {{threshold?: number}} [o]
  * @returns {Promise<{width:number, height:number, differing:number, total:number, sameSize:boolean,
@@ -79,9 +87,10 @@ async function compare(url, { threshold = 40 } = {}) {
   img.src = url;
   await img.decode();
   const sheet = document.getElementById('sheet');
-  const total = sheet.width * sheet.height;
+  const pitch = cell + LABEL_STRIP_PX;
   const cols = sheet.width / cell;
-  const cells = new Array(cols * (sheet.height / cell)).fill(0);
+  const cells = new Array(cols * (sheet.height / pitch)).fill(0);
+  const total = cells.length * cell * cell;
   if (img.width !== sheet.width || img.height !== sheet.height) {
     return { width: img.width, height: img.height, differing: total, total, sameSize: false, cells, cellPixels: cell * cell };
   }
@@ -90,12 +99,16 @@ async function compare(url, { threshold = 40 } = {}) {
   const a = ref.getImageData(0, 0, img.width, img.height).data;
   const b = sheet.getContext('2d').getImageData(0, 0, sheet.width, sheet.height).data;
   let differing = 0;
-  for (let i = 0; i < a.length; i += 4) {
-    const d = Math.max(Math.abs(a[i] - b[i]), Math.abs(a[i + 1] - b[i + 1]), Math.abs(a[i + 2] - b[i + 2]));
-    if (d > threshold) {
-      differing++;
-      const p = i / 4;
-      cells[Math.floor(p / sheet.width / cell) * cols + Math.floor((p % sheet.width) / cell)]++;
+  for (let row = 0; row < sheet.height; row++) {
+    if (row % pitch >= cell) continue; // a label strip
+    const cellRow = Math.floor(row / pitch) * cols;
+    for (let col = 0; col < sheet.width; col++) {
+      const i = (row * sheet.width + col) * 4;
+      const d = Math.max(Math.abs(a[i] - b[i]), Math.abs(a[i + 1] - b[i + 1]), Math.abs(a[i + 2] - b[i + 2]));
+      if (d > threshold) {
+        differing++;
+        cells[cellRow + Math.floor(col / cell)]++;
+      }
     }
   }
   return { width: img.width, height: img.height, differing, total, sameSize: true, cells, cellPixels: cell * cell };
