@@ -8,6 +8,7 @@ import { randomInt } from 'node:crypto';
 import { RoomRegistry } from './room.js';
 import { serveStatic, sendText, ROOT } from './static-files.js';
 import { createApi } from './profiles/api.js';
+import { parseRequestTarget } from './request-target.js';
 import path from 'node:path';
 
 /** WebSocket endpoint path. */
@@ -63,9 +64,11 @@ export async function createServer({
 
   const api = createApi({ dbPath: profileDbPath, log });
 
-  const httpServer = http.createServer((req, res) => {
-    if (req.url.startsWith('/api/')) {
-      api.handle(req, res).catch((err) => {
+  function onRequest(req, res) {
+    const url = parseRequestTarget(req.url);
+    if (!url) return sendText(res, 400, 'bad request target');
+    if (url.pathname.startsWith('/api/')) {
+      api.handle(req, res, url).catch((err) => {
         log(`api error ${req.method} ${req.url}: ${err.stack ?? err}`);
         if (!res.headersSent) {
           res.writeHead(500, { 'Content-Type': 'application/json; charset=utf-8' });
@@ -75,19 +78,30 @@ export async function createServer({
       return;
     }
     if (req.method !== 'GET' && req.method !== 'HEAD') return sendText(res, 405, 'method not allowed');
-    if (req.url === '/cluster.json') {
+    if (url.pathname === '/cluster.json') {
       res.writeHead(200, { 'Content-Type': 'application/json', 'Cache-Control': 'no-cache' });
       return res.end(JSON.stringify({ relayId, relays: clusterUrls }));
     }
-    if (req.url === '/healthz') {
+    if (url.pathname === '/healthz') {
       res.writeHead(200, { 'Content-Type': 'application/json' });
       return res.end(JSON.stringify({ ok: true, rooms: rooms.rooms.size, connections: sessions.size, stats }));
     }
-    serveStatic(req, res).catch((err) => {
+    serveStatic(req, res, url).catch((err) => {
       log(`http error ${req.url}: ${err.message}`);
       if (!res.headersSent) sendText(res, 500, 'internal error');
       else res.destroy();
     });
+  }
+
+  const httpServer = http.createServer((req, res) => {
+    // A throw here would end the process: answer 500 and log it instead.
+    try {
+      onRequest(req, res);
+    } catch (err) {
+      log(`http error ${req.method} ${JSON.stringify(req.url).slice(0, 200)}: ${err.stack ?? err}`);
+      if (!res.headersSent) sendText(res, 500, 'internal error');
+      else res.destroy();
+    }
   });
 
   const wss = new WebSocketServer({ noServer: true, maxPayload: lim.maxFrameBytes, perMessageDeflate: false });
@@ -101,8 +115,10 @@ export async function createServer({
     socket.end(`HTTP/1.1 ${status} ${text}\r\nContent-Type: text/plain\r\nConnection: close\r\n\r\n${text}`);
   };
 
-  httpServer.on('upgrade', (req, socket, head) => {
-    if (new URL(req.url, 'http://x').pathname !== WS_PATH) return refuse(socket, 404, 'Not Found');
+  function onUpgrade(req, socket, head) {
+    const url = parseRequestTarget(req.url);
+    if (!url) return refuse(socket, 400, 'Bad Request: bad request target');
+    if (url.pathname !== WS_PATH) return refuse(socket, 404, 'Not Found');
     if (!originAllowed(req.headers.origin, req.headers.host, lim.allowedOrigins, siblingOrigins)) return refuse(socket, 403, 'Forbidden: origin not allowed');
     const address = req.socket.remoteAddress ?? '?';
     let entry = perAddress.get(address);
@@ -120,6 +136,17 @@ export async function createServer({
       });
       wss.emit('connection', ws, req);
     });
+  }
+
+  httpServer.on('upgrade', (req, socket, head) => {
+    // A throw here would end the process (issue 16 item 1): refuse the upgrade and log it instead.
+    try {
+      onUpgrade(req, socket, head);
+    } catch (err) {
+      log(`upgrade error ${JSON.stringify(req.url).slice(0, 200)}: ${err.stack ?? err}`);
+      if (socket.writable) refuse(socket, 500, 'Internal Server Error');
+      else socket.destroy();
+    }
   });
 
   wss.on('connection', (ws) => {

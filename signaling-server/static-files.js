@@ -2,6 +2,7 @@ import { createHash } from 'node:crypto';
 import { readFile, stat } from 'node:fs/promises';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { parseRequestTarget } from './request-target.js';
 
 /** Repository root (one level above this folder). */
 export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
@@ -98,11 +99,13 @@ export function contentSecurityPolicy(html) {
  * Serves one GET/HEAD request from the mounts.
  * @param {import('node:http').IncomingMessage} req
  * @param {import('node:http').ServerResponse} res
+ * @param {URL|null} [url=parseRequestTarget(req.url)] the parsed request target
  */
-export async function serveStatic(req, res) {
+export async function serveStatic(req, res, url = parseRequestTarget(req.url)) {
+  if (!url) return sendText(res, 400, 'bad request target');
   let pathname;
   try {
-    pathname = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    pathname = decodeURIComponent(url.pathname);
   } catch {
     return sendText(res, 400, 'bad URL encoding');
   }

@@ -14,6 +14,7 @@
  */
 import { ProfileStore, PROFILE_ID_RE } from './store.js';
 import { checkImage } from './image-check.js';
+import { parseRequestTarget } from '../request-target.js';
 import {
   ProfileError, DEFAULT_PROFILE_LIMITS, validateFace, validateCustom, validateName, validateAvatar,
 } from '../../web/fit/profile-format.js';
@@ -123,8 +124,8 @@ function urls(id, version) {
 }
 
 /** Conditional GET: 304 when the ETag matches; immutable caching when ?v= names this version. */
-function sendVersioned(req, res, { etag, version, type, body }) {
-  const asked = new URL(req.url, 'http://x').searchParams.get('v');
+function sendVersioned(req, res, url, { etag, version, type, body }) {
+  const asked = url.searchParams.get('v');
   const headers = {
     ETag: etag,
     'Cache-Control': asked === String(version) ? IMMUTABLE : 'no-cache',
@@ -189,8 +190,8 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
 
   const routes = [
     [/^\/api\/profiles$/, {
-      GET(req, res) {
-        const q = new URL(req.url, 'http://x').searchParams;
+      GET(req, res, id, url) {
+        const q = url.searchParams;
         const limit = Math.min(lim.maxListLimit, Math.max(1, Number.parseInt(q.get('limit') ?? '50', 10) || 50));
         const offset = Math.max(0, Number.parseInt(q.get('offset') ?? '0', 10) || 0);
         const { total, profiles } = store.list({ limit, offset });
@@ -212,17 +213,17 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
       },
     }],
     [/^\/api\/profiles\/([^/]+)\/face$/, {
-      GET(req, res, id) {
+      GET(req, res, id, url) {
         const row = store.face(id);
         if (!row?.face) throw new ProfileError('ERR_NOT_FOUND', row ? `profile ${id} has no fitted face` : `profile ${id}`);
-        sendVersioned(req, res, { etag: `"${id}-v${row.version}-face"`, version: row.version, type: JSON_TYPE, body: Buffer.from(row.face) });
+        sendVersioned(req, res, url, { etag: `"${id}-v${row.version}-face"`, version: row.version, type: JSON_TYPE, body: Buffer.from(row.face) });
       },
     }],
     [/^\/api\/profiles\/([^/]+)\/texture$/, {
-      GET(req, res, id) {
+      GET(req, res, id, url) {
         const t = store.texture(id);
         if (!t?.bytes) throw new ProfileError('ERR_NOT_FOUND', t ? `profile ${id} has no texture` : `profile ${id}`);
-        sendVersioned(req, res, { etag: `"${id}-v${t.version}-tex"`, version: t.version, type: t.type, body: t.bytes });
+        sendVersioned(req, res, url, { etag: `"${id}-v${t.version}-tex"`, version: t.version, type: t.type, body: t.bytes });
       },
     }],
   ];
@@ -234,10 +235,12 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
      * Answers one /api/* request.
      * @param {import('node:http').IncomingMessage} req
      * @param {import('node:http').ServerResponse} res
+     * @param {URL|null} [url=parseRequestTarget(req.url)] the parsed request target
      */
-    async handle(req, res) {
+    async handle(req, res, url = parseRequestTarget(req.url)) {
       try {
-        const pathname = new URL(req.url, 'http://x').pathname.replace(/\/+$/, '');
+        if (!url) throw new ProfileError('ERR_BAD_URL', JSON.stringify(String(req.url)).slice(0, 80));
+        const pathname = url.pathname.replace(/\/+$/, '');
         for (const [re, methods] of routes) {
           const m = re.exec(pathname);
           if (!m) continue;
@@ -249,7 +252,7 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
             res.setHeader('Allow', [...Object.keys(methods), ...(methods.GET ? ['HEAD'] : [])].join(', '));
             throw new ProfileError('ERR_METHOD', `${req.method} ${pathname}`);
           }
-          return await fn(req, res, id);
+          return await fn(req, res, id, url);
         }
         throw new ProfileError('ERR_NOT_FOUND', `no API route ${req.method} ${pathname}`);
       } catch (err) {

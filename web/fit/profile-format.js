@@ -35,6 +35,7 @@ export const CARTOON_STYLES = ['cartoon', 'cartoon-blue', 'cartoon-clown', 'neut
  * docs/profiles.md; the server answers `{error: code, message, detail?}`.
  */
 export const PROFILE_ERRORS = Object.freeze({
+  ERR_BAD_URL: { status: 400, message: 'the request target is not a URL path' },
   ERR_NOT_FOUND: { status: 404, message: 'no such profile or route' },
   ERR_METHOD: { status: 405, message: 'method not allowed on this route' },
   ERR_UNAUTHORIZED: { status: 401, message: 'this change needs "Authorization: Bearer <token>"' },
