@@ -6,7 +6,7 @@ import { TokenBucket } from './rate-limiter.js';
 import { createNatsBridge } from './cluster/nats-bridge.js';
 import { randomInt } from 'node:crypto';
 import { RoomRegistry } from './room.js';
-import { serveStatic, sendText, ROOT } from './static-files.js';
+import { serveStatic, sendText, webSocketOrigins, ROOT } from './static-files.js';
 import { createApi } from './profiles/api.js';
 import { parseRequestTarget } from './request-target.js';
 import path from 'node:path';
@@ -42,6 +42,7 @@ export function originAllowed(origin, host, allowed, siblings = null) {
  * @param {Partial<typeof DEFAULT_LIMITS>} [opts.limits] overrides of DEFAULT_LIMITS
  * @param {(msg: string) => void} [opts.log=console.log]
  * @param {string} [opts.profileDbPath] SQLite file of the profile store (default $CYBERSPACE_DB or var/profiles.sqlite)
+ * @param {object} [opts.profileLimits] overrides of DEFAULT_PROFILE_LIMITS (web/fit/profile-format.js)
  * @param {string} [opts.nats] NATS server URL: join a cluster of relays (default $CYBERSPACE_NATS; none = one process)
  * @param {string[]} [opts.clusterUrls] WebSocket URLs of every relay, served at /cluster.json so that
  *   browsers can move to another relay when theirs is gone (default $CYBERSPACE_CLUSTER_URLS, comma-separated)
@@ -49,7 +50,7 @@ export function originAllowed(origin, host, allowed, siblings = null) {
  */
 export async function createServer({
   port = 8080, host = '0.0.0.0', limits = {}, log = (m) => console.log(`[server] ${m}`),
-  profileDbPath = process.env.CYBERSPACE_DB ?? path.join(ROOT, 'var/profiles.sqlite'),
+  profileDbPath = process.env.CYBERSPACE_DB ?? path.join(ROOT, 'var/profiles.sqlite'), profileLimits = {},
   nats = process.env.CYBERSPACE_NATS || null,
   clusterUrls = (process.env.CYBERSPACE_CLUSTER_URLS ?? '').split(',').filter(Boolean),
 } = {}) {
@@ -62,7 +63,10 @@ export async function createServer({
   let nextId = ((relayId << 20) >>> 0) + 1;
   const bridge = nats ? await createNatsBridge({ servers: nats, relayId, rooms, limits: lim, stats, log }) : null;
 
-  const api = createApi({ dbPath: profileDbPath, log });
+  const api = createApi({ dbPath: profileDbPath, log, limits: profileLimits });
+  // The other relays of the cluster: their pages may connect here when their relay is gone (Origin
+  // check), and our pages may connect to them (the CSP's connect-src).
+  const relayOrigins = webSocketOrigins(clusterUrls);
 
   function onRequest(req, res) {
     const url = parseRequestTarget(req.url);
@@ -86,7 +90,7 @@ export async function createServer({
       res.writeHead(200, { 'Content-Type': 'application/json' });
       return res.end(JSON.stringify({ ok: true, rooms: rooms.rooms.size, connections: sessions.size, stats }));
     }
-    serveStatic(req, res, url).catch((err) => {
+    serveStatic(req, res, url, { connectOrigins: relayOrigins }).catch((err) => {
       log(`http error ${req.url}: ${err.message}`);
       if (!res.headersSent) sendText(res, 500, 'internal error');
       else res.destroy();
@@ -107,7 +111,7 @@ export async function createServer({
   const wss = new WebSocketServer({ noServer: true, maxPayload: lim.maxFrameBytes, perMessageDeflate: false });
 
   // Pages served by the other relays of the cluster may connect here when their relay is gone.
-  const siblingOrigins = clusterUrls.length ? clusterUrls.map((u) => new URL(u.replace(/^ws/, 'http')).origin) : null;
+  const siblingOrigins = relayOrigins.length ? relayOrigins.map((o) => o.replace(/^ws/, 'http')) : null;
   /** Open connections and connection-rate buckets per remote address. */
   const perAddress = new Map();
   const refuse = (socket, status, text) => {

@@ -73,10 +73,14 @@ const INLINE_SCRIPT = /<script(?:\s[^>]*)?>([\s\S]*?)<\/script>/g;
 
 /**
  * Content-Security-Policy for a page: only this origin, plus the hashes of the page's own inline
- * scripts (the import map must be inline).
+ * scripts (the import map must be inline). WebSockets may go to this origin ('self' covers ws: and
+ * wss: to the page's own host, CSP Level 3) and to the other relays of the cluster, nowhere else
+ * (issue 16 item 12: `ws: wss:` allowed any host).
  * @param {string} html
+ * @param {{connectOrigins?: string[]}} [o] origins such as `wss://relay2.example` the page may
+ *   also connect to (the cluster's relays)
  */
-export function contentSecurityPolicy(html) {
+export function contentSecurityPolicy(html, { connectOrigins = [] } = {}) {
   const hashes = [];
   for (const m of html.matchAll(INLINE_SCRIPT)) {
     if (m[1].trim()) hashes.push(`'sha256-${createHash('sha256').update(m[1]).digest('base64')}'`);
@@ -87,7 +91,7 @@ export function contentSecurityPolicy(html) {
     "style-src 'self' 'unsafe-inline'",
     "img-src 'self' data: blob:",
     "media-src 'self' blob:",
-    "connect-src 'self' ws: wss:",
+    ["connect-src 'self'", ...connectOrigins].join(' '),
     "worker-src 'self' blob:",
     "object-src 'none'",
     "base-uri 'none'",
@@ -96,12 +100,32 @@ export function contentSecurityPolicy(html) {
 }
 
 /**
+ * The origins (`ws://host:port`) of WebSocket URLs, for the CSP's connect-src and the Origin check.
+ * @param {string[]} urls e.g. `wss://relay2.example/ws`
+ * @returns {string[]}
+ * @throws {Error} naming the URL that is not a ws: or wss: URL (a configuration error)
+ */
+export function webSocketOrigins(urls) {
+  return urls.map((u) => {
+    let url;
+    try {
+      url = new URL(u);
+    } catch {
+      throw new Error(`cluster URL ${JSON.stringify(u)} is not a URL (expected ws://host:port/ws or wss://...)`);
+    }
+    if (url.protocol !== 'ws:' && url.protocol !== 'wss:') throw new Error(`cluster URL ${JSON.stringify(u)} is not a ws: or wss: URL`);
+    return url.origin;
+  });
+}
+
+/**
  * Serves one GET/HEAD request from the mounts.
  * @param {import('node:http').IncomingMessage} req
  * @param {import('node:http').ServerResponse} res
  * @param {URL|null} [url=parseRequestTarget(req.url)] the parsed request target
+ * @param {{connectOrigins?: string[]}} [o] see contentSecurityPolicy
  */
-export async function serveStatic(req, res, url = parseRequestTarget(req.url)) {
+export async function serveStatic(req, res, url = parseRequestTarget(req.url), { connectOrigins = [] } = {}) {
   if (!url) return sendText(res, 400, 'bad request target');
   let pathname;
   try {
@@ -132,7 +156,7 @@ export async function serveStatic(req, res, url = parseRequestTarget(req.url)) {
   }
   const body = await readFile(file);
   if (file.endsWith('.html')) {
-    headers['Content-Security-Policy'] = contentSecurityPolicy(body.toString('utf8'));
+    headers['Content-Security-Policy'] = contentSecurityPolicy(body.toString('utf8'), { connectOrigins });
     headers['Referrer-Policy'] = 'no-referrer';
   }
   headers['Content-Length'] = body.length;

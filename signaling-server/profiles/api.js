@@ -63,8 +63,36 @@ async function readJsonBody(req, limits) {
     throw new ProfileError('ERR_JSON', e.message);
   }
   if (body === null || typeof body !== 'object' || Array.isArray(body)) throw new ProfileError('ERR_JSON', 'body must be a JSON object');
+  checkJsonDepth(body, limits.maxJsonDepth);
   for (const k of Object.keys(body)) if (!BODY_FIELDS.has(k)) throw new ProfileError('ERR_FIELD', `unknown field "${k}"`);
   return body;
+}
+
+/**
+ * Refuses JSON nested deeper than `maxDepth` (the body object is depth 1), without recursion: a
+ * `face.fit` nested 100,000 deep overflowed the stack of JSON.stringify and answered 500 (issue 16
+ * item 12).
+ * @throws {ProfileError} ERR_JSON_DEPTH
+ */
+function checkJsonDepth(value, maxDepth) {
+  const stack = [[value, 1]];
+  while (stack.length) {
+    const [v, depth] = stack.pop();
+    if (v === null || typeof v !== 'object') continue;
+    if (depth > maxDepth) throw new ProfileError('ERR_JSON_DEPTH', `more than ${maxDepth} levels of arrays and objects`);
+    for (const x of Object.values(v)) if (x !== null && typeof x === 'object') stack.push([x, depth + 1]);
+  }
+}
+
+/**
+ * An integer query parameter, clamped to [min, max]; `fallback` when absent or not a number.
+ * (`?offset=100000000000000000000` reached SQLite as a float and answered 500, issue 16 item 12.)
+ */
+function intParam(text, { fallback, min, max }) {
+  if (text === null || text.trim() === '') return fallback;
+  const n = Number(text);
+  if (Number.isNaN(n)) return fallback;
+  return Math.min(max, Math.max(min, Math.trunc(n)));
 }
 
 const BASE64_RE = /^[A-Za-z0-9+/]*={0,2}$/;
@@ -192,8 +220,9 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
     [/^\/api\/profiles$/, {
       GET(req, res, id, url) {
         const q = url.searchParams;
-        const limit = Math.min(lim.maxListLimit, Math.max(1, Number.parseInt(q.get('limit') ?? '50', 10) || 50));
-        const offset = Math.max(0, Number.parseInt(q.get('offset') ?? '0', 10) || 0);
+        const limit = intParam(q.get('limit'), { fallback: 50, min: 1, max: lim.maxListLimit });
+        // Past the last row the list is empty whatever the offset: any larger one means the same.
+        const offset = intParam(q.get('offset'), { fallback: 0, min: 0, max: Number.MAX_SAFE_INTEGER });
         const { total, profiles } = store.list({ limit, offset });
         sendJson(res, 200, { total, limit, offset, profiles: profiles.map((p) => ({ ...p, urls: p.hasFace ? urls(p.id, p.version) : null })) });
       },

@@ -144,3 +144,35 @@ test('routes: unknown ids, methods and paths', async () => {
   assert.equal(res.headers.get('allow'), 'GET, HEAD');
   await expectError(fetch(`${server.url}/api/nothing`), 404, 'ERR_NOT_FOUND');
 });
+
+// Issue 16 item 12: hostile list parameters and nesting answer 200/400, never 500.
+test('list parameters out of range are clamped, not answered 500', async () => {
+  const cases = [
+    ['offset=100000000000000000000', 50, Number.MAX_SAFE_INTEGER],
+    ['offset=1e20', 50, Number.MAX_SAFE_INTEGER],
+    ['offset=-5', 50, 0],
+    ['offset=banana', 50, 0],
+    ['limit=1e20&offset=2.9', 200, 2],
+    ['limit=0', 1, 0],
+  ];
+  for (const [query, limit, offset] of cases) {
+    const res = await fetch(`${base}?${query}`);
+    const body = await res.json();
+    assert.equal(res.status, 200, `${query}: ${JSON.stringify(body)}`);
+    assert.equal(body.limit, limit, query);
+    assert.equal(body.offset, offset, query);
+    assert.ok(Array.isArray(body.profiles));
+  }
+});
+
+test('a body nested deeper than maxJsonDepth is refused with ERR_JSON_DEPTH (400)', async () => {
+  const withFit = (fitJson) => JSON.stringify({ ...photoBody(), face: { ...makeFace(), fit: '@FIT@' } }).replace('"@FIT@"', fitJson);
+  const t0 = performance.now();
+  await expectError(fetch(base, json(withFit(`${'{"a":'.repeat(100000)}1${'}'.repeat(100000)}`))), 400, 'ERR_JSON_DEPTH', /nested deeper/);
+  await expectError(fetch(base, json(withFit(`${'['.repeat(100000)}${']'.repeat(100000)}`))), 400, 'ERR_JSON_DEPTH');
+  assert.ok(performance.now() - t0 < 5000, 'refused quickly');
+  // body (level 1) > face (2) > fit, 30 nested objects (levels 3..32): still accepted; 31: refused
+  const res = await fetch(base, json(withFit(`${'{"a":'.repeat(30)}1${'}'.repeat(30)}`)));
+  assert.equal(res.status, 201);
+  await expectError(fetch(base, json(withFit(`${'{"a":'.repeat(31)}1${'}'.repeat(31)}`))), 400, 'ERR_JSON_DEPTH');
+});

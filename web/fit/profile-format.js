@@ -22,6 +22,7 @@ export const DEFAULT_PROFILE_LIMITS = Object.freeze({
   maxNameChars: 32,
   maxCustomBytes: 32 * 1024, // each of expressions / balloon / speaker, as JSON text
   maxCustomDepth: 8,
+  maxJsonDepth: 32, // levels of arrays and objects in a request body (the body itself is level 1)
   maxListLimit: 200,
 });
 
@@ -43,6 +44,7 @@ export const PROFILE_ERRORS = Object.freeze({
   ERR_CONTENT_TYPE: { status: 415, message: 'request body must be application/json' },
   ERR_BODY_TOO_LARGE: { status: 413, message: 'request body is larger than the limit' },
   ERR_JSON: { status: 400, message: 'request body is not valid JSON' },
+  ERR_JSON_DEPTH: { status: 400, message: 'request body is nested deeper than the limit' },
   ERR_FIELD: { status: 400, message: 'unknown or malformed field' },
   ERR_NAME: { status: 400, message: 'name must be 1..32 characters, no control characters' },
   ERR_AVATAR: { status: 400, message: 'avatar must be {kind: "photo"} or {kind: "cartoon", style}' },
