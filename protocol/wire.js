@@ -101,10 +101,18 @@ export const DEFAULT_LIMITS = Object.freeze({
   farMouthDivisor: 3,
   /** A connection lost without a close frame keeps its seat (id, position, emotion) this long. */
   resumeGraceMs: 15000,
-  /** Concurrent WebSocket connections from one address. */
+  /** Concurrent WebSocket connections from one address (IPv6: one /64); counted until the socket closes. */
   maxConnectionsPerAddress: 64,
-  /** New WebSocket connections per minute from one address (token bucket). */
+  /** New WebSocket connections per minute from one address (token bucket, remembered until refilled). */
   maxConnectsPerMinute: 240,
+  /** Wrong passcodes one address may try at once (then passcodeTriesPerMinutePerAddress) → ERR_PASSCODE_BACKOFF. */
+  passcodeTriesBurstPerAddress: 5,
+  /** Wrong passcodes per minute from one address once its burst is spent. */
+  passcodeTriesPerMinutePerAddress: 3,
+  /** Wrong passcodes one room takes at once, from all addresses together (then passcodeTriesPerMinutePerRoom). */
+  passcodeTriesBurstPerRoom: 20,
+  /** Wrong passcodes per minute for one room once its burst is spent. */
+  passcodeTriesPerMinutePerRoom: 10,
   /** Origins allowed to open the WebSocket; null = the page's own origin (Origin host = Host). */
   allowedOrigins: null,
   /** Test switch: fraction of AUDIO packets the server drops on purpose (0 in production). */
@@ -135,6 +143,7 @@ export const ErrorCode = Object.freeze({
   ERR_DIRECTION: { id: 16, status: 4016, text: 'message type may not be sent by a client' },
   ERR_PASSCODE: { id: 17, status: 4017, text: 'this room is private and the passcode does not match' },
   ERR_MEDIA_TOKEN: { id: 18, status: 4018, text: 'MEDIA_ATTACH names no joined session, or the connection has already joined or attached' },
+  ERR_PASSCODE_BACKOFF: { id: 19, status: 4019, text: 'too many wrong passcodes from this address or for this room; try again later' },
 });
 
 /** Error code name by numeric id. */

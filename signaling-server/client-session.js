@@ -30,14 +30,18 @@ export class ClientSession {
    * @param {import('./room.js').RoomRegistry} opts.rooms
    * @param {object} opts.stats shared counters
    * @param {(msg: string) => void} opts.log
+   * @param {import('./admission.js').Admission} [opts.admission] passcode back-off (none: no back-off)
+   * @param {string} [opts.address] the client's remote address
    */
-  constructor({ ws, id, limits, rooms, stats, log }) {
+  constructor({ ws, id, limits, rooms, stats, log, admission = null, address = '?' }) {
     this.ws = ws;
     this.id = id;
     this.limits = limits;
     this.rooms = rooms;
     this.stats = stats;
     this.log = log;
+    this.admission = admission;
+    this.address = address;
     /** @type {import('./room.js').Room|null} */
     this.room = null;
     this.name = '';
@@ -212,7 +216,16 @@ export class ClientSession {
     const room = held ? held.room : this.rooms.getOrCreate(j.room);
     if (!held) {
       if (room.size === 0) room.setPasscode(j.passcode);
+      if (room.passcodeHash && this.admission) {
+        // Checked before the passcode is: a guess during the back-off is not even compared.
+        const waitMs = this.admission.passcodeWaitMs(this.address, room.name);
+        if (waitMs > 0) {
+          this.rooms.releaseIfEmpty(room);
+          throw new ProtocolError('ERR_PASSCODE_BACKOFF', `room ${room.name}: try again in ${Math.ceil(waitMs / 1000)} s`);
+        }
+      }
       if (!room.admits(j.passcode)) {
+        this.admission?.passcodeFailed(this.address, room.name);
         this.rooms.releaseIfEmpty(room);
         throw new ProtocolError('ERR_PASSCODE', `room ${room.name}`);
       }

@@ -2,7 +2,7 @@ import http from 'node:http';
 import { WebSocketServer } from 'ws';
 import { DEFAULT_LIMITS } from '../protocol/wire.js';
 import { ClientSession } from './client-session.js';
-import { TokenBucket } from './rate-limiter.js';
+import { Admission } from './admission.js';
 import { createNatsBridge } from './cluster/nats-bridge.js';
 import { randomInt } from 'node:crypto';
 import { RoomRegistry } from './room.js';
@@ -112,8 +112,7 @@ export async function createServer({
 
   // Pages served by the other relays of the cluster may connect here when their relay is gone.
   const siblingOrigins = relayOrigins.length ? relayOrigins.map((o) => o.replace(/^ws/, 'http')) : null;
-  /** Open connections and connection-rate buckets per remote address. */
-  const perAddress = new Map();
+  const admission = new Admission(lim);
   const refuse = (socket, status, text) => {
     stats.refusedUpgrades[status] = (stats.refusedUpgrades[status] ?? 0) + 1;
     socket.end(`HTTP/1.1 ${status} ${text}\r\nContent-Type: text/plain\r\nConnection: close\r\n\r\n${text}`);
@@ -124,22 +123,11 @@ export async function createServer({
     if (!url) return refuse(socket, 400, 'Bad Request: bad request target');
     if (url.pathname !== WS_PATH) return refuse(socket, 404, 'Not Found');
     if (!originAllowed(req.headers.origin, req.headers.host, lim.allowedOrigins, siblingOrigins)) return refuse(socket, 403, 'Forbidden: origin not allowed');
-    const address = req.socket.remoteAddress ?? '?';
-    let entry = perAddress.get(address);
-    if (!entry) {
-      entry = { open: 0, bucket: new TokenBucket(lim.maxConnectsPerMinute / 60, lim.maxConnectsPerMinute) };
-      perAddress.set(address, entry);
-    }
-    if (entry.open >= lim.maxConnectionsPerAddress) return refuse(socket, 429, 'Too Many Requests: too many connections from this address');
-    if (!entry.bucket.take()) return refuse(socket, 429, 'Too Many Requests: connecting too often from this address');
-    entry.open++;
-    wss.handleUpgrade(req, socket, head, (ws) => {
-      ws.once('close', () => {
-        entry.open--;
-        if (entry.open === 0 && entry.bucket.tokens >= entry.bucket.burst - 1) perAddress.delete(address);
-      });
-      wss.emit('connection', ws, req);
-    });
+    const refusal = admission.admitUpgrade(socket);
+    if (refusal) return refuse(socket, refusal.status, refusal.text);
+    // A bad handshake (say, no Sec-WebSocket-Key) is answered 400 by ws and never calls back; the
+    // slot taken above goes with the socket.
+    wss.handleUpgrade(req, socket, head, (ws) => wss.emit('connection', ws, req));
   }
 
   httpServer.on('upgrade', (req, socket, head) => {
@@ -153,8 +141,8 @@ export async function createServer({
     }
   });
 
-  wss.on('connection', (ws) => {
-    const session = new ClientSession({ ws, id: nextId++, limits: lim, rooms, stats, log });
+  wss.on('connection', (ws, req) => {
+    const session = new ClientSession({ ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: req.socket.remoteAddress });
     sessions.add(session);
     stats.connections++;
     ws.on('message', (data, isBinary) => session.onFrame(data, isBinary));
@@ -194,6 +182,7 @@ export async function createServer({
     url: `http://localhost:${actualPort}`,
     rooms,
     api,
+    admission,
     relayId,
     stats,
     limits: lim,

@@ -6,7 +6,9 @@ import {
 } from '../../protocol/wire.js';
 
 /** Close codes after which reconnecting cannot help: the same JOIN would fail the same way. */
-const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_VERSION', 'ERR_PASSCODE']);
+const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_VERSION', 'ERR_PASSCODE',
+  // retrying on its own would only lengthen the back-off: the user tries again when they choose
+  'ERR_PASSCODE_BACKOFF']);
 
 /**
  * The client end of the relay: joins a room, sends this user's state and expression, and emits
