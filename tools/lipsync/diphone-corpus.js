@@ -53,6 +53,19 @@ export const CHILD_PITCH_SETS = Object.freeze(
   DIPHONE_VOICES.map((v) => Object.freeze({ ...v, dir: `${v.voice}-child`, words: 150, seed: 3, pitch: CHILD_PITCH_HZ })),
 );
 
+/** Where {@link ENROL_SETS} are written: the training speakers' own enrolments. */
+export const ENROL_DIR = path.join(ROOT, 'var/voice-train/enrol');
+
+/**
+ * Each training voice's enrolment, as a user records it in Voice setup: a, i, u, e, o each held
+ * (Festival's durations stretched 5 times: 0.4-0.7 s of steady vowel). The speaker model learns
+ * from them how a sustained vowel differs from the same vowel inside words
+ * (tools/lipsync/speaker-model.js).
+ */
+export const ENROL_SETS = Object.freeze(
+  DIPHONE_VOICES.map((v) => Object.freeze({ ...v, list: Object.freeze(['a', 'i', 'u', 'e', 'o']), stretch: 5 })),
+);
+
 const CONSONANTS = ['p', 'b', 'm', 't', 'd', 'n', 'k', 'g', 'l', 'r', 's', 'v'];
 const VOWELS = ['a', 'i', 'u', 'e', 'o'];
 
@@ -135,7 +148,8 @@ export function parseSegs(text) {
  *   `voices`: entries of DIPHONE_VOICES to make (default all). An entry may also name its own
  *   `dir` (default its voice), `words` and `seed`, and a `pitch` range `{lo, hi}` in Hz: each
  *   word's syllables then fall from a pitch drawn in that range to 0.9 times it, instead of the
- *   voice's own intonation (the same speaker's vowels at a child's pitch).
+ *   voice's own intonation (the same speaker's vowels at a child's pitch); `list`, its own words
+ *   instead of the drawn list, and `stretch`, one duration stretch for all of them.
  * @returns {{dir: string, voices: {voice: string, words: number, seconds: number}[]}}
  */
 export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = false, voices = DIPHONE_VOICES } = {}) {
@@ -145,8 +159,8 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
   mkdirSync(out, { recursive: true });
   const manifest = { source: 'Festival diphone voices (Debian festvox-*), see docs/sources.md', seed, voices: [] };
   for (const v of voices) {
-    const list = wordList(v.words ?? words, v.seed ?? seed);
-    const key = JSON.stringify(v.pitch ? { words: list, pitch: v.pitch, version: 1 } : { words: list, version: 1 });
+    const list = v.list ?? wordList(v.words ?? words, v.seed ?? seed);
+    const key = JSON.stringify({ words: list, ...(v.pitch && { pitch: v.pitch }), ...(v.stretch && { stretch: v.stretch }), version: 1 });
     const dir = path.join(out, v.dir ?? v.voice);
     const stamp = path.join(dir, 'stamp.json');
     if (existsSync(stamp) && readFileSync(stamp, 'utf8') === key) {
@@ -157,7 +171,7 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
     rmSync(dir, { recursive: true, force: true });
     mkdirSync(dir, { recursive: true });
     const r = seededRandom((v.seed ?? seed) * 7919 + v.voice.length);
-    const stretch = list.map(() => 0.9 + 0.8 * r());
+    const stretch = list.map(() => v.stretch ?? 0.9 + 0.8 * r());
     const f0 = v.pitch && list.map(() => v.pitch.lo + (v.pitch.hi - v.pitch.lo) * r());
     if (!quiet) process.stderr.write(`[diphone] ${v.dir ?? v.voice} (${v.speaker}${v.pitch ? `, pitch ${v.pitch.lo}-${v.pitch.hi} Hz` : ''}): ${list.length} words…\n`);
     // One Festival process per 40 words: a long run of utterances in one process can crash it.

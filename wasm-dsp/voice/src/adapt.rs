@@ -43,6 +43,8 @@ pub struct Enrolment {
     last_voiced: Option<u64>,
     segment: u32,
     auto: bool,
+    /// Frames per 32 ms (2 at the speaker model's 16 ms hop): the frame-count rules scale by it.
+    scale: usize,
     /// Result of the last [`finish`], laid out as described at [`RESULT_HEAD`].
     pub result: Vec<f32>,
 }
@@ -55,12 +57,18 @@ impl Default for Enrolment {
             last_voiced: None,
             segment: 0,
             auto: false,
+            scale: 1,
             result: Vec::new(),
         }
     }
 }
 
 impl Enrolment {
+    /// Sets the frames per 32 ms (1 or 2) that the segment and trimming rules count in.
+    pub fn set_scale(&mut self, scale: usize) {
+        self.scale = scale.max(1);
+    }
+
     /// Starts capturing: `vowel` 0..=4 captures frames for that vowel (dropping earlier frames of it,
     /// so a vowel can be retried); -2 captures one recording of all five vowels separated by silence
     /// (segmented automatically; clears everything); -1 stops capturing.
@@ -108,7 +116,7 @@ impl Enrolment {
             Mode::Vowel(v) => v as u32,
             _ => {
                 if let Some(last) = self.last_voiced {
-                    if index - last > SEGMENT_GAP_FRAMES {
+                    if index - last > SEGMENT_GAP_FRAMES * self.scale as u64 {
                         self.segment += 1;
                     }
                 }
@@ -135,7 +143,7 @@ impl Enrolment {
                     j += 1;
                 }
                 let run = (i, j - i);
-                if run.1 >= 3 {
+                if run.1 >= 3 * self.scale {
                     found += 1;
                     // Insert into the five longest kept so far (earlier wins ties).
                     let mut k = 5;
@@ -177,11 +185,12 @@ impl Enrolment {
             }
         }
         for (v, c) in chosen.iter_mut().enumerate() {
-            if c.1 >= 8 {
-                *c = (c.0 + 2, c.1 - 4);
+            let k = self.scale;
+            if c.1 >= 8 * k {
+                *c = (c.0 + 2 * k, c.1 - 4 * k);
             }
-            if c.1 < MIN_ENROL_FRAMES {
-                return Err(VoiceError::EnrolFrames.with_detail(MIN_ENROL_FRAMES as u32, v as u32));
+            if c.1 < MIN_ENROL_FRAMES * k {
+                return Err(VoiceError::EnrolFrames.with_detail((MIN_ENROL_FRAMES * k) as u32, v as u32));
             }
         }
         Ok(chosen)
@@ -263,6 +272,33 @@ fn vowel_grad(
 #[inline(never)]
 fn mean_rms(mse: &[f32; 5]) -> f32 {
     sqrtf((mse[0] + mse[1] + mse[2] + mse[3] + mse[4]) / 5.0)
+}
+
+/// Ends enrolment with the speaker model: the five vowels' frames become the speaker's
+/// Gaussians (refused with `ERR_ENROL_CONFUSED` when two are not separable). `enrol.result`:
+/// [0] 0 (one model), [1] the smallest separation, [2..7] each vowel's separation from its
+/// nearest other (pooled standard deviations), [7..12] frames per vowel, [12..17] share of each
+/// vowel's frames nearest its own mean, [17] 0.
+pub fn finish_speaker(an: &mut Analyzer) -> Result<usize, VoiceError> {
+    let ranges = an.enrol.vowels()?;
+    let (model, _) = an.speaker().ok_or(VoiceError::NoWeights)?;
+    let mut cep: [Vec<Cep>; 5] = Default::default();
+    for v in 0..5 {
+        let (a, n) = ranges[v];
+        cep[v] = an.enrol.frames[a..a + n].iter().map(|c| c.cep).collect();
+    }
+    let refs: [&[Cep]; 5] = core::array::from_fn(|v| cep[v].as_slice());
+    let (e, stats) = crate::speaker::enrol(model, refs)?;
+    let mut result = alloc::vec![0.0f32; RESULT_HEAD];
+    result[1] = stats.iter().map(|s| s.0).fold(f32::INFINITY, f32::min);
+    for v in 0..5 {
+        result[2 + v] = stats[v].0;
+        result[7 + v] = ranges[v].1 as f32;
+        result[12 + v] = stats[v].1;
+    }
+    an.enrol.result = result;
+    an.set_speaker_enrol(Some(e));
+    Ok(0)
 }
 
 /// Ends enrolment: picks the best stored set for the captured vowels, sets the speaker mean to the

@@ -8,6 +8,7 @@ use crate::frontend::{Features, FrontEnd};
 use crate::mathf::db10;
 use crate::mlp::Net;
 use crate::resample::Resampler;
+use crate::speaker::{RingFrame, SpeakerModel, SpeakerState, CONTEXT, HOP as SPEAKER_HOP};
 use crate::vad::{Gate, SOFT_WIDTH_DB};
 use crate::weights::Bank;
 use alloc::vec;
@@ -52,6 +53,11 @@ pub struct Analyzer {
     resampler: Resampler,
     frontend: FrontEnd,
     bank: Option<Bank>,
+    /// The speaker model (weights v2) and its state; when set it replaces the bank's network.
+    speaker: Option<(SpeakerModel, SpeakerState)>,
+    /// Features and window end of the frames still in the speaker model's context ring, by
+    /// frame number modulo the ring size.
+    pending: [(Features, u64, f32); CONTEXT + 1],
     active: Net,
     active_index: usize,
     speaker_mean: [f32; CEPSTRUM_LEN],
@@ -101,6 +107,16 @@ impl Analyzer {
             resampler,
             frontend: FrontEnd::new(hop),
             bank: None,
+            speaker: None,
+            pending: [(
+                Features {
+                    cepstrum: [0.0; CEPSTRUM_LEN],
+                    rms: 0.0,
+                    level_db: -120.0,
+                },
+                0,
+                0.0,
+            ); CONTEXT + 1],
             active: Net::zeroed(""),
             active_index: 0,
             speaker_mean: [0.0; CEPSTRUM_LEN],
@@ -124,8 +140,9 @@ impl Analyzer {
         })
     }
 
-    /// Installs a weights bank and selects set 0.
+    /// Installs a weights bank (the paper's network) and selects set 0.
     pub fn load(&mut self, bank: Bank) {
+        self.speaker = None;
         self.bank = Some(bank);
         // Set 0 always exists (the parser rejects empty banks).
         let _ = self.select(0);
@@ -134,6 +151,44 @@ impl Analyzer {
     /// The loaded bank, if any.
     pub fn bank(&self) -> Option<&Bank> {
         self.bank.as_ref()
+    }
+
+    /// Installs a speaker model: frames then come every 16 ms (its hop) without onset frames,
+    /// and each is decided two frames later (its look-ahead). Clears the signal history.
+    pub fn load_speaker(&mut self, model: SpeakerModel) {
+        if self.frontend.hop() != SPEAKER_HOP {
+            self.frontend = FrontEnd::new(SPEAKER_HOP);
+        }
+        self.enrol.set_scale(FRAME_LEN / SPEAKER_HOP);
+        let state = SpeakerState::new(&model);
+        self.bank = None;
+        self.speaker = Some((model, state));
+        self.reset();
+    }
+
+    /// The speaker model and its state, if one is loaded.
+    pub fn speaker(&self) -> Option<&(SpeakerModel, SpeakerState)> {
+        self.speaker.as_ref()
+    }
+
+    /// Replaces the speaker model's enrolment (None: back to no enrolment) and restarts its state.
+    pub fn set_speaker_enrol(&mut self, e: Option<crate::speaker::SpeakerEnrol>) {
+        if let Some((m, st)) = &mut self.speaker {
+            let (rate, smoothing) = (st.mean_rate, st.smoothing);
+            m.enrol = e;
+            *st = SpeakerState::new(m);
+            st.mean_rate = rate;
+            st.smoothing = smoothing;
+        }
+    }
+
+    /// Key shapes a i u e o closed of whatever is loaded.
+    pub fn keys(&self) -> Option<&[[f32; MOUTH_LEN]; KEY_COUNT]> {
+        match (&self.speaker, &self.bank) {
+            (Some((m, _)), _) => Some(&m.keys),
+            (None, Some(b)) => Some(&b.keys),
+            _ => None,
+        }
     }
 
     /// Selects weight set `index` and takes its stored cepstral mean as the speaker mean.
@@ -174,7 +229,10 @@ impl Analyzer {
 
     /// Current speaker cepstral mean.
     pub fn speaker_mean(&self) -> &[f32; CEPSTRUM_LEN] {
-        &self.speaker_mean
+        match &self.speaker {
+            Some((_, st)) => &st.mean,
+            None => &self.speaker_mean,
+        }
     }
 
     /// Sets the smoothing coefficient (clamped to 0.05..=1; 1 disables smoothing).
@@ -184,6 +242,13 @@ impl Analyzer {
         } else {
             SMOOTHING_DEFAULT
         };
+        if let Some((m, st)) = &mut self.speaker {
+            st.smoothing = if alpha.is_finite() {
+                alpha.clamp(0.05, 1.0)
+            } else {
+                m.scalars[crate::speaker::S_SMOOTHING]
+            };
+        }
     }
 
     /// Sets the running cepstral-mean rate per voiced frame (0 freezes the mean; clamped to 0..=0.5).
@@ -193,6 +258,9 @@ impl Analyzer {
         } else {
             MEAN_RATE_DEFAULT
         };
+        if let Some((_, st)) = &mut self.speaker {
+            st.mean_rate = self.mean_rate;
+        }
     }
 
     /// Sets how many voiced frames the current speaker mean stands for (e.g. 300 after loading
@@ -201,6 +269,9 @@ impl Analyzer {
         if frames.is_finite() {
             self.mean_prior = frames.clamp(1.0, 1.0e6);
             self.mean_count = self.mean_prior;
+            if let Some((_, st)) = &mut self.speaker {
+                st.set_mean_weight(frames);
+            }
         }
     }
 
@@ -222,6 +293,13 @@ impl Analyzer {
         self.frames_total = 0;
         self.speaker_mean = self.active.in_mean;
         self.mean_count = self.mean_prior;
+        if let Some((m, st)) = &mut self.speaker {
+            let (rate, smoothing, prior) = (st.mean_rate, st.smoothing, st.mean_prior);
+            *st = SpeakerState::new(m);
+            st.mean_rate = rate;
+            st.smoothing = smoothing;
+            st.set_mean_weight(prior);
+        }
     }
 
     /// Analyses a block of input samples (at most [`MAX_BLOCK`]). Each completed frame is
@@ -230,6 +308,10 @@ impl Analyzer {
         frames.clear();
         if input.len() > MAX_BLOCK {
             return Err(VoiceError::BlockTooLarge.with_detail(MAX_BLOCK as u32, input.len() as u32));
+        }
+        if self.speaker.is_some() {
+            self.push_speaker(input, frames);
+            return Ok(frames.len());
         }
         let keys = match &self.bank {
             Some(b) => b.keys,
@@ -274,6 +356,46 @@ impl Analyzer {
         }
         self.resampled = resampled;
         Ok(frames.len())
+    }
+
+    /// The speaker model's path: every scheduled frame goes through the gate and into the
+    /// context ring; the frame two hops back comes out decided.
+    fn push_speaker(&mut self, input: &[f32], frames: &mut Vec<Frame>) {
+        self.resampled.clear();
+        self.resampler.process(input, &mut self.resampled);
+        let resampled = core::mem::take(&mut self.resampled);
+        const SLOTS: u64 = CONTEXT as u64 + 1;
+        for piece in resampled.chunks(SPEAKER_HOP) {
+            // A piece of at most one hop completes at most one frame.
+            let mut done = None;
+            self.frontend.process(piece, |f, end| done = Some((*f, end)));
+            let Some((f, end)) = done else { continue };
+            let gate = self.gate.update(f.level_db);
+            self.enrol.capture(self.frames_total, &f.cepstrum, gate);
+            let tag = self.frames_total;
+            self.pending[(tag % SLOTS) as usize] = (f, end, gate);
+            self.frames_total += 1;
+            let (m, st) = self.speaker.as_mut().expect("speaker model loaded");
+            if let Some(d) = st.push(
+                m,
+                RingFrame {
+                    cep: f.cepstrum,
+                    gate,
+                    tag,
+                },
+            ) {
+                let (cf, cend, cgate) = self.pending[(d.tag % SLOTS) as usize];
+                frames.push(Frame {
+                    features: cf,
+                    gate: cgate,
+                    mouth: d.mouth,
+                    vowel: d.vowel,
+                    end: cend,
+                    onset: false,
+                });
+            }
+        }
+        self.resampled = resampled;
     }
 
     /// Like [`Analyzer::push`] on `self.input[..n]`, writing [`RECORD_LEN`]-float records into

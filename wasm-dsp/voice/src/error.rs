@@ -35,6 +35,8 @@ pub enum VoiceError {
     WeightsNonFinite = -16,
     /// Set count is 0 or above 255.
     WeightsCount = -17,
+    /// Speaker-model classes, cepstra, context, hop, LPC order or frame length differ from this build.
+    SpeakerShape = -18,
     /// No weights have been loaded.
     NoWeights = -20,
     /// Weight-set index out of range.
@@ -45,6 +47,8 @@ pub enum VoiceError {
     EnrolFrames = -31,
     /// Vowel index must be 0..=4 (a, i, u, e, o) or -1.
     VowelIndex = -32,
+    /// The five enrolment vowels are not separable (detail: the vowel to redo, the one it resembles).
+    EnrolConfused = -33,
     /// Output buffer too small.
     BufferTooSmall = -40,
 }
@@ -71,7 +75,7 @@ impl VoiceError {
             VoiceError::BadPointer => "ERR_BAD_POINTER: null pointer or impossible length",
             VoiceError::WeightsTooShort => "ERR_WEIGHTS_TOO_SHORT: shorter than the 20-byte header",
             VoiceError::WeightsMagic => "ERR_WEIGHTS_MAGIC: weights must start with 'VOXW'",
-            VoiceError::WeightsVersion => "ERR_WEIGHTS_VERSION: only weights format version 1 is supported",
+            VoiceError::WeightsVersion => "ERR_WEIGHTS_VERSION: only weights format versions 1 (paper network) and 2 (speaker model) are supported",
             VoiceError::WeightsShape => {
                 "ERR_WEIGHTS_SHAPE: expected 20 inputs, 20 hidden, 13 outputs, 6 keys, LPC order 16, frame 512"
             }
@@ -79,11 +83,17 @@ impl VoiceError {
             VoiceError::WeightsChecksum => "ERR_WEIGHTS_CHECKSUM: CRC-32 trailer does not match the content",
             VoiceError::WeightsNonFinite => "ERR_WEIGHTS_NON_FINITE: a weight is NaN or infinite",
             VoiceError::WeightsCount => "ERR_WEIGHTS_COUNT: set count must be 1..=255",
+            VoiceError::SpeakerShape => {
+                "ERR_SPEAKER_SHAPE: expected 8 classes, 20 cepstra, 5 frames of context, hop 256, LPC order 16, frame 512"
+            }
             VoiceError::NoWeights => "ERR_NO_WEIGHTS: load weights before analysing",
             VoiceError::SetIndex => "ERR_SET_INDEX: weight-set index out of range",
             VoiceError::EnrolSegments => "ERR_ENROL_SEGMENTS: expected 5 voiced segments (a i u e o)",
             VoiceError::EnrolFrames => "ERR_ENROL_FRAMES: each vowel needs at least 4 voiced frames",
             VoiceError::VowelIndex => "ERR_VOWEL_INDEX: vowel must be 0..=4 (a i u e o) or -1",
+            VoiceError::EnrolConfused => {
+                "ERR_ENROL_CONFUSED: two enrolment vowels sound alike: redo the vowel named first"
+            }
             VoiceError::BufferTooSmall => "ERR_BUFFER_TOO_SMALL: output buffer too small",
         }
     }
@@ -114,11 +124,13 @@ impl VoiceError {
             WeightsChecksum,
             WeightsNonFinite,
             WeightsCount,
+            SpeakerShape,
             NoWeights,
             SetIndex,
             EnrolSegments,
             EnrolFrames,
             VowelIndex,
+            EnrolConfused,
             BufferTooSmall,
         ]
         .into_iter()

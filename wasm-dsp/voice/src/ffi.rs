@@ -15,6 +15,7 @@ use crate::adapt;
 use crate::analyzer::Analyzer;
 use crate::consts::*;
 use crate::error::{last_detail, VoiceError};
+use crate::speaker::SpeakerModel;
 use crate::weights::{Bank, KEYS_LEN};
 
 /// Most analyzers alive at once.
@@ -101,6 +102,10 @@ pub extern "C" fn voice_constant(id: i32) -> i32 {
         11 => crate::weights::VERSION as usize,
         12 => MAX_INSTANCES,
         13 => adapt::RESULT_HEAD,
+        14 => crate::speaker::VERSION as usize,
+        15 => crate::speaker::CLASSES,
+        16 => crate::speaker::CONTEXT,
+        17 => crate::speaker::HOP,
         _ => return -1,
     };
     v as i32
@@ -193,6 +198,11 @@ pub unsafe extern "C" fn voice_load_weights(h: i32, ptr: *const u8, len: usize) 
         core::slice::from_raw_parts(ptr, len)
     };
     code(with(h, |s| {
+        // Version 2 is the speaker model; version 1 (and anything else, for its errors) the bank.
+        if data.len() >= 6 && data[4..6] == crate::speaker::VERSION.to_le_bytes() {
+            s.an.load_speaker(SpeakerModel::parse(data)?);
+            return Ok(1);
+        }
         let bank = Bank::parse(data)?;
         let n = bank.sets.len();
         s.an.load(bank);
@@ -200,13 +210,29 @@ pub unsafe extern "C" fn voice_load_weights(h: i32, ptr: *const u8, len: usize) 
     }))
 }
 
+/// Format version of the loaded weights: 1 (the paper's network) or 2 (the speaker model).
+#[no_mangle]
+pub extern "C" fn voice_model_version(h: i32) -> i32 {
+    code(with(h, |s| match (s.an.speaker(), s.an.bank()) {
+        (Some(_), _) => Ok(crate::speaker::VERSION as usize),
+        (None, Some(_)) => Ok(crate::weights::VERSION as usize),
+        _ => Err(VoiceError::NoWeights),
+    }))
+}
+
+/// Whether the loaded speaker model holds an enrolment (1) or not (0); 0 for the paper's network.
+#[no_mangle]
+pub extern "C" fn voice_enrolled(h: i32) -> i32 {
+    code(with(h, |s| Ok(s.an.speaker().is_some_and(|(m, _)| m.enrol.is_some()) as usize)))
+}
+
 /// Number of loaded weight sets.
 #[no_mangle]
 pub extern "C" fn voice_set_count(h: i32) -> i32 {
-    code(with(h, |s| {
-        s.an.bank()
-            .map(|b| b.sets.len())
-            .ok_or(VoiceError::NoWeights)
+    code(with(h, |s| match (s.an.speaker(), s.an.bank()) {
+        (Some(_), _) => Ok(1),
+        (None, Some(b)) => Ok(b.sets.len()),
+        _ => Err(VoiceError::NoWeights),
     }))
 }
 
@@ -216,6 +242,10 @@ pub extern "C" fn voice_select(h: i32, index: i32) -> i32 {
     code(with(h, |s| {
         if index < 0 {
             return Err(VoiceError::SetIndex);
+        }
+        if s.an.speaker().is_some() {
+            // One model: set 0 is it, its enrolment kept.
+            return if index == 0 { Ok(0) } else { Err(VoiceError::SetIndex.with_detail(1, index as u32)) };
         }
         s.an.select(index as usize).map(|_| index as usize)
     }))
@@ -231,6 +261,9 @@ pub extern "C" fn voice_active_index(h: i32) -> i32 {
 #[no_mangle]
 pub extern "C" fn voice_label_ptr(h: i32, index: i32) -> *const u8 {
     with(h, |s| {
+        if let Some((m, _)) = s.an.speaker() {
+            return if index == 0 { Ok(m.label.as_ptr()) } else { Err(VoiceError::SetIndex) };
+        }
         let b = s.an.bank().ok_or(VoiceError::NoWeights)?;
         b.sets
             .get(index as usize)
@@ -244,8 +277,8 @@ pub extern "C" fn voice_label_ptr(h: i32, index: i32) -> *const u8 {
 #[no_mangle]
 pub extern "C" fn voice_keys_ptr(h: i32) -> *const f32 {
     with(h, |s| {
-        s.an.bank()
-            .map(|b| b.keys.as_ptr() as *const f32)
+        s.an.keys()
+            .map(|k| k.as_ptr() as *const f32)
             .ok_or(VoiceError::NoWeights)
     })
     .unwrap_or(core::ptr::null())
@@ -348,6 +381,9 @@ pub extern "C" fn voice_enroll_count(h: i32, vowel: i32) -> i32 {
 #[no_mangle]
 pub extern "C" fn voice_enroll_finish(h: i32, finetune_steps: u32) -> i32 {
     code(with(h, |s| {
+        if s.an.speaker().is_some() {
+            return adapt::finish_speaker(&mut s.an);
+        }
         adapt::finish(&mut s.an, finetune_steps.min(10_000))
     }))
 }
@@ -369,6 +405,11 @@ pub extern "C" fn voice_enroll_result_len(h: i32) -> i32 {
 #[no_mangle]
 pub extern "C" fn voice_export_active(h: i32) -> i32 {
     code(with(h, |s| {
+        if let Some((m, _)) = s.an.speaker() {
+            // The model with the speaker's enrolment (if any): a profile.
+            s.export = m.to_bytes();
+            return Ok(s.export.len());
+        }
         let keys = s.an.bank().ok_or(VoiceError::NoWeights)?.keys;
         let mut net = s.an.active().clone();
         net.in_mean = *s.an.speaker_mean();

@@ -26,6 +26,7 @@ pub mod mathf;
 pub mod mlp;
 pub mod resample;
 pub mod simd;
+pub mod speaker;
 pub mod vad;
 #[cfg(target_arch = "wasm32")]
 mod wasm_rt;

@@ -1,0 +1,89 @@
+#!/usr/bin/env node
+/**
+ * Development loop for the speaker model (tools/lipsync/speaker-model.js): trains it on the
+ * Festival diphone voices and scores the reference decoder on DEVELOPMENT voices only (the
+ * MBROLA development half and the KLettres development voices). Every design choice of the
+ * model was made with this script; the evaluation half is scored only by `npm run eval:lipsync`.
+ * Usage: node bench/voice/speaker-dev.js ['{"train":{...},"decoder":{...}}' ...]  (one JSON
+ * configuration per argument; none = the defaults)
+ * @module bench/voice/speaker-dev
+ */
+import { existsSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
+import { serialize, deserialize } from 'node:v8';
+import path from 'node:path';
+import { DEFAULT_DIR, DIPHONE_VOICES, ENROL_DIR } from '../../tools/lipsync/diphone-corpus.js';
+import { loadKeyShapes } from '../../tools/lipsync/analysis.js';
+import { analyse, decodeFrames, enrol, loadSpeaker, train } from '../../tools/lipsync/speaker-model.js';
+import { segmentEnrolment } from '../../tools/lipsync/speaker-enrol.js';
+import { REAL_DEV_VOICES, klettresHeldOut } from './corpora.js';
+import { frameLabels } from './eval.js';
+
+const configs = process.argv.slice(2).map((a) => JSON.parse(a));
+if (!configs.length) configs.push({});
+const VOWELS = ['a', 'i', 'u', 'e', 'o'];
+const CACHE = path.join(DEFAULT_DIR, '..', 'speaker-dev-cache.v8');
+
+const t0 = Date.now();
+let cache = existsSync(CACHE) ? deserialize(readFileSync(CACHE)) : null;
+if (!cache) {
+  const speakers = DIPHONE_VOICES.map((v) => loadSpeaker(path.join(DEFAULT_DIR, v.voice), path.join(ENROL_DIR, v.voice)));
+  let items = klettresHeldOut(REAL_DEV_VOICES).map((it) => ({ ...it, kind: 'spans' }));
+  try {
+    const { mbrolaCorpus } = await import('./mbrola.js');
+    items = items.concat(mbrolaCorpus({ split: 'dev', quiet: true }).map((it) => ({ ...it, kind: 'phones' })));
+  } catch (e) {
+    process.stderr.write(`[dev] no MBROLA development half: ${e.message}\n`);
+  }
+  items = items.map((it) => ({
+    name: it.name, rateHz: it.rateHz, kind: it.kind, spans: it.spans, phones: it.phones,
+    enrolFrames: it.enroll ? analyse(it.enroll, it.rateHz) : null, testFrames: analyse(it.test, it.rateHz),
+  }));
+  cache = { speakers, items };
+  mkdirSync(path.dirname(CACHE), { recursive: true });
+  writeFileSync(CACHE, serialize(cache));
+}
+const { speakers, items } = cache;
+const { frameLabelsFromPhones } = await import('./mbrola.js');
+process.stderr.write(`[dev] ${speakers.length} training speakers, ${items.length} development items, ${((Date.now() - t0) / 1000).toFixed(1)} s\n`);
+const keys = loadKeyShapes();
+const pct = ([a, b]) => (b ? (100 * a / b).toFixed(1) : '-');
+
+for (const cfg of configs) {
+  const model = train(speakers, cfg.train ?? {});
+  const rows = [];
+  const tot = { en: [0, 0], no: [0, 0], sil: [0, 0] };
+  const conf = Object.fromEntries(VOWELS.map((v) => [v, Object.fromEntries([...VOWELS, 'closed'].map((p) => [p, 0]))]));
+  for (const it of items) {
+    let m = null;
+    let note = '';
+    if (it.enrolFrames) {
+      try { m = enrol(model, segmentEnrolment(it.enrolFrames)); } catch (e) { note = e.message; }
+    }
+    const res = {};
+    for (const [key, mm] of [['en', m], ['no', model]]) {
+      if (!mm) continue;
+      const frames = decodeFrames(mm, it.testFrames, { keys, ...(cfg.decoder ?? {}) });
+      const labels = it.kind === 'phones' ? frameLabelsFromPhones(it.phones, frames.map((f) => f.t), it.rateHz) : frameLabels(it.spans, frames, it.rateHz);
+      let ok = 0; let n = 0; let sOk = 0; let sN = 0;
+      frames.forEach((f, i) => {
+        const l = labels[i];
+        if (!l) return;
+        if (l === 'closed') { sN++; sOk += f.vowel === 'closed'; return; }
+        n++; ok += f.vowel === l;
+        if (key === 'en') conf[l][f.vowel]++;
+      });
+      res[key] = [ok, n];
+      tot[key][0] += ok; tot[key][1] += n;
+      if (key === 'no') { tot.sil[0] += sOk; tot.sil[1] += sN; res.sil = [sOk, sN]; }
+    }
+    rows.push({ name: it.name, ...res, note });
+  }
+  console.log(`\n== ${JSON.stringify(cfg)}`);
+  if (cfg.verbose !== false) for (const r of rows) console.log(`${r.name.padEnd(22)} enrolled ${r.en ? pct(r.en) : '-'}  none ${pct(r.no)}  silence ${pct(r.sil)} ${r.note}`);
+  const mb = rows.filter((r) => r.name.startsWith('mbrola') && r.en);
+  const mbEn = mb.reduce((a, r) => [a[0] + r.en[0], a[1] + r.en[1]], [0, 0]);
+  const mbNo = mb.reduce((a, r) => [a[0] + r.no[0], a[1] + r.no[1]], [0, 0]);
+  console.log(`POOLED enrolled ${pct(tot.en)} none ${pct(tot.no)} silence ${pct(tot.sil)} | MBROLA dev enrolled ${pct(mbEn)} min ${Math.min(...mb.map((r) => 100 * r.en[0] / r.en[1])).toFixed(1)} none ${pct(mbNo)}`);
+  for (const v of VOWELS) console.log(`  ${v}: ${[...VOWELS, 'closed'].map((p) => `${p} ${conf[v][p]}`).join(', ')}`);
+}
+console.error(`[dev] ${((Date.now() - t0) / 1000).toFixed(1)} s`);

@@ -1,0 +1,482 @@
+/**
+ * The speaker model (weights format v2): how a frame becomes a vowel and a mouth by default.
+ *
+ *  - A speaker-independent linear Gaussian classifier (shared covariance) over five frames of
+ *    context (+-2 at a 16 ms hop) of LPC cepstra minus the speaker's mean, trained on real
+ *    speakers' labelled words (Festival's diphone voices, tools/lipsync/diphone-corpus.js).
+ *  - After enrolment, the speaker's own five vowels as Gaussians on the centre frame: each the
+ *    enrolment vowel's mean shifted by the average difference, over the training speakers,
+ *    between a sustained vowel and the same vowel inside words, with a covariance pooled from
+ *    the training speakers. Its log-likelihood is added to the classifier's (a product of the two).
+ *  - The mouth is the posterior-weighted blend of the key shapes, gated to closed by the
+ *    voice-activity gate; `vowel` is the most probable class.
+ *
+ * This module trains the model (`npm run train:speaker`), serialises it, and holds the reference
+ * decoder that the Rust core (wasm-dsp/voice/src/speaker.rs) must match.
+ * @module tools/lipsync/speaker-model
+ */
+import { readFileSync, readdirSync, existsSync } from 'node:fs';
+import path from 'node:path';
+import { Scatter, cholesky, inverseSpd } from './linalg.js';
+import { createCore } from './analysis.js';
+import { CEPSTRUM_LEN as D, SAMPLE_RATE_HZ } from '../../web/audio/voice-constants.js';
+
+/** Classes of the model, in output order: our five vowels, lip closure (m b p), other consonants, silence. */
+export const SM_CLASSES = Object.freeze(['a', 'i', 'u', 'e', 'o', 'lab', 'cons', 'sil']);
+/** Class count. */
+export const K = SM_CLASSES.length;
+/** Frames of context: the centre frame and two on each side. */
+export const CONTEXT = 5;
+/** Hop of the speaker model at 16 kHz (16 ms). */
+export const SM_HOP = 256;
+const HALF = (CONTEXT - 1) / 2;
+const X = CONTEXT * D;
+/**
+ * Run-time parameters stored with the model (weights v2 scalars, in this order), with their
+ * defaults; each was chosen on the development voices (bench/voice/speaker-dev.js).
+ */
+export const PARAMS = Object.freeze({
+  alpha: 1, // weight of the classifier's log-score
+  beta: 1, // weight of the enrolment Gaussians
+  betaNone: 0, // the same without enrolment (the classifier's own vowel means)
+  smoothing: 0.8, // one-pole coefficient of the mouth
+  vowelGate: 0.5, // below this gate openness `vowel` is closed
+  meanRate: 1 / 300, // floor of the running mean's rate per voiced frame
+  priorWeight: 50, // frames the stored prior mean stands for
+  enrolWeight: 300, // frames an enrolment mean stands for
+  adaptRate: 0, // unsupervised adaptation of the vowel Gaussians (0: off)
+  adaptConf: 0.9, // posterior a frame needs to adapt
+  adaptGate: 0.9, // gate openness a frame needs to adapt
+  minSeparation: 1, // smallest separation of two enrolment vowels, pooled standard deviations
+});
+const LAB = 5;
+const CONS = 6;
+const SIL = 7;
+
+/**
+ * Analyses a 16 kHz (or any rate) recording into frames at the speaker model's hop: cepstra,
+ * levels and gates exactly as the core computes them.
+ * @param {Float32Array} samples
+ * @param {number} rateHz
+ * @returns {{t:number, cep:Float32Array, levelDb:number, gate:number, rms:number}[]}
+ */
+export function analyse(samples, rateHz) {
+  const core = createCore(rateHz, { hop: SM_HOP, onset: false });
+  try {
+    return core.push(samples).map((f) => ({ t: f.t, cep: f.cepstrum, levelDb: f.levelDb, gate: f.gate, rms: f.rms }));
+  } finally {
+    core.destroy();
+  }
+}
+
+function readLab(file) {
+  return readFileSync(file, 'utf8').trim().split('\n').map((l) => {
+    const [start, end, cls, phone] = l.split(' ');
+    return { start: +start, end: +end, cls, phone };
+  });
+}
+
+/**
+ * Class index of each frame from phone labels (seconds): the phone under the frame centre, at
+ * least `marginS` from its edges; -1 otherwise.
+ * @param {{start:number,end:number,cls:string}[]} lab
+ * @param {{t:number}[]} frames
+ * @param {number} [marginS=0.008]
+ */
+export function frameClasses(lab, frames, marginS = 0.008) {
+  return frames.map((f) => {
+    const p = lab.find((x) => f.t >= x.start + marginS && f.t <= x.end - marginS);
+    return p ? SM_CLASSES.indexOf(p.cls) : -1;
+  });
+}
+
+function readF32(file) {
+  const b = readFileSync(file);
+  return new Float32Array(b.buffer.slice(b.byteOffset, b.byteOffset + b.length));
+}
+
+/**
+ * Loads a training speaker: its words (frames + classes) and its enrolment vowels' frames.
+ * @param {string} wordDir directory of NNN.f32 + NNN.lab (16 kHz)
+ * @param {string} [enrolDir] directory of the sustained vowels a i u e o (000..004)
+ */
+export function loadSpeaker(wordDir, enrolDir) {
+  const ids = readdirSync(wordDir).filter((f) => f.endsWith('.f32')).map((f) => f.slice(0, -4)).sort();
+  const words = ids.map((id) => {
+    const frames = analyse(readF32(path.join(wordDir, `${id}.f32`)), SAMPLE_RATE_HZ);
+    return { frames, classes: frameClasses(readLab(path.join(wordDir, `${id}.lab`)), frames) };
+  });
+  let enrol = null;
+  if (enrolDir && existsSync(enrolDir)) {
+    enrol = [0, 1, 2, 3, 4].map((v) => {
+      const id = String(v).padStart(3, '0');
+      const frames = analyse(readF32(path.join(enrolDir, `${id}.f32`)), SAMPLE_RATE_HZ);
+      const classes = frameClasses(readLab(path.join(enrolDir, `${id}.lab`)), frames, 0.03);
+      return frames.filter((f, i) => classes[i] === v && f.gate >= 0.9).map((f) => f.cep);
+    });
+  }
+  return { name: path.basename(wordDir), words, enrol };
+}
+
+function meanOf(vectors) {
+  const m = new Float64Array(D);
+  for (const v of vectors) for (let i = 0; i < D; i++) m[i] += v[i] / vectors.length;
+  return m;
+}
+
+/** Speech mean of a speaker's words: voiced (gate >= 0.5) frames that are not silence. */
+function speechMean(words) {
+  const v = [];
+  for (const w of words) w.frames.forEach((f, i) => { if (f.gate >= 0.5 && w.classes[i] !== SIL) v.push(f.cep); });
+  return meanOf(v);
+}
+
+/**
+ * Stacks frames n-2..n+2 of raw cepstra minus `mean` (edges repeat the first/last frame).
+ * @param {{cep:ArrayLike<number>}[]} frames
+ * @param {number} n
+ * @param {ArrayLike<number>} mean
+ * @param {Float64Array} [out]
+ */
+export function stack(frames, n, mean, out = new Float64Array(X)) {
+  for (let c = 0; c < CONTEXT; c++) {
+    const f = frames[Math.min(frames.length - 1, Math.max(0, n + c - HALF))].cep;
+    for (let i = 0; i < D; i++) out[c * D + i] = f[i] - mean[i];
+  }
+  return out;
+}
+
+function shrink(cov, d, lambda) {
+  let tr = 0;
+  for (let i = 0; i < d; i++) tr += cov[i * d + i];
+  const out = cov.map((v) => (1 - lambda) * v);
+  for (let i = 0; i < d; i++) out[i * d + i] += lambda * tr / d;
+  return out;
+}
+
+/**
+ * Trains the model on speakers from {@link loadSpeaker}.
+ * @param {ReturnType<typeof loadSpeaker>[]} speakers
+ * @param {object} [o]
+ * @param {number} [o.shrinkSi=0.05] shrinkage of the classifier's covariance towards its mean variance
+ * @param {number} [o.shrinkEnrol=0.05] the same for the enrolment Gaussians' covariance
+ * @param {number} [o.minGate=0.1] frames below this gate openness are not trained on (closed anyway)
+ * @param {number} [o.beta=1] weight of the enrolment log-likelihood
+ * @param {number[]} [o.bias] per-class bias added to the log-score (default 0)
+ * @param {string} [o.label='speaker-model']
+ * @returns {SpeakerModel}
+ */
+export function train(speakers, { shrinkSi = 0.05, shrinkEnrol = 0.05, minGate = 0.1, bias = new Array(K).fill(0), label = 'speaker-model', params = {} } = {}) {
+  const classScatter = Array.from({ length: K }, () => new Scatter(X));
+  const within = new Float64Array(X * X);
+  let nAll = 0;
+  const enrolWithin = new Float64Array(D * D);
+  let nEnrol = 0;
+  const shiftSum = Array.from({ length: 5 }, () => new Float64Array(D));
+  const shiftN = new Array(5).fill(0);
+  const offSum = new Float64Array(D);
+  let offN = 0;
+  const priorSum = new Float64Array(D);
+  const x = new Float64Array(X);
+  for (const sp of speakers) {
+    const m = speechMean(sp.words);
+    for (let i = 0; i < D; i++) priorSum[i] += m[i] / speakers.length;
+    // Per-speaker per-class centre-frame scatter, for the enrolment covariance (within speaker).
+    const centre = Array.from({ length: 5 }, () => new Scatter(D));
+    for (const w of sp.words) {
+      w.frames.forEach((f, n) => {
+        const k = w.classes[n];
+        if (k < 0 || f.gate < minGate) return;
+        classScatter[k].add(stack(w.frames, n, m, x));
+        if (k < 5) centre[k].add(f.cep);
+      });
+    }
+    for (let v = 0; v < 5; v++) {
+      if (centre[v].n < 2) continue;
+      const c = centre[v].centred();
+      for (let i = 0; i < D * D; i++) enrolWithin[i] += c[i];
+      nEnrol += centre[v].n;
+    }
+    if (sp.enrol && sp.enrol.every((e) => e.length >= 4)) {
+      const em = sp.enrol.map(meanOf);
+      const enrolMean = new Float64Array(D);
+      for (let v = 0; v < 5; v++) for (let i = 0; i < D; i++) enrolMean[i] += em[v][i] / 5;
+      for (let i = 0; i < D; i++) offSum[i] += m[i] - enrolMean[i];
+      offN++;
+      for (let v = 0; v < 5; v++) {
+        if (centre[v].n < 4) continue;
+        const wm = centre[v].mean();
+        for (let i = 0; i < D; i++) shiftSum[v][i] += wm[i] - em[v][i];
+        shiftN[v]++;
+      }
+    }
+  }
+  const means = classScatter.map((s) => s.mean());
+  for (const s of classScatter) {
+    const c = s.centred();
+    for (let i = 0; i < X * X; i++) within[i] += c[i];
+    nAll += s.n;
+  }
+  const prec = inverseSpd(shrink(within.map((v) => v / nAll), X, shrinkSi), X);
+  const w = new Float32Array(K * X);
+  const b = new Float32Array(K);
+  for (let k = 0; k < K; k++) {
+    let q = 0;
+    for (let i = 0; i < X; i++) {
+      let s = 0;
+      for (let j = 0; j < X; j++) s += prec[i * X + j] * means[k][j];
+      w[k * X + i] = s;
+      q += s * means[k][i];
+    }
+    b[k] = -0.5 * q;
+  }
+  // U with precision = U^T U (U = L^T of its Cholesky factor): ||U d||^2 is the Mahalanobis form.
+  const l = cholesky(inverseSpd(shrink(enrolWithin.map((v) => v / nEnrol), D, shrinkEnrol), D), D);
+  const chol = new Float32Array(D * D);
+  for (let i = 0; i < D; i++) for (let j = i; j < D; j++) chol[i * D + j] = l[j * D + i];
+  const shift = new Float32Array(5 * D);
+  for (let v = 0; v < 5; v++) for (let i = 0; i < D; i++) shift[v * D + i] = shiftN[v] ? shiftSum[v][i] / shiftN[v] : 0;
+  // Centre-frame means of the classes an enrolment does not record, relative to the speech mean.
+  const otherMeans = new Float32Array((K - 5) * D);
+  for (let k = 5; k < K; k++) for (let i = 0; i < D; i++) otherMeans[(k - 5) * D + i] = means[k][HALF * D + i];
+  const siMeans = new Float32Array(5 * D);
+  for (let k = 0; k < 5; k++) for (let i = 0; i < D; i++) siMeans[k * D + i] = means[k][HALF * D + i];
+  return {
+    label,
+    siMeans,
+    priorMean: Float32Array.from(priorSum),
+    speechOffset: Float32Array.from(offN ? offSum.map((s) => s / offN) : offSum),
+    w,
+    b,
+    chol,
+    shift,
+    otherMeans,
+    bias: Float32Array.from(bias),
+    params: { ...PARAMS, ...params },
+    enrol: null,
+  };
+}
+
+/**
+ * @typedef {object} SpeakerModel
+ * @property {string} label
+ * @property {Float32Array} priorMean speaker mean before any speech (average training speaker)
+ * @property {Float32Array} speechOffset speech mean minus enrolment mean (training average)
+ * @property {Float32Array} w K x (CONTEXT*D) classifier weights
+ * @property {Float32Array} b K biases
+ * @property {Float32Array} chol D x D upper-triangular U, U^T U the enrolment Gaussians' precision
+ * @property {Float32Array} shift 5 x D sustained -> in-word shift per vowel
+ * @property {Float32Array} otherMeans (K-5) x D centre-frame means of lab, cons, sil (speech-mean relative)
+ * @property {Float32Array} siMeans 5 x D the classifier's centre-frame vowel means (speech-mean relative)
+ * @property {typeof PARAMS} params run-time parameters
+ * @property {Float32Array} bias K per-class log-score biases
+ * @property {{means: Float32Array, mean: Float32Array, frames: number}|null} enrol
+ */
+
+/**
+ * Enrols a speaker from the frames of their five vowels (raw cepstra).
+ * @param {SpeakerModel} model
+ * @param {ArrayLike<number>[][]} vowelFrames five arrays of cepstra (a i u e o)
+ * @returns {SpeakerModel} a copy with `enrol` set
+ */
+export function enrol(model, vowelFrames) {
+  const means = new Float32Array(5 * D);
+  const mean = new Float32Array(D);
+  let frames = 0;
+  vowelFrames.forEach((fs, v) => {
+    const m = meanOf(fs);
+    frames += fs.length;
+    for (let i = 0; i < D; i++) { means[v * D + i] = m[i]; mean[i] += m[i] / 5; }
+  });
+  return { ...model, enrol: { means, mean, frames } };
+}
+
+/** ||U d||^2 for upper-triangular U. */
+function quad(u, d) {
+  let q = 0;
+  for (let i = 0; i < D; i++) {
+    let s = 0;
+    for (let j = i; j < D; j++) s += u[i * D + j] * d[j];
+    q += s * s;
+  }
+  return q;
+}
+
+/**
+ * Reference streaming decoder: frames in (from {@link analyse}), decisions out, two frames late.
+ * Mirrors wasm-dsp/voice/src/speaker.rs.
+ */
+export class SpeakerDecoder {
+  /**
+   * @param {SpeakerModel} model
+   * @param {object} [o]
+   * @param {number[][]} o.keys key shapes a i u e o closed (13 mm each)
+   * @param {number} [o.meanWeight] frames the starting mean stands for (default 300 enrolled, 50 not)
+   * @param {number} [o.meanRate=1/300] floor of the running mean's rate
+   * @param {number} [o.smoothing=0.8] one-pole coefficient of the mouth
+   * @param {number} [o.vowelGate=0.5] below this gate openness `vowel` is closed
+   */
+  constructor(model, { keys, meanWeight, ...overrides } = {}) {
+    const P = { ...model.params, ...overrides };
+    this.p = P;
+    this.m = model;
+    this.keys = keys;
+    this.mean = Float64Array.from(model.enrol ? model.enrol.mean.map((v, i) => v + model.speechOffset[i]) : model.priorMean);
+    this.count = meanWeight ?? (model.enrol ? P.enrolWeight : P.priorWeight);
+    this.ring = [];
+    this.mouth = null;
+    this.x = new Float64Array(X);
+    // The five vowels' Gaussians (centre frame), relative to the speaker mean: from the
+    // enrolment, shifted to in-word vowels, or without one the classifier's own vowel means.
+    this.beta = model.enrol ? P.beta : P.betaNone;
+    this.rel = [0, 1, 2, 3, 4].map((v) => Float64Array.from({ length: D }, (_, i) => (model.enrol
+      ? model.enrol.means[v * D + i] + model.shift[v * D + i] - this.mean[i]
+      : model.siMeans[v * D + i])));
+  }
+
+  /**
+   * Log-scores of the frame at the centre of the ring.
+   * @returns {Float64Array}
+   */
+  scores() {
+    const { m } = this;
+    const x = stack(this.ring, HALF, this.mean, this.x);
+    const s = new Float64Array(K);
+    for (let k = 0; k < K; k++) {
+      let v = m.b[k];
+      for (let i = 0; i < X; i++) v += m.w[k * X + i] * x[i];
+      s[k] = this.p.alpha * v + m.bias[k];
+    }
+    if (this.beta > 0) {
+      const c = this.ring[HALF].cep;
+      const d = new Float64Array(D);
+      for (let k = 0; k < K; k++) {
+        for (let i = 0; i < D; i++) d[i] = c[i] - this.mean[i] - (k < 5 ? this.rel[k][i] : m.otherMeans[(k - 5) * D + i]);
+        s[k] += -0.5 * this.beta * quad(m.chol, d);
+      }
+    }
+    return s;
+  }
+
+  /**
+   * Takes the next frame; returns the decision for the frame two hops earlier (null for the
+   * first two frames).
+   * @param {{t:number, cep:ArrayLike<number>, gate:number, levelDb:number, rms:number}} frame
+   * @returns {{t:number, vowel:string, mouth:number[], post:Float64Array, gate:number, rms:number}|null}
+   */
+  push(frame) {
+    if (this.ring.length === 0) for (let i = 0; i < HALF; i++) this.ring.push(frame);
+    this.ring.push(frame);
+    if (this.ring.length > CONTEXT) this.ring.shift();
+    if (this.ring.length < CONTEXT) return null;
+    const centre = this.ring[HALF];
+    const s = this.scores();
+    const top = Math.max(...s);
+    const p = s.map((v) => Math.exp(v - top));
+    const z = p.reduce((a, v) => a + v, 0);
+    for (let k = 0; k < K; k++) p[k] /= z;
+    // Mouth: vowels' key shapes and closed for lip closure and silence; other consonants take
+    // no shape of their own (renormalised away).
+    const open = 1 - p[CONS];
+    const closedKey = this.keys[5];
+    const target = closedKey.map((c, j) => {
+      let v = (p[LAB] + p[SIL]) * c;
+      for (let k = 0; k < 5; k++) v += p[k] * this.keys[k][j];
+      v /= open;
+      return c + centre.gate * (v - c);
+    });
+    if (!this.mouth) this.mouth = [...closedKey];
+    for (let j = 0; j < target.length; j++) this.mouth[j] += this.p.smoothing * (target[j] - this.mouth[j]);
+    let best = 5;
+    let bestP = p[LAB] + p[SIL];
+    for (let k = 0; k < 5; k++) if (p[k] > bestP) { best = k; bestP = p[k]; }
+    const vowel = centre.gate < this.p.vowelGate ? 'closed' : ['a', 'i', 'u', 'e', 'o', 'closed'][best];
+    // Unsupervised adaptation: a confident vowel frame pulls that vowel's Gaussian towards it.
+    if (this.p.adaptRate > 0 && best < 5 && bestP >= this.p.adaptConf && centre.gate >= this.p.adaptGate) {
+      const r = this.rel[best];
+      for (let i = 0; i < D; i++) r[i] += this.p.adaptRate * (centre.cep[i] - this.mean[i] - r[i]);
+    }
+    // The running mean takes voiced frames that are speech (not silence or lip closure).
+    if (centre.gate >= 0.5 && p[SIL] + p[LAB] < 0.5 && this.p.meanRate > 0) {
+      this.count++;
+      const rate = Math.max(1 / this.count, this.p.meanRate);
+      for (let i = 0; i < D; i++) this.mean[i] += rate * (centre.cep[i] - this.mean[i]);
+    }
+    return { t: centre.t, vowel, mouth: [...this.mouth], post: p, gate: centre.gate, rms: centre.rms };
+  }
+}
+
+/**
+ * Decodes a whole recording with the reference decoder.
+ * @param {SpeakerModel} model
+ * @param {Float32Array} samples
+ * @param {number} rateHz
+ * @param {ConstructorParameters<typeof SpeakerDecoder>[1]} o
+ */
+export function decode(model, samples, rateHz, o) {
+  return decodeFrames(model, analyse(samples, rateHz), o);
+}
+
+/**
+ * Decodes frames from {@link analyse} with the reference decoder.
+ * @param {SpeakerModel} model
+ * @param {ReturnType<typeof analyse>} frames
+ * @param {ConstructorParameters<typeof SpeakerDecoder>[1]} o
+ */
+export function decodeFrames(model, frames, o) {
+  const dec = new SpeakerDecoder(model, o);
+  const out = [];
+  for (const f of frames) {
+    const r = dec.push(f);
+    if (r) out.push(r);
+  }
+  return out;
+}
+
+/** Weights format version of the speaker model (docs/weights-format.md). */
+export const SPEAKER_VERSION = 2;
+const PARAM_ORDER = Object.keys(PARAMS);
+
+function crc32(bytes) {
+  let c = 0xffffffff;
+  for (const b of bytes) {
+    c ^= b;
+    for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
+  }
+  return (c ^ 0xffffffff) >>> 0;
+}
+
+/**
+ * Serialises a model as a weights v2 file (the layout of wasm-dsp/voice/src/speaker.rs).
+ * @param {SpeakerModel} model
+ * @param {number[][]} keys key shapes a i u e o closed (6 x 13 mm)
+ * @returns {Uint8Array}
+ */
+export function toBytes(model, keys) {
+  const floats = [
+    ...keys.flat(), null,
+    ...PARAM_ORDER.map((k) => model.params[k]),
+    ...model.priorMean, ...model.speechOffset, ...model.w, ...model.b, ...model.bias, ...model.chol,
+    ...model.shift, ...model.siMeans, ...model.otherMeans,
+    ...(model.enrol ? [...model.enrol.means, ...model.enrol.mean, model.enrol.frames] : []),
+  ];
+  const len = 20 + 16 + 4 * (floats.length - 1) + 4;
+  const out = new Uint8Array(len);
+  const dv = new DataView(out.buffer);
+  out.set([0x56, 0x4f, 0x58, 0x57]);
+  [SPEAKER_VERSION, K, D, CONTEXT, SM_HOP, 16, 512, model.enrol ? 1 : 0].forEach((v, i) => dv.setUint16(4 + 2 * i, v, true));
+  let p = 20;
+  for (const f of floats) {
+    if (f === null) {
+      const label = new TextEncoder().encode(model.label).slice(0, 15);
+      out.set(label, p);
+      p += 16;
+      continue;
+    }
+    if (!Number.isFinite(f)) throw new Error(`speaker model: non-finite value at byte ${p}`);
+    dv.setFloat32(p, f, true);
+    p += 4;
+  }
+  dv.setUint32(p, crc32(out.subarray(0, p)), true);
+  return out;
+}

@@ -1,0 +1,693 @@
+//! The speaker model (weights format v2, the default): a frame becomes a vowel and a mouth
+//! through class posteriors instead of the paper's network.
+//!
+//! - A speaker-independent linear Gaussian classifier over five frames of context (+-2 at a 16 ms
+//!   hop) of LPC cepstra minus the speaker's running mean, trained on real speakers' words.
+//! - The speaker's five vowels as Gaussians on the centre frame (after enrolment: the enrolment
+//!   vowels shifted by the learned sustained-to-in-word difference; without one, the classifier's
+//!   own class means), with a covariance pooled from training speakers; their log-likelihood,
+//!   weighted, is added to the classifier's.
+//! - Mouth: the posterior-weighted blend of the key shapes (lip closure and silence: closed;
+//!   other consonants take no shape), gated to closed by the voice-activity gate, smoothed;
+//!   `vowel`: the most probable of a i u e o and closed.
+//!
+//! The trainer and the reference decoder are `tools/lipsync/speaker-model.js`; the byte layout
+//! is in `docs/weights-format.md`:
+//! ```text
+//! 0  4 "VOXW"   4 u16 version (2)   6 u16 classes (8)   8 u16 cepstra (20)  10 u16 context (5)
+//! 12 u16 hop (256)  14 u16 LPC order (16)  16 u16 frame length (512)  18 u16 flags (bit 0: enrolled)
+//! 20 f32[6*13] key shapes, u8[16] label, f32[12] scalars (see `S_*`), prior_mean[20],
+//!    speech_offset[20], w[8*100], b[8], bias[8], chol[20*20] (U with precision = U^T U),
+//!    shift[5*20], si_means[5*20], other_means[3*20];
+//!    if enrolled: enrol_means[5*20], enrol_mean[20], enrol_frames[1]
+//! end u32 CRC-32 of every byte before it
+//! ```
+
+use crate::consts::{CEPSTRUM_LEN as D, FRAME_LEN, KEY_CLOSED, KEY_COUNT, LPC_ORDER, MOUTH_LEN};
+use crate::error::VoiceError;
+use crate::weights::{crc32, MAGIC};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// Weights format version of the speaker model.
+pub const VERSION: u16 = 2;
+/// Classes: a i u e o, lip closure (m b p), other consonants, silence.
+pub const CLASSES: usize = 8;
+/// Frames of context (the centre and two on each side).
+pub const CONTEXT: usize = 5;
+/// Hop at 16 kHz.
+pub const HOP: usize = 256;
+const HALF: usize = (CONTEXT - 1) / 2;
+const X: usize = CONTEXT * D;
+const LAB: usize = 5;
+const CONS: usize = 6;
+const SIL: usize = 7;
+/// Scalars stored in the file, by index.
+pub const SCALARS: usize = 12;
+/// Weight of the classifier's log-score.
+pub const S_ALPHA: usize = 0;
+/// Weight of the enrolment Gaussians' log-likelihood.
+pub const S_BETA: usize = 1;
+/// The same weight without enrolment (the classifier's own class means as the Gaussians).
+pub const S_BETA_NONE: usize = 2;
+/// One-pole coefficient of the mouth.
+pub const S_SMOOTHING: usize = 3;
+/// Gate openness below which `vowel` is closed.
+pub const S_VOWEL_GATE: usize = 4;
+/// Floor of the running mean's rate per voiced frame.
+pub const S_MEAN_RATE: usize = 5;
+/// Frames the stored prior mean stands for.
+pub const S_PRIOR_WEIGHT: usize = 6;
+/// Frames an enrolment mean stands for.
+pub const S_ENROL_WEIGHT: usize = 7;
+/// Rate at which a confident vowel frame pulls its Gaussian (0: no unsupervised adaptation).
+pub const S_ADAPT_RATE: usize = 8;
+/// Posterior a frame needs to adapt.
+pub const S_ADAPT_CONF: usize = 9;
+/// Gate openness a frame needs to adapt.
+pub const S_ADAPT_GATE: usize = 10;
+/// Smallest separation (in pooled standard deviations) of two enrolment vowels' means.
+pub const S_MIN_SEPARATION: usize = 11;
+/// Header bytes.
+pub const HEADER_LEN: usize = 20;
+/// Floats after the header of an un-enrolled file.
+pub const BODY_FLOATS: usize =
+    KEY_COUNT * MOUTH_LEN + SCALARS + 2 * D + CLASSES * X + 2 * CLASSES + D * D + 2 * 5 * D + 3 * D;
+/// Floats of the enrolment section.
+pub const ENROL_FLOATS: usize = 5 * D + D + 1;
+/// Share of a vowel's enrolment frames that must lie nearest to its own mean.
+pub const MIN_ENROL_SELF: f32 = 0.5;
+
+/// A speaker's enrolment: the raw cepstral means of their five vowels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeakerEnrol {
+    /// Mean cepstrum of each vowel (a i u e o), not normalised.
+    pub means: [[f32; D]; 5],
+    /// Mean of the five.
+    pub mean: [f32; D],
+    /// Frames behind them.
+    pub frames: f32,
+}
+
+/// A loaded speaker model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeakerModel {
+    /// Key shapes a i u e o closed, mm.
+    pub keys: [[f32; MOUTH_LEN]; KEY_COUNT],
+    /// ASCII label, zero-padded.
+    pub label: [u8; 16],
+    /// Scalars, by the `S_*` indices.
+    pub scalars: [f32; SCALARS],
+    /// Speaker mean before any speech.
+    pub prior_mean: [f32; D],
+    /// Speech mean minus enrolment mean, on average.
+    pub speech_offset: [f32; D],
+    /// Classifier weights, class-major (CLASSES x X).
+    pub w: Vec<f32>,
+    /// Classifier biases.
+    pub b: [f32; CLASSES],
+    /// Per-class bias added after weighting.
+    pub bias: [f32; CLASSES],
+    /// Upper-triangular U with precision = U^T U, row-major.
+    pub chol: Vec<f32>,
+    /// Sustained-to-in-word shift per vowel.
+    pub shift: [[f32; D]; 5],
+    /// The classifier's centre-frame vowel means (relative to the speech mean).
+    pub si_means: [[f32; D]; 5],
+    /// Centre-frame means of lip closure, consonant and silence (relative to the speech mean).
+    pub other_means: [[f32; D]; 3],
+    /// The enrolment, if any.
+    pub enrol: Option<SpeakerEnrol>,
+}
+
+fn u16_at(d: &[u8], p: usize) -> u16 {
+    u16::from_le_bytes([d[p], d[p + 1]])
+}
+
+/// Byte length of a file, enrolled or not.
+pub fn file_len(enrolled: bool) -> usize {
+    HEADER_LEN + 16 + 4 * (BODY_FLOATS + if enrolled { ENROL_FLOATS } else { 0 }) + 4
+}
+
+struct Floats<'a> {
+    d: &'a [u8],
+    p: usize,
+}
+
+impl Floats<'_> {
+    #[inline(never)]
+    fn fill(&mut self, out: &mut [f32]) -> Result<(), VoiceError> {
+        for o in out.iter_mut() {
+            let v = f32::from_le_bytes([
+                self.d[self.p],
+                self.d[self.p + 1],
+                self.d[self.p + 2],
+                self.d[self.p + 3],
+            ]);
+            self.p += 4;
+            if !v.is_finite() {
+                return Err(VoiceError::WeightsNonFinite);
+            }
+            *o = v;
+        }
+        Ok(())
+    }
+}
+
+impl SpeakerModel {
+    /// Parses and validates a v2 file (length, magic, version, shapes, CRC-32, finiteness).
+    pub fn parse(d: &[u8]) -> Result<SpeakerModel, VoiceError> {
+        if d.len() < HEADER_LEN {
+            return Err(VoiceError::WeightsTooShort.with_detail(HEADER_LEN as u32, d.len() as u32));
+        }
+        if d[0..4] != MAGIC {
+            return Err(VoiceError::WeightsMagic);
+        }
+        let version = u16_at(d, 4);
+        if version != VERSION {
+            return Err(VoiceError::WeightsVersion.with_detail(VERSION as u32, version as u32));
+        }
+        let want = [CLASSES, D, CONTEXT, HOP, LPC_ORDER, FRAME_LEN];
+        if let Some(i) = (0..6).find(|&i| u16_at(d, 6 + 2 * i) as usize != want[i]) {
+            return Err(VoiceError::SpeakerShape.with_detail(want[i] as u32, u16_at(d, 6 + 2 * i) as u32));
+        }
+        let enrolled = u16_at(d, 18) & 1 == 1;
+        let len = file_len(enrolled);
+        if d.len() != len {
+            return Err(VoiceError::WeightsLength.with_detail(len as u32, d.len() as u32));
+        }
+        let stored = u32::from_le_bytes([d[len - 4], d[len - 3], d[len - 2], d[len - 1]]);
+        if crc32(&d[..len - 4]) != stored {
+            return Err(VoiceError::WeightsChecksum);
+        }
+        let mut m = SpeakerModel {
+            keys: [[0.0; MOUTH_LEN]; KEY_COUNT],
+            label: [0; 16],
+            scalars: [0.0; SCALARS],
+            prior_mean: [0.0; D],
+            speech_offset: [0.0; D],
+            w: vec![0.0; CLASSES * X],
+            b: [0.0; CLASSES],
+            bias: [0.0; CLASSES],
+            chol: vec![0.0; D * D],
+            shift: [[0.0; D]; 5],
+            si_means: [[0.0; D]; 5],
+            other_means: [[0.0; D]; 3],
+            enrol: None,
+        };
+        let mut r = Floats { d, p: HEADER_LEN };
+        r.fill(m.keys.as_flattened_mut())?;
+        m.label.copy_from_slice(&d[r.p..r.p + 16]);
+        r.p += 16;
+        r.fill(&mut m.scalars)?;
+        r.fill(&mut m.prior_mean)?;
+        r.fill(&mut m.speech_offset)?;
+        r.fill(&mut m.w)?;
+        r.fill(&mut m.b)?;
+        r.fill(&mut m.bias)?;
+        r.fill(&mut m.chol)?;
+        r.fill(m.shift.as_flattened_mut())?;
+        r.fill(m.si_means.as_flattened_mut())?;
+        r.fill(m.other_means.as_flattened_mut())?;
+        if enrolled {
+            let mut e = SpeakerEnrol {
+                means: [[0.0; D]; 5],
+                mean: [0.0; D],
+                frames: 0.0,
+            };
+            r.fill(e.means.as_flattened_mut())?;
+            r.fill(&mut e.mean)?;
+            let mut f = [0.0f32];
+            r.fill(&mut f)?;
+            e.frames = f[0];
+            m.enrol = Some(e);
+        }
+        Ok(m)
+    }
+
+    /// Serialises the model (inverse of [`SpeakerModel::parse`]).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let len = file_len(self.enrol.is_some());
+        let mut out = Vec::with_capacity(len);
+        out.extend_from_slice(&MAGIC);
+        let flags = self.enrol.is_some() as usize;
+        for v in [VERSION as usize, CLASSES, D, CONTEXT, HOP, LPC_ORDER, FRAME_LEN, flags] {
+            out.extend_from_slice(&(v as u16).to_le_bytes());
+        }
+        for x in self.keys.as_flattened() {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
+        out.extend_from_slice(&self.label);
+        let mut tail: Vec<f32> = Vec::new();
+        tail.extend_from_slice(&self.scalars);
+        tail.extend_from_slice(&self.prior_mean);
+        tail.extend_from_slice(&self.speech_offset);
+        tail.extend_from_slice(&self.w);
+        tail.extend_from_slice(&self.b);
+        tail.extend_from_slice(&self.bias);
+        tail.extend_from_slice(&self.chol);
+        tail.extend_from_slice(self.shift.as_flattened());
+        tail.extend_from_slice(self.si_means.as_flattened());
+        tail.extend_from_slice(self.other_means.as_flattened());
+        if let Some(e) = &self.enrol {
+            tail.extend_from_slice(e.means.as_flattened());
+            tail.extend_from_slice(&e.mean);
+            tail.push(e.frames);
+        }
+        for x in &tail {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
+        let c = crc32(&out);
+        out.extend_from_slice(&c.to_le_bytes());
+        out
+    }
+
+    /// `U x` for a D-vector.
+    #[inline(never)]
+    fn whiten(&self, x: &[f32; D]) -> [f32; D] {
+        let mut out = [0.0f32; D];
+        for i in 0..D {
+            let row = &self.chol[i * D..(i + 1) * D];
+            let mut s = 0.0f32;
+            for j in i..D {
+                s += row[j] * x[j];
+            }
+            out[i] = s;
+        }
+        out
+    }
+}
+
+/// One frame in the context ring.
+#[derive(Debug, Clone, Copy)]
+pub struct RingFrame {
+    /// Raw cepstrum.
+    pub cep: [f32; D],
+    /// Gate openness.
+    pub gate: f32,
+    /// Index into the analyzer's per-frame side data (features, end).
+    pub tag: u64,
+}
+
+/// One decision, for the frame at the centre of the ring.
+#[derive(Debug, Clone, Copy)]
+pub struct Decision {
+    /// Smoothed mouth, mm.
+    pub mouth: [f32; MOUTH_LEN],
+    /// 0..=4 a i u e o, 5 closed.
+    pub vowel: usize,
+    /// The centre frame's tag.
+    pub tag: u64,
+    /// Posterior of each class.
+    pub post: [f32; CLASSES],
+}
+
+/// Streaming state of the speaker model.
+#[derive(Debug, Clone)]
+pub struct SpeakerState {
+    ring: [RingFrame; CONTEXT],
+    filled: usize,
+    /// Current speaker mean (raw cepstrum).
+    pub mean: [f32; D],
+    count: f32,
+    /// Frames the starting mean stands for.
+    pub mean_prior: f32,
+    /// Floor of the running mean's rate.
+    pub mean_rate: f32,
+    /// One-pole coefficient of the mouth.
+    pub smoothing: f32,
+    /// The vowels' Gaussian means relative to the speaker mean, whitened (U rel).
+    urel: [[f32; D]; 5],
+    rel: [[f32; D]; 5],
+    uother: [[f32; D]; 3],
+    beta: f32,
+    mouth: [f32; MOUTH_LEN],
+    started: bool,
+}
+
+impl SpeakerState {
+    /// Fresh state for `m` (its enrolment, if any, or the classifier's own vowel means).
+    pub fn new(m: &SpeakerModel) -> Self {
+        let mut mean = m.prior_mean;
+        let mut rel = m.si_means;
+        let mut prior = m.scalars[S_PRIOR_WEIGHT];
+        let mut beta = m.scalars[S_BETA_NONE];
+        if let Some(e) = &m.enrol {
+            for i in 0..D {
+                mean[i] = e.mean[i] + m.speech_offset[i];
+            }
+            for v in 0..5 {
+                for i in 0..D {
+                    rel[v][i] = e.means[v][i] + m.shift[v][i] - mean[i];
+                }
+            }
+            prior = m.scalars[S_ENROL_WEIGHT];
+            beta = m.scalars[S_BETA];
+        }
+        let mut urel = [[0.0; D]; 5];
+        for v in 0..5 {
+            urel[v] = m.whiten(&rel[v]);
+        }
+        let mut uother = [[0.0; D]; 3];
+        for k in 0..3 {
+            uother[k] = m.whiten(&m.other_means[k]);
+        }
+        SpeakerState {
+            ring: [RingFrame {
+                cep: [0.0; D],
+                gate: 0.0,
+                tag: 0,
+            }; CONTEXT],
+            filled: 0,
+            mean,
+            count: prior.max(1.0),
+            mean_prior: prior.max(1.0),
+            mean_rate: m.scalars[S_MEAN_RATE],
+            smoothing: m.scalars[S_SMOOTHING],
+            urel,
+            rel,
+            uother,
+            beta,
+            mouth: m.keys[KEY_CLOSED],
+            started: false,
+        }
+    }
+
+    /// Sets how many frames the current mean stands for.
+    pub fn set_mean_weight(&mut self, frames: f32) {
+        self.mean_prior = frames.clamp(1.0, 1.0e6);
+        self.count = self.mean_prior;
+    }
+
+    /// Clears the signal history (ring, smoothing); the mean and the Gaussians stay.
+    pub fn reset_signal(&mut self) {
+        self.filled = 0;
+        self.started = false;
+    }
+
+    /// Log-scores of the centre frame.
+    #[inline(never)]
+    fn scores(&self, m: &SpeakerModel) -> [f32; CLASSES] {
+        let mut x = [0.0f32; X];
+        for c in 0..CONTEXT {
+            for i in 0..D {
+                x[c * D + i] = self.ring[c].cep[i] - self.mean[i];
+            }
+        }
+        let alpha = m.scalars[S_ALPHA];
+        let mut s = [0.0f32; CLASSES];
+        for k in 0..CLASSES {
+            let w = &m.w[k * X..(k + 1) * X];
+            let mut v = m.b[k];
+            for i in 0..X {
+                v += w[i] * x[i];
+            }
+            s[k] = alpha * v + m.bias[k];
+        }
+        if self.beta > 0.0 {
+            // ||U (c - mean - rel_k)||^2 = ||U (c - mean) - U rel_k||^2.
+            let mut centred = [0.0f32; D];
+            centred.copy_from_slice(&x[HALF * D..(HALF + 1) * D]);
+            let z = m.whiten(&centred);
+            for k in 0..CLASSES {
+                let mu = if k < 5 { &self.urel[k] } else { &self.uother[k - 5] };
+                let mut q = 0.0f32;
+                for i in 0..D {
+                    let d = z[i] - mu[i];
+                    q += d * d;
+                }
+                s[k] -= 0.5 * self.beta * q;
+            }
+        }
+        s
+    }
+
+    /// Takes the next frame; returns the decision for the frame two hops earlier.
+    pub fn push(&mut self, m: &SpeakerModel, f: RingFrame) -> Option<Decision> {
+        if self.filled == 0 {
+            for i in 0..HALF {
+                self.ring[i] = f;
+            }
+            self.filled = HALF;
+        }
+        if self.filled < CONTEXT {
+            self.ring[self.filled] = f;
+            self.filled += 1;
+        } else {
+            for i in 0..CONTEXT - 1 {
+                self.ring[i] = self.ring[i + 1];
+            }
+            self.ring[CONTEXT - 1] = f;
+        }
+        if self.filled < CONTEXT {
+            return None;
+        }
+        let centre = self.ring[HALF];
+        let s = self.scores(m);
+        let mut top = s[0];
+        for &v in &s[1..] {
+            top = top.max(v);
+        }
+        let mut p = [0.0f32; CLASSES];
+        let mut z = 0.0f32;
+        for k in 0..CLASSES {
+            p[k] = crate::mathf::expf(s[k] - top);
+            z += p[k];
+        }
+        for v in p.iter_mut() {
+            *v /= z;
+        }
+        let closed = m.keys[KEY_CLOSED];
+        let open = 1.0 - p[CONS];
+        if !self.started {
+            self.mouth = closed;
+            self.started = true;
+        }
+        for j in 0..MOUTH_LEN {
+            let mut v = (p[LAB] + p[SIL]) * closed[j];
+            for k in 0..5 {
+                v += p[k] * m.keys[k][j];
+            }
+            let target = closed[j] + centre.gate * (v / open - closed[j]);
+            self.mouth[j] += self.smoothing * (target - self.mouth[j]);
+        }
+        let mut best = KEY_CLOSED;
+        let mut best_p = p[LAB] + p[SIL];
+        for k in 0..5 {
+            if p[k] > best_p {
+                best = k;
+                best_p = p[k];
+            }
+        }
+        let vowel = if centre.gate < m.scalars[S_VOWEL_GATE] {
+            KEY_CLOSED
+        } else {
+            best
+        };
+        let adapt = m.scalars[S_ADAPT_RATE];
+        if adapt > 0.0 && best < 5 && best_p >= m.scalars[S_ADAPT_CONF] && centre.gate >= m.scalars[S_ADAPT_GATE] {
+            for i in 0..D {
+                self.rel[best][i] += adapt * (centre.cep[i] - self.mean[i] - self.rel[best][i]);
+            }
+            self.urel[best] = m.whiten(&self.rel[best]);
+        }
+        if centre.gate >= 0.5 && p[SIL] + p[LAB] < 0.5 && self.mean_rate > 0.0 {
+            self.count += 1.0;
+            let rate = (1.0 / self.count).max(self.mean_rate);
+            for i in 0..D {
+                self.mean[i] += rate * (centre.cep[i] - self.mean[i]);
+            }
+        }
+        Some(Decision {
+            mouth: self.mouth,
+            vowel,
+            tag: centre.tag,
+            post: p,
+        })
+    }
+}
+
+/// Builds an enrolment from each vowel's frames (raw cepstra) and checks that the five are
+/// separable: every vowel's frames must mostly lie nearest its own mean (pooled covariance),
+/// and no two means may be closer than `S_MIN_SEPARATION` standard deviations. On failure the
+/// error names the vowel to redo (detail: expected = that vowel, got = the vowel it resembles).
+/// Returns the enrolment and, per vowel, (separation to the nearest other, self share).
+pub fn enrol(
+    m: &SpeakerModel,
+    frames: [&[[f32; D]]; 5],
+) -> Result<(SpeakerEnrol, [(f32, f32); 5]), VoiceError> {
+    let mut e = SpeakerEnrol {
+        means: [[0.0; D]; 5],
+        mean: [0.0; D],
+        frames: 0.0,
+    };
+    for v in 0..5 {
+        let n = frames[v].len().max(1) as f32;
+        for c in frames[v] {
+            for i in 0..D {
+                e.means[v][i] += c[i] / n;
+            }
+        }
+        for i in 0..D {
+            e.mean[i] += e.means[v][i] / 5.0;
+        }
+        e.frames += frames[v].len() as f32;
+    }
+    let u: [[f32; D]; 5] = core::array::from_fn(|v| m.whiten(&e.means[v]));
+    let mut stats = [(0.0f32, 0.0f32); 5];
+    let mut worst: Option<(f32, usize, usize)> = None;
+    for v in 0..5 {
+        // Nearest other mean.
+        let mut sep = f32::INFINITY;
+        let mut near = v;
+        for o in 0..5 {
+            if o == v {
+                continue;
+            }
+            let d: f32 = (0..D).map(|i| (u[v][i] - u[o][i]) * (u[v][i] - u[o][i])).sum();
+            let d = crate::mathf::sqrtf(d);
+            if d < sep {
+                sep = d;
+                near = o;
+            }
+        }
+        // Share of the vowel's frames nearest its own mean, and the most common other.
+        let mut own = 0usize;
+        let mut other = [0usize; 5];
+        for c in frames[v] {
+            let z = m.whiten(c);
+            let mut best = 0;
+            let mut best_d = f32::INFINITY;
+            for o in 0..5 {
+                let d: f32 = (0..D).map(|i| (z[i] - u[o][i]) * (z[i] - u[o][i])).sum();
+                if d < best_d {
+                    best_d = d;
+                    best = o;
+                }
+            }
+            if best == v {
+                own += 1;
+            } else {
+                other[best] += 1;
+            }
+        }
+        let share = own as f32 / frames[v].len().max(1) as f32;
+        stats[v] = (sep, share);
+        let confused = (0..5).max_by_key(|&o| other[o]).unwrap_or(near);
+        let bad = if share < MIN_ENROL_SELF {
+            Some((share, v, if other[confused] > 0 { confused } else { near }))
+        } else if sep < m.scalars[S_MIN_SEPARATION] {
+            // Ranked after every vowel whose own frames fail (those are the ones to redo).
+            Some((MIN_ENROL_SELF + sep / m.scalars[S_MIN_SEPARATION].max(1e-6), v, near))
+        } else {
+            None
+        };
+        if let Some(b) = bad {
+            if worst.is_none_or(|w| b.0 < w.0) {
+                worst = Some(b);
+            }
+        }
+    }
+    if let Some((_, v, o)) = worst {
+        return Err(VoiceError::EnrolConfused.with_detail(v as u32, o as u32));
+    }
+    Ok((e, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn sample(enrolled: bool) -> SpeakerModel {
+        let mut chol = vec![0.0; D * D];
+        for i in 0..D {
+            chol[i * D + i] = 1.0;
+        }
+        let mut m = SpeakerModel {
+            keys: [[0.0; MOUTH_LEN]; KEY_COUNT],
+            label: *b"speaker-test\0\0\0\0",
+            scalars: [1.0, 1.0, 0.0, 0.8, 0.5, 1.0 / 300.0, 50.0, 300.0, 0.0, 0.9, 0.9, 1.0],
+            prior_mean: [0.0; D],
+            speech_offset: [0.0; D],
+            w: vec![0.0; CLASSES * X],
+            b: [0.0; CLASSES],
+            bias: [0.0; CLASSES],
+            chol,
+            shift: [[0.0; D]; 5],
+            si_means: [[0.0; D]; 5],
+            other_means: [[0.0; D]; 3],
+            enrol: None,
+        };
+        m.keys[0][12] = -10.0;
+        if enrolled {
+            let mut e = SpeakerEnrol {
+                means: [[0.0; D]; 5],
+                mean: [0.0; D],
+                frames: 40.0,
+            };
+            for v in 0..5 {
+                e.means[v][v] = 3.0;
+                e.mean[v] = 0.6;
+            }
+            m.enrol = Some(e);
+        }
+        m
+    }
+
+    #[test]
+    fn round_trip_and_typed_errors() {
+        for enrolled in [false, true] {
+            let m = sample(enrolled);
+            let d = m.to_bytes();
+            assert_eq!(d.len(), file_len(enrolled));
+            assert_eq!(SpeakerModel::parse(&d).unwrap(), m);
+            for n in 0..d.len() {
+                assert!(SpeakerModel::parse(&d[..n]).is_err(), "length {n}");
+            }
+            let mut bad = d.clone();
+            bad[40] ^= 1;
+            assert_eq!(SpeakerModel::parse(&bad), Err(VoiceError::WeightsChecksum));
+            let mut bad = d.clone();
+            bad[10] = 7;
+            assert_eq!(SpeakerModel::parse(&bad), Err(VoiceError::SpeakerShape));
+            assert_eq!(crate::error::last_detail(), (5, 7));
+        }
+    }
+
+    #[test]
+    fn enrolment_gaussians_decide_and_confused_takes_are_refused() {
+        let m = sample(false);
+        let frames: Vec<Vec<[f32; D]>> = (0..5)
+            .map(|v| {
+                (0..10)
+                    .map(|j| {
+                        let mut c = [0.0; D];
+                        c[v] = 3.0 + 0.01 * j as f32;
+                        c
+                    })
+                    .collect()
+            })
+            .collect();
+        let refs: [&[[f32; D]]; 5] = core::array::from_fn(|v| frames[v].as_slice());
+        let (e, stats) = enrol(&m, refs).unwrap();
+        assert!(stats.iter().all(|s| s.1 == 1.0 && s.0 > 4.0));
+        let mut me = m.clone();
+        me.enrol = Some(e);
+        let mut st = SpeakerState::new(&me);
+        st.mean_rate = 0.0;
+        // Frames of vowel 3 (e) with the gate open: after two frames of look-ahead, e comes out.
+        let mut c = me.enrol.as_ref().unwrap().means[3];
+        c[3] += 0.1;
+        let mut out = None;
+        for t in 0..5 {
+            out = st.push(&me, RingFrame { cep: c, gate: 1.0, tag: t }).or(out);
+        }
+        let d = out.unwrap();
+        assert_eq!(d.vowel, 3);
+        assert_eq!(d.tag, 2);
+        // A take whose u is another a: refused, naming u (2) and a (0).
+        let refs: [&[[f32; D]]; 5] = [&frames[0], &frames[1], &frames[0], &frames[3], &frames[4]];
+        assert_eq!(enrol(&m, refs).map(|_| ()), Err(VoiceError::EnrolConfused));
+        assert_eq!(crate::error::last_detail(), (2, 0));
+    }
+}
