@@ -113,6 +113,14 @@ export const DEFAULT_LIMITS = Object.freeze({
   passcodeTriesBurstPerRoom: 20,
   /** Wrong passcodes per minute for one room once its burst is spent. */
   passcodeTriesPerMinutePerRoom: 10,
+  /** Open TCP sockets (HTTP and WebSocket) from one address; more are closed at the 'connection' event. */
+  maxSocketsPerAddress: 256,
+  /** An HTTP request whose headers have not all arrived after this long is answered 408 and closed. */
+  headersTimeoutMs: 10000,
+  /** An HTTP request (headers and body) not complete after this long is answered 408 and closed. */
+  requestTimeoutMs: 30000,
+  /** Joined WebSockets are pinged this often; one that has not answered the previous ping is closed. */
+  pingIntervalMs: 30000,
   /** Origins allowed to open the WebSocket; null = the page's own origin (Origin host = Host). */
   allowedOrigins: null,
   /** Test switch: fraction of AUDIO packets the server drops on purpose (0 in production). */

@@ -59,6 +59,8 @@ export class ClientSession {
     this.stream = [];
     this.bucket = new TokenBucket(limits.maxMessagesPerSecond, limits.messageBurst);
     this.closed = false;
+    /** A ping went out and no pong has come back yet (server.js closes the connection at the next ping). */
+    this.awaitingPong = false;
     /** The session this connection carries media for (after MEDIA_ATTACH), else null. */
     this.owner = null;
     /** This session's media connection, else null: AUDIO and MOUTH for this user go there. */

@@ -56,7 +56,7 @@ export async function createServer({
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
   const rooms = new RoomRegistry(lim.nearRadiusM);
-  const stats = { refusedUpgrades: {}, connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
+  const stats = { refusedUpgrades: {}, refusedSockets: 0, pingsSent: 0, pingTimeouts: 0, connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
   const sessions = new Set();
   // In a cluster, ids carry the relay id in their top 12 bits, so they are unique across relays.
   const relayId = nats ? randomInt(1, 4096) : 0;
@@ -97,7 +97,13 @@ export async function createServer({
     });
   }
 
-  const httpServer = http.createServer((req, res) => {
+  const httpServer = http.createServer({
+    // Slow or stalled requests are closed (issue 16 item 11: a body trickled at 1 byte/s stayed
+    // open). Node checks these timeouts every connectionsCheckingInterval, so that follows them.
+    headersTimeout: lim.headersTimeoutMs,
+    requestTimeout: lim.requestTimeoutMs,
+    connectionsCheckingInterval: Math.max(50, Math.min(1000, Math.floor(Math.min(lim.headersTimeoutMs, lim.requestTimeoutMs) / 4))),
+  }, (req, res) => {
     // A throw here would end the process: answer 500 and log it instead.
     try {
       onRequest(req, res);
@@ -113,6 +119,9 @@ export async function createServer({
   // Pages served by the other relays of the cluster may connect here when their relay is gone.
   const siblingOrigins = relayOrigins.length ? relayOrigins.map((o) => o.replace(/^ws/, 'http')) : null;
   const admission = new Admission(lim);
+  httpServer.on('connection', (socket) => {
+    if (!admission.admitSocket(socket)) stats.refusedSockets++;
+  });
   const refuse = (socket, status, text) => {
     stats.refusedUpgrades[status] = (stats.refusedUpgrades[status] ?? 0) + 1;
     socket.end(`HTTP/1.1 ${status} ${text}\r\nContent-Type: text/plain\r\nConnection: close\r\n\r\n${text}`);
@@ -145,6 +154,7 @@ export async function createServer({
     const session = new ClientSession({ ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: req.socket.remoteAddress });
     sessions.add(session);
     stats.connections++;
+    ws.on('pong', () => { session.awaitingPong = false; });
     ws.on('message', (data, isBinary) => session.onFrame(data, isBinary));
     ws.on('error', (err) => {
       // ws closes by itself after a protocol error (e.g. 1009 for an oversized frame).
@@ -171,6 +181,23 @@ export async function createServer({
     for (const s of sessions) if (s.owner) s.flush();
   }, lim.mediaBundleIntervalMs) : null;
 
+  // Joined connections are pinged; one that did not answer the last ping is gone without a close
+  // (a half-open TCP connection): terminating it holds its seat for a resume like any 1006.
+  const pingTimer = lim.pingIntervalMs > 0 ? setInterval(() => {
+    for (const s of sessions) {
+      if (s.closed || (!s.room && !s.owner)) continue;
+      if (s.awaitingPong) {
+        stats.pingTimeouts++;
+        log(`session ${s.id}: no pong within ${lim.pingIntervalMs} ms, closing`);
+        s.ws.terminate();
+        continue;
+      }
+      s.awaitingPong = true;
+      s.ws.ping();
+      stats.pingsSent++;
+    }
+  }, lim.pingIntervalMs) : null;
+
   await new Promise((resolve, reject) => {
     httpServer.once('error', reject);
     httpServer.listen(port, host, resolve);
@@ -190,6 +217,7 @@ export async function createServer({
     async close() {
       if (flushTimer) clearInterval(flushTimer);
       if (mediaTimer) clearInterval(mediaTimer);
+      if (pingTimer) clearInterval(pingTimer);
       for (const s of sessions) s.ws.terminate();
       await new Promise((resolve) => wss.close(() => resolve()));
       await new Promise((resolve) => httpServer.close(() => resolve()));
