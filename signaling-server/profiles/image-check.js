@@ -2,9 +2,14 @@
  * Checks an uploaded texture without decoding it into pixels: the type is sniffed from the magic
  * bytes (the client's word is not trusted), the dimensions are read from the header, and the
  * structure is verified (PNG: every chunk's CRC, IHDR first, IEND last, the IDAT stream inflates to
- * exactly the bytes the header implies; JPEG: SOI, a frame header, markers well formed up to the
+ * exactly the bytes the header implies; JPEG: SOI, one frame header, markers well formed up to the
  * scan, EOI at the end; WebP: RIFF length matches, VP8/VP8L/VP8X header). A browser that decodes
  * what passes here sees the same dimensions.
+ *
+ * Nothing is decoded or inflated before the dimensions in the header are within the limits, and a
+ * PNG's image data is inflated with an output cap of exactly the size its header implies: a
+ * decompression bomb (1 MB inflating to 1 GB) is refused after inflating at most that many bytes
+ * (issue 16 item 2; it took 4 s and 2 GB before).
  * @module signaling-server/profiles/image-check
  */
 import { inflateSync, crc32 as zlibCrc32 } from 'node:zlib';
@@ -40,8 +45,29 @@ export function sniffImageType(b) {
 }
 
 const PNG_CHANNELS = { 0: 1, 2: 3, 3: 1, 4: 2, 6: 4 };
+/** Adam7 passes: [x start, y start, x step, y step]. */
+const ADAM7 = [[0, 0, 8, 8], [4, 0, 8, 8], [0, 4, 4, 8], [2, 0, 4, 4], [0, 2, 2, 4], [1, 0, 2, 2], [0, 1, 1, 2]];
 
-function checkPng(buf) {
+/**
+ * Bytes a PNG's image data inflates to: a filter byte per row plus the packed pixels, per Adam7
+ * pass when interlaced (PNG spec §8.2; an empty pass has no rows).
+ */
+export function pngInflatedBytes({ width, height, bitsPerPixel, interlace }) {
+  const rows = (w, h) => (w === 0 || h === 0 ? 0 : h * (1 + Math.ceil((w * bitsPerPixel) / 8)));
+  if (!interlace) return rows(width, height);
+  let total = 0;
+  for (const [x0, y0, dx, dy] of ADAM7) total += rows(Math.ceil(Math.max(0, width - x0) / dx), Math.ceil(Math.max(0, height - y0) / dy));
+  return total;
+}
+
+/** Refuses a side outside the limits, before any further work on the image. */
+function checkSides(width, height, { minTextureSide: lo, maxTextureSide: hi }) {
+  if (width < lo || height < lo || width > hi || height > hi) {
+    throw new ProfileError('ERR_IMAGE_DIMENSIONS', `${width}x${height}, each side must be ${lo}..${hi} px`);
+  }
+}
+
+function checkPng(buf, limits) {
   const dv = new DataView(buf.buffer, buf.byteOffset, buf.byteLength);
   let off = 8;
   let width = 0;
@@ -69,6 +95,7 @@ function checkPng(buf) {
       colour = data[9];
       interlace = data[12];
       if (!(colour in PNG_CHANNELS) || ![1, 2, 4, 8, 16].includes(bitDepth)) throw corrupt(`PNG colour type ${colour} / bit depth ${bitDepth} invalid`);
+      if (interlace > 1) throw corrupt(`PNG interlace method ${interlace} invalid`);
     } else if (type === 'IDAT') idat.push(data);
     else if (type === 'IEND') { ended = true; off += 12 + len; break; }
     first = false;
@@ -76,29 +103,24 @@ function checkPng(buf) {
   }
   if (!ended) throw corrupt('PNG has no IEND chunk (truncated)');
   if (!idat.length) throw corrupt('PNG has no image data (IDAT)');
-  return {
-    width,
-    height,
-    verifyPixels(maxSide) {
-      if (width > maxSide || height > maxSide) return; // caller rejects on dimensions first
-      let raw;
-      try {
-        raw = inflateSync(Buffer.concat(idat));
-      } catch (e) {
-        throw corrupt(`PNG image data does not inflate (${e.code ?? e.message})`);
-      }
-      if (interlace === 0) {
-        const rowBytes = Math.ceil((width * PNG_CHANNELS[colour] * bitDepth) / 8);
-        const expect = height * (1 + rowBytes);
-        if (raw.length !== expect) throw corrupt(`PNG image data inflates to ${raw.length} bytes, header implies ${expect}`);
-      }
-    },
-  };
+  // The structure is sound (every CRC, IHDR to IEND); now the sides, so that what may be inflated
+  // is at most 2048 rows of 2048 16-bit RGBA pixels (32 MiB); inflating stops one byte past it.
+  checkSides(width, height, limits);
+  const expect = pngInflatedBytes({ width, height, bitsPerPixel: PNG_CHANNELS[colour] * bitDepth, interlace });
+  let raw;
+  try {
+    raw = inflateSync(Buffer.concat(idat), { maxOutputLength: expect + 1 });
+  } catch (e) {
+    if (e.code === 'ERR_BUFFER_TOO_LARGE') throw corrupt(`PNG image data inflates to more than the ${expect} bytes its header implies (stopped there)`);
+    throw corrupt(`PNG image data does not inflate (${e.code ?? e.message})`);
+  }
+  if (raw.length !== expect) throw corrupt(`PNG image data inflates to ${raw.length} bytes, header implies ${expect}`);
+  return { width, height };
 }
 
 const SOF = new Set([0xc0, 0xc1, 0xc2, 0xc3, 0xc5, 0xc6, 0xc7, 0xc9, 0xca, 0xcb, 0xcd, 0xce, 0xcf]);
 
-function checkJpeg(buf) {
+function checkJpeg(buf, limits) {
   let off = 2;
   let dims = null;
   while (off < buf.length) {
@@ -112,7 +134,11 @@ function checkJpeg(buf) {
     if (len < 2 || off + len > buf.length) throw corrupt(`JPEG segment 0x${marker.toString(16)} runs past the end`);
     if (SOF.has(marker)) {
       if (len < 8) throw corrupt('JPEG frame header too short');
+      // one frame: the dimensions checked are the ones a decoder allocates for
+      if (dims) throw corrupt('JPEG has more than one frame header');
       dims = { height: (buf[off + 3] << 8) | buf[off + 4], width: (buf[off + 5] << 8) | buf[off + 6] };
+      if (dims.width === 0 || dims.height === 0) throw corrupt('JPEG frame has a zero dimension');
+      checkSides(dims.width, dims.height, limits);
     }
     if (marker === 0xda) {
       if (!dims) throw corrupt('JPEG scan before its frame header');
@@ -120,15 +146,14 @@ function checkJpeg(buf) {
       let end = buf.length;
       while (end > off && buf[end - 1] === 0) end--;
       if (end < off + len + 2 || buf[end - 2] !== 0xff || buf[end - 1] !== 0xd9) throw corrupt('JPEG has no end-of-image marker (truncated)');
-      if (dims.width === 0 || dims.height === 0) throw corrupt('JPEG frame has a zero dimension');
-      return { ...dims, verifyPixels() {} };
+      return dims;
     }
     off += len;
   }
   throw corrupt('JPEG has no image scan');
 }
 
-function checkWebp(buf) {
+function checkWebp(buf, limits) {
   const dv = new DataView(buf.buffer, buf.byteOffset, buf.byteLength);
   const riff = dv.getUint32(4, true);
   if (riff + 8 !== buf.length && riff + 9 !== buf.length) throw corrupt(`WebP RIFF size ${riff + 8} differs from the ${buf.length} bytes sent`);
@@ -149,7 +174,8 @@ function checkWebp(buf) {
     width = 1 + (buf[24] | (buf[25] << 8) | (buf[26] << 16));
     height = 1 + (buf[27] | (buf[28] << 8) | (buf[29] << 16));
   } else throw corrupt(`WebP chunk ${JSON.stringify(chunk)} unknown`);
-  return { width, height, verifyPixels() {} };
+  checkSides(width, height, limits);
+  return { width, height };
 }
 
 /**
@@ -165,11 +191,6 @@ export function checkImage(bytes, limits = DEFAULT_PROFILE_LIMITS) {
   }
   const type = sniffImageType(bytes);
   if (!type) throw new ProfileError('ERR_IMAGE_TYPE', `first bytes ${Buffer.from(bytes.subarray(0, 8)).toString('hex')}`);
-  const info = type === 'image/png' ? checkPng(bytes) : type === 'image/jpeg' ? checkJpeg(bytes) : checkWebp(bytes);
-  const { minTextureSide: lo, maxTextureSide: hi } = limits;
-  if (info.width < lo || info.height < lo || info.width > hi || info.height > hi) {
-    throw new ProfileError('ERR_IMAGE_DIMENSIONS', `${info.width}x${info.height}, each side must be ${lo}..${hi} px`);
-  }
-  info.verifyPixels(hi);
+  const info = type === 'image/png' ? checkPng(bytes, limits) : type === 'image/jpeg' ? checkJpeg(bytes, limits) : checkWebp(bytes, limits);
   return { type, width: info.width, height: info.height };
 }

@@ -1,7 +1,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createServer } from '../../signaling-server/server.js';
-import { makeFace, makePng, makeJpeg } from './fixtures.js';
+import { makeFace, makePng, makeJpeg, makePngBomb } from './fixtures.js';
 
 let server;
 let base;
@@ -175,4 +175,16 @@ test('a body nested deeper than maxJsonDepth is refused with ERR_JSON_DEPTH (400
   const res = await fetch(base, json(withFit(`${'{"a":'.repeat(30)}1${'}'.repeat(30)}`)));
   assert.equal(res.status, 201);
   await expectError(fetch(base, json(withFit(`${'{"a":'.repeat(31)}1${'}'.repeat(31)}`))), 400, 'ERR_JSON_DEPTH');
+});
+
+test('a PNG bomb upload is answered 422 within a second, and the server answers others meanwhile', async (t) => {
+  const bomb = makePngBomb(256, 256, 1000 << 20);
+  const t0 = performance.now();
+  const upload = fetch(base, json({ name: 'Bomb', face: makeFace(), texture: { base64: b64(bomb) } }));
+  const other = fetch(`${server.url}/healthz`);
+  await expectError(upload, 422, 'ERR_IMAGE_CORRUPT', /inflates to more than/);
+  const uploadMs = performance.now() - t0;
+  assert.equal((await other).status, 200);
+  t.diagnostic(`bomb refused in ${uploadMs.toFixed(0)} ms (request included)`);
+  assert.ok(uploadMs < 1000, `${uploadMs.toFixed(0)} ms`);
 });

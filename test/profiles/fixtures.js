@@ -4,7 +4,7 @@
  * @module test/profiles/fixtures
  */
 import { readFileSync } from 'node:fs';
-import { deflateSync } from 'node:zlib';
+import { deflateSync, deflateRawSync, constants as zlibConstants } from 'node:zlib';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { standard2d, fitSimilarity, applySimilarity, buildProfileFace } from '../../web/fit/personal-model.js';
@@ -40,6 +40,32 @@ export function makePng(width, height) {
   const raw = Buffer.alloc(height * (1 + width * 3));
   for (let y = 0; y < height; y++) for (let x = 0; x < width * 3; x++) raw[y * (1 + width * 3) + 1 + x] = (x + y) & 0xff;
   return Buffer.concat([Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]), chunk('IHDR', ihdr), chunk('IDAT', deflateSync(raw)), chunk('IEND', Buffer.alloc(0))]);
+}
+
+/**
+ * A PNG decompression bomb: a valid IHDR of `width` x `height` (RGB, 8 bits) whose one IDAT holds
+ * a well-formed zlib stream of `inflatedBytes` zero bytes (filter 0 rows, correct Adler-32), made
+ * by repeating one flushed deflate block of 1 MiB of zeros: about 1 KiB per MiB inflated, built in
+ * milliseconds without ever holding the inflated bytes.
+ * @param {number} width
+ * @param {number} height
+ * @param {number} inflatedBytes a multiple of 1 MiB
+ */
+export function makePngBomb(width, height, inflatedBytes) {
+  const MIB = 1 << 20;
+  if (inflatedBytes % MIB !== 0) throw new RangeError('inflatedBytes must be a multiple of 1 MiB');
+  // A full flush ends the block on a byte boundary and forgets the window: the next copy of the
+  // same bytes is again a valid block.
+  const block = deflateRawSync(Buffer.alloc(MIB), { level: 9, finishFlush: zlibConstants.Z_FULL_FLUSH });
+  const copies = inflatedBytes / MIB;
+  const adler = Buffer.alloc(4);
+  adler.writeUInt32BE((((inflatedBytes % 65521) << 16) | 1) >>> 0); // Adler-32 of n zeros: a = 1, b = n
+  const stream = Buffer.concat([Buffer.from([0x78, 0xda]), ...Array(copies).fill(block), Buffer.from([0x03, 0x00]), adler]);
+  const ihdr = Buffer.alloc(13);
+  ihdr.writeUInt32BE(width, 0);
+  ihdr.writeUInt32BE(height, 4);
+  ihdr[8] = 8; ihdr[9] = 2;
+  return Buffer.concat([Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]), chunk('IHDR', ihdr), chunk('IDAT', stream), chunk('IEND', Buffer.alloc(0))]);
 }
 
 /** A structurally valid baseline JPEG header + scan (not decodable pixels: the server does not decode). */
