@@ -83,9 +83,20 @@ export const DEFAULT_LIMITS = Object.freeze({
   /** Media connections (MEDIA_ATTACH) are flushed this often: voice waits less in the relay. */
   mediaBundleIntervalMs: 10,
   /** A recipient whose socket buffers more than this is skipped for droppable traffic. */
-  softBufferedBytes: 256 * 1024,
+  softBufferedBytes: 128 * 1024,
   /** A recipient whose socket buffers more than this is closed with ERR_SLOW_CLIENT. */
-  hardBufferedBytes: 4 * 1024 * 1024,
+  hardBufferedBytes: 1024 * 1024,
+  /**
+   * Outgoing bytes buffered for all connections of the server together; over it, the connections
+   * holding the most are closed with ERR_SLOW_CLIENT until the total is back under it.
+   */
+  maxTotalBufferedBytes: 128 * 1024 * 1024,
+  /** WebSocket connections (main and media) per server; one more is closed with ERR_SERVER_FULL. */
+  maxConnections: 2048,
+  /** Sustained EXPRESSION messages per second per client (token bucket, beside maxMessagesPerSecond). */
+  maxExpressionsPerSecond: 5,
+  /** EXPRESSION token bucket burst, in messages. */
+  expressionBurst: 20,
   /** Coordinates must stay within +-worldExtent metres on x and z. */
   worldExtent: 10000,
   /** Interest management: full-rate state and mouth from avatars within this distance, metres. */
@@ -152,6 +163,7 @@ export const ErrorCode = Object.freeze({
   ERR_PASSCODE: { id: 17, status: 4017, text: 'this room is private and the passcode does not match' },
   ERR_MEDIA_TOKEN: { id: 18, status: 4018, text: 'MEDIA_ATTACH names no joined session, or the connection has already joined or attached' },
   ERR_PASSCODE_BACKOFF: { id: 19, status: 4019, text: 'too many wrong passcodes from this address or for this room; try again later' },
+  ERR_SERVER_FULL: { id: 20, status: 4020, text: 'the server has reached maxConnections' },
 });
 
 /** Error code name by numeric id. */
@@ -400,7 +412,10 @@ function readExpression(r) {
   const aus = {};
   for (let i = 0; i < count; i++) {
     const n = r.u8('AU number');
-    aus[`AU${n}`] = r.u8('AU weight') / 255;
+    const key = `AU${n}`;
+    // one weight per AU (issue 16 item 10: 255 copies of AU12 were accepted)
+    if (key in aus) throw new ProtocolError('ERR_BAD_PAYLOAD', `${key} appears more than once in one expression`);
+    aus[key] = r.u8('AU weight') / 255;
   }
   const balloon = readBalloon(r);
   return { emotion, intensity, aus, balloon };

@@ -58,6 +58,8 @@ export class ClientSession {
     /** Messages a backlogged recipient may skip (state, mouth, audio). @type {Uint8Array[]} */
     this.stream = [];
     this.bucket = new TokenBucket(limits.maxMessagesPerSecond, limits.messageBurst);
+    /** Expressions are relayed to the whole room: their own, lower rate. */
+    this.expressionBucket = new TokenBucket(limits.maxExpressionsPerSecond, limits.expressionBurst);
     this.closed = false;
     /** A ping went out and no pong has come back yet (server.js closes the connection at the next ping). */
     this.awaitingPong = false;
@@ -103,7 +105,7 @@ export class ClientSession {
     if (this.closed || (this.control.length === 0 && this.stream.length === 0)) return 0;
     const buffered = this.ws.bufferedAmount;
     if (buffered > this.limits.hardBufferedBytes) {
-      this.fail('ERR_SLOW_CLIENT', `${buffered} bytes buffered`);
+      this.fail('ERR_SLOW_CLIENT', `${buffered} bytes buffered, limit ${this.limits.hardBufferedBytes}`);
       return 0;
     }
     let messages = this.control;
@@ -175,6 +177,9 @@ export class ClientSession {
         return;
       }
       case MsgType.EXPRESSION: {
+        if (!this.expressionBucket.take()) {
+          throw new ProtocolError('ERR_RATE_LIMITED', `EXPRESSION limit ${this.limits.maxExpressionsPerSecond}/s, burst ${this.limits.expressionBurst}`);
+        }
         const e = decodeExpression(payload);
         if (Object.keys(e.aus).length > MAX_EXPRESSION_AUS) throw new ProtocolError('ERR_BAD_PAYLOAD', `more than ${MAX_EXPRESSION_AUS} AU weights`);
         this.expression = e;
@@ -307,10 +312,16 @@ export class ClientSession {
     this.stats.errors[code] = (this.stats.errors[code] ?? 0) + 1;
     this.log(`session ${this.id}: ${code}${detail ? ` (${detail})` : ''}`);
     try {
-      if (this.ws.readyState === this.ws.OPEN && code !== 'ERR_SLOW_CLIENT') {
-        this.ws.send(encodeFrame([encodeMessage(MsgType.ERROR, encodeError(code, detail))]), { binary: true });
+      if (code === 'ERR_SLOW_CLIENT') {
+        // Only dropping the socket frees what is buffered for it: a close frame would wait behind
+        // that backlog, and ws waits up to 30 s for the answer. The client sees 1006.
+        this.ws.terminate();
+      } else {
+        if (this.ws.readyState === this.ws.OPEN) {
+          this.ws.send(encodeFrame([encodeMessage(MsgType.ERROR, encodeError(code, detail))]), { binary: true });
+        }
+        this.ws.close(ErrorCode[code].status, code);
       }
-      this.ws.close(ErrorCode[code].status, code);
     } catch (err) {
       this.log(`session ${this.id}: close failed: ${err.message}`);
       this.ws.terminate();

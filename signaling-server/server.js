@@ -3,6 +3,7 @@ import { WebSocketServer } from 'ws';
 import { DEFAULT_LIMITS } from '../protocol/wire.js';
 import { ClientSession } from './client-session.js';
 import { Admission } from './admission.js';
+import { overBudget } from './outgoing-budget.js';
 import { createNatsBridge } from './cluster/nats-bridge.js';
 import { randomInt } from 'node:crypto';
 import { RoomRegistry } from './room.js';
@@ -56,7 +57,7 @@ export async function createServer({
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
   const rooms = new RoomRegistry(lim.nearRadiusM);
-  const stats = { refusedUpgrades: {}, refusedSockets: 0, pingsSent: 0, pingTimeouts: 0, connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
+  const stats = { refusedUpgrades: {}, refusedSockets: 0, pingsSent: 0, pingTimeouts: 0, closedForOutgoingBudget: 0, connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
   const sessions = new Set();
   // In a cluster, ids carry the relay id in their top 12 bits, so they are unique across relays.
   const relayId = nats ? randomInt(1, 4096) : 0;
@@ -152,6 +153,12 @@ export async function createServer({
 
   wss.on('connection', (ws, req) => {
     const session = new ClientSession({ ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: req.socket.remoteAddress });
+    if (sessions.size >= lim.maxConnections) {
+      // Refused after the handshake, so that a browser learns why (an HTTP status of a failed
+      // upgrade is hidden from pages).
+      session.fail('ERR_SERVER_FULL', `${sessions.size} of ${lim.maxConnections} connections`);
+      return;
+    }
     sessions.add(session);
     stats.connections++;
     ws.on('pong', () => { session.awaitingPong = false; });
@@ -175,6 +182,12 @@ export async function createServer({
   // bundleIntervalMs = 0 sends every message in its own frame (kept for comparison benchmarks).
   const flushTimer = lim.bundleIntervalMs > 0 ? setInterval(() => {
     for (const s of sessions) s.flush();
+    const { totalBytes, over } = overBudget(sessions, lim.maxTotalBufferedBytes);
+    for (const { session, bufferedBytes } of over) {
+      stats.closedForOutgoingBudget++;
+      if (session.closed) session.ws.terminate(); // closing already, its backlog still held
+      else session.fail('ERR_SLOW_CLIENT', `${bufferedBytes} bytes buffered while the server held ${totalBytes}, over maxTotalBufferedBytes ${lim.maxTotalBufferedBytes}`);
+    }
   }, lim.bundleIntervalMs) : null;
   // Media connections carry only voice and mouths: flushed more often, so they wait less here.
   const mediaTimer = lim.bundleIntervalMs > 0 && lim.mediaBundleIntervalMs > 0 && lim.mediaBundleIntervalMs < lim.bundleIntervalMs ? setInterval(() => {

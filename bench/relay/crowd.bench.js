@@ -41,7 +41,7 @@ function startRelay(limits, nats) {
  */
 export async function runCrowdCase({ n, relays, measureMs = 4000, memorySampleMs = 0 }) {
   const nats = relays > 1 ? await startNats() : null;
-  const limits = { maxUsersPerRoom: 2048, maxConnectionsPerAddress: 4096, maxConnectsPerMinute: 1e6, maxMessagesPerSecond: 1000, messageBurst: 2000 };
+  const limits = { maxUsersPerRoom: 2048, maxConnectionsPerAddress: 4096, maxSocketsPerAddress: 8192, maxConnections: 8192, maxConnectsPerMinute: 1e6, maxMessagesPerSecond: 1000, messageBurst: 2000 };
   const servers = [];
   for (let i = 0; i < relays; i++) servers.push(await startRelay(limits, nats?.url));
   const hear2 = DEFAULT_LIMITS.hearingRadiusM ** 2;

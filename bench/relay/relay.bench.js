@@ -40,7 +40,7 @@ function startServer(limits) {
  * @param {{n:number, bundled:boolean, media?:boolean, measureMs:number}} cfg
  */
 export async function runRelayCase({ n, bundled, media = false, measureMs = 4000, warmMs = 1000, drainMs = 2000 }) {
-  const server = await startServer({ bundleIntervalMs: bundled ? 20 : 0, maxUsersPerRoom: 1024, maxMessagesPerSecond: 1000, messageBurst: 2000, maxConnectionsPerAddress: 4096, maxConnectsPerMinute: 1e6 });
+  const server = await startServer({ bundleIntervalMs: bundled ? 20 : 0, maxUsersPerRoom: 1024, maxMessagesPerSecond: 1000, messageBurst: 2000, maxConnectionsPerAddress: 4096, maxSocketsPerAddress: 8192, maxConnections: 8192, maxConnectsPerMinute: 1e6 });
   const url = `ws://127.0.0.1:${server.port}/ws`;
   const hist = new Histogram();
   let measuring = false;

@@ -57,3 +57,11 @@ test('names, avatars and customisations', () => {
   let deep = {}; const root = deep; for (let i = 0; i < 10; i++) { deep.a = {}; deep = deep.a; }
   assert.throws(() => validateCustom('expressions', root), (e) => code('ERR_CUSTOM')(e) && /nested deeper than 8/.test(e.message));
 });
+
+test('docs/profiles.md lists every profile API error with its HTTP status', async () => {
+  const { readFile } = await import('node:fs/promises');
+  const doc = await readFile(new URL('../../docs/profiles.md', import.meta.url), 'utf8');
+  for (const [name, e] of Object.entries(PROFILE_ERRORS)) {
+    assert.match(doc, new RegExp(`^\\| \`${name}\` \\| ${e.status} \\|`, 'm'), `${name} row in the error table`);
+  }
+});

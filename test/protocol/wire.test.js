@@ -131,3 +131,20 @@ test('EXPRESSION carries a custom balloon reaction, range-checked', async () => 
   assert.equal(decodeExpression(encodeExpression({ emotion: 1, intensity: 1 })).balloon, null);
   assert.throws(() => decodeExpression(encodeExpression({ emotion: 1, intensity: 1, balloon: { ...balloon, scale: 50 } })), (err) => err instanceof PE && err.code === 'ERR_BAD_VALUE');
 });
+
+// Issue 16 item 10: 255 copies of AU12 in one EXPRESSION were accepted.
+test('an EXPRESSION naming one AU twice is ERR_BAD_PAYLOAD', () => {
+  const once = encodeExpression({ emotion: 7, intensity: 1, aus: { AU12: 1, AU6: 0.5 } });
+  assert.deepEqual(Object.keys(decodeExpression(once).aus), ['AU12', 'AU6']);
+  // emotion, intensity, count 3, then AU12 twice
+  const twice = Uint8Array.from([7, 255, 3, 12, 255, 6, 128, 12, 10, 0]);
+  assert.throws(() => decodeExpression(twice), (e) => e instanceof ProtocolError && e.code === 'ERR_BAD_PAYLOAD' && /AU12 appears more than once/.test(e.message));
+});
+
+test('docs/protocol.md lists every error code with its id and close status', async () => {
+  const { readFile } = await import('node:fs/promises');
+  const doc = await readFile(new URL('../../docs/protocol.md', import.meta.url), 'utf8');
+  for (const [name, e] of Object.entries(ErrorCode)) {
+    assert.match(doc, new RegExp(`^\\| ${name} \\| ${e.id} \\| ${e.status} \\|`, 'm'), `${name} row in the error table`);
+  }
+});

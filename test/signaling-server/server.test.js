@@ -103,6 +103,7 @@ const violations = [
   ['empty audio', (c) => c.send({ type: MsgType.AUDIO, payload: new Uint8Array(4) }), 'ERR_BAD_PAYLOAD'],
   ['oversized audio', (c) => c.send({ type: MsgType.AUDIO, payload: new Uint8Array(4 + 1276) }), 'ERR_BAD_PAYLOAD'],
   ['oversized frame', (c) => c.sendRaw(new Uint8Array(4096)), 'ERR_FRAME_TOO_LARGE'],
+  ['one AU twice in an expression', (c) => c.send({ type: MsgType.EXPRESSION, payload: Uint8Array.from([7, 255, 2, 12, 255, 12, 0, 0]) }), 'ERR_BAD_PAYLOAD'],
 ];
 
 for (const [what, send, code] of violations) {
