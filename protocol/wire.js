@@ -132,6 +132,11 @@ export const DEFAULT_LIMITS = Object.freeze({
   requestTimeoutMs: 30000,
   /** Joined WebSockets are pinged this often; one that has not answered the previous ping is closed. */
   pingIntervalMs: 30000,
+  /**
+   * Addresses of reverse proxies in front of the server (e.g. ['127.0.0.1'] for a TLS proxy on the
+   * same machine): for their sockets the client's address is taken from X-Forwarded-For.
+   */
+  trustedProxies: [],
   /** Origins allowed to open the WebSocket; null = the page's own origin (Origin host = Host). */
   allowedOrigins: null,
   /** Test switch: fraction of AUDIO packets the server drops on purpose (0 in production). */

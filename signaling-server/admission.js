@@ -4,7 +4,32 @@
  * it counts (a TCP socket, a WebSocket) and released when that closes, whatever path it closes by.
  * @module signaling-server/admission
  */
+import { isIP } from 'node:net';
 import { BucketMap, CountMap } from './rate-limiter.js';
+
+/** `::ffff:1.2.3.4` -> `1.2.3.4`; other addresses unchanged. */
+const unmapped = (a) => (typeof a === 'string' && /^::ffff:\d/i.test(a) ? a.slice(7) : a);
+
+/**
+ * The address of the client behind a request. Behind a reverse proxy (TLS in front) every socket
+ * comes from the proxy, so per-address limits would lump all users together: when the socket's
+ * peer is one of `trustedProxies`, the client is the rightmost X-Forwarded-For entry that is not a
+ * trusted proxy itself (entries left of it could be written by anyone). Otherwise, and when that
+ * header holds no valid address, the socket's peer.
+ * @param {import('node:http').IncomingMessage} req
+ * @param {string[]} [trustedProxies=[]] addresses of the proxies in front
+ * @returns {string}
+ */
+export function clientAddress(req, trustedProxies = []) {
+  const peer = unmapped(req.socket.remoteAddress) ?? '?';
+  if (!trustedProxies.includes(peer)) return peer;
+  const hops = String(req.headers['x-forwarded-for'] ?? '').split(',').map((h) => unmapped(h.trim()));
+  for (let i = hops.length - 1; i >= 0; i--) {
+    if (trustedProxies.includes(hops[i])) continue;
+    return isIP(hops[i]) ? hops[i] : peer;
+  }
+  return peer;
+}
 
 /**
  * The key per-address limits count under: an IPv4 address (IPv4-mapped IPv6 included) as it is,
@@ -57,6 +82,8 @@ export class Admission {
    * @returns {boolean} whether it was admitted
    */
   admitSocket(socket) {
+    // A trusted proxy carries everyone's sockets; its clients are counted at the upgrade.
+    if (this.limits.trustedProxies.includes(unmapped(socket.remoteAddress))) return true;
     const key = addressKey(socket.remoteAddress);
     if (this.sockets.get(key) >= this.limits.maxSocketsPerAddress) {
       socket.destroy();
@@ -68,12 +95,13 @@ export class Admission {
   /**
    * A WebSocket upgrade from `socket` (after the path and Origin checks).
    * @param {import('node:net').Socket} socket
+   * @param {string} [address=socket.remoteAddress] the client's address (clientAddress)
    * @returns {{status: number, text: string}|null} the HTTP refusal, or null when admitted: the
    *   upgrade then counts against its address until the socket closes, whether or not the
    *   handshake completes (issue 16 item 6: an aborted handshake used to keep its slot forever)
    */
-  admitUpgrade(socket) {
-    const key = addressKey(socket.remoteAddress);
+  admitUpgrade(socket, address = socket.remoteAddress) {
+    const key = addressKey(address);
     if (this.webSockets.get(key) >= this.limits.maxConnectionsPerAddress) {
       return { status: 429, text: 'Too Many Requests: too many connections from this address' };
     }
@@ -94,7 +122,7 @@ export class Admission {
 
   /**
    * Milliseconds before `address` may try a passcode for `room` again (0: now).
-   * @param {string|undefined} address `socket.remoteAddress`
+   * @param {string|undefined} address the client's address (clientAddress)
    * @param {string} room
    */
   passcodeWaitMs(address, room) {

@@ -2,7 +2,7 @@ import http from 'node:http';
 import { WebSocketServer } from 'ws';
 import { DEFAULT_LIMITS } from '../protocol/wire.js';
 import { ClientSession } from './client-session.js';
-import { Admission } from './admission.js';
+import { Admission, clientAddress } from './admission.js';
 import { overBudget } from './outgoing-budget.js';
 import { createNatsBridge } from './cluster/nats-bridge.js';
 import { randomInt } from 'node:crypto';
@@ -133,7 +133,7 @@ export async function createServer({
     if (!url) return refuse(socket, 400, 'Bad Request: bad request target');
     if (url.pathname !== WS_PATH) return refuse(socket, 404, 'Not Found');
     if (!originAllowed(req.headers.origin, req.headers.host, lim.allowedOrigins, siblingOrigins)) return refuse(socket, 403, 'Forbidden: origin not allowed');
-    const refusal = admission.admitUpgrade(socket);
+    const refusal = admission.admitUpgrade(socket, clientAddress(req, lim.trustedProxies));
     if (refusal) return refuse(socket, refusal.status, refusal.text);
     // A bad handshake (say, no Sec-WebSocket-Key) is answered 400 by ws and never calls back; the
     // slot taken above goes with the socket.
@@ -152,7 +152,7 @@ export async function createServer({
   });
 
   wss.on('connection', (ws, req) => {
-    const session = new ClientSession({ ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: req.socket.remoteAddress });
+    const session = new ClientSession({ ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: clientAddress(req, lim.trustedProxies) });
     if (sessions.size >= lim.maxConnections) {
       // Refused after the handshake, so that a browser learns why (an HTTP status of a failed
       // upgrade is hidden from pages).

@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { EventEmitter } from 'node:events';
 import net from 'node:net';
 import { createServer } from '../../signaling-server/server.js';
-import { Admission, addressKey } from '../../signaling-server/admission.js';
+import { Admission, addressKey, clientAddress } from '../../signaling-server/admission.js';
 import { BucketMap } from '../../signaling-server/rate-limiter.js';
 import { DEFAULT_LIMITS, ErrorCode, MsgType, encodeJoin } from '../../protocol/wire.js';
 import { WireClient, clientFor } from '../helpers/wire-client.js';
@@ -172,5 +172,32 @@ test('a resumed seat in a private room needs no passcode try', async () => {
     const back = await clientFor(server);
     back.send({ type: MsgType.JOIN, payload: encodeJoin({ room: 'vault', name: 'Owner', position: [0, 0, 0], heading: 0, passcode: '', resumeToken: w.resumeToken }) });
     assert.equal((await back.waitFor(() => back.welcome, 2000, 'resumed WELCOME')).selfId, w.selfId);
+  });
+});
+
+test('clientAddress: X-Forwarded-For is believed only from a trusted proxy, and only its rightmost untrusted hop', () => {
+  const req = (remoteAddress, xff) => ({ socket: { remoteAddress }, headers: xff === undefined ? {} : { 'x-forwarded-for': xff } });
+  assert.equal(clientAddress(req('203.0.113.9', '198.51.100.1')), '203.0.113.9', 'no trusted proxies: the header is ignored');
+  assert.equal(clientAddress(req('::ffff:127.0.0.1', '198.51.100.1'), ['127.0.0.1']), '198.51.100.1');
+  assert.equal(clientAddress(req('127.0.0.1', '6.6.6.6, 198.51.100.1'), ['127.0.0.1']), '198.51.100.1', 'what the client wrote itself (left) is not believed');
+  assert.equal(clientAddress(req('127.0.0.1', '198.51.100.1, 10.0.0.2'), ['127.0.0.1', '10.0.0.2']), '198.51.100.1', 'a chain of trusted proxies');
+  assert.equal(clientAddress(req('127.0.0.1', 'not-an-address'), ['127.0.0.1']), '127.0.0.1');
+  assert.equal(clientAddress(req('127.0.0.1'), ['127.0.0.1']), '127.0.0.1');
+});
+
+test('behind a trusted proxy the per-address limits count the forwarded clients, not the proxy', async () => {
+  await withServer({ trustedProxies: ['127.0.0.1'], maxConnectsPerMinute: 2, maxSocketsPerAddress: 2 }, async (server) => {
+    const via = (client) => rawRequest(server.port, upgradeRequest('/ws', `X-Forwarded-For: ${client}\r\n`), { timeoutMs: 300 });
+    // three sockets at once from the proxy, over maxSocketsPerAddress 2: the proxy is not capped
+    const together = await Promise.all(['198.51.100.1', '198.51.100.2', '198.51.100.3'].map(via));
+    assert.deepEqual(together.map((r) => r.status), [101, 101, 101]);
+    // the rate counts per forwarded client: .1 has one connection left this minute, .2 too
+    const results = [await via('198.51.100.1'), await via('198.51.100.1'), await via('198.51.100.2')];
+    assert.deepEqual(results.map((r) => r.status), [101, 429, 101]);
+  });
+  await withServer({ maxConnectsPerMinute: 2 }, async (server) => {
+    const via = (client) => rawRequest(server.port, upgradeRequest('/ws', `X-Forwarded-For: ${client}\r\n`), { timeoutMs: 300 });
+    const results = [await via('198.51.100.1'), await via('198.51.100.2'), await via('198.51.100.3')];
+    assert.deepEqual(results.map((r) => r.status), [101, 101, 429], 'untrusted: the header changes nothing');
   });
 });
