@@ -99,9 +99,11 @@ export class ClientSession {
 
   /**
    * Sends everything queued as one frame. Called every bundleIntervalMs.
+   * @param {{serverOverBudget?: boolean}} [o] the server's outgoing total is over
+   *   maxTotalBufferedBytes: no droppable traffic this time
    * @returns {number} messages delivered
    */
-  flush() {
+  flush({ serverOverBudget = false } = {}) {
     if (this.closed || (this.control.length === 0 && this.stream.length === 0)) return 0;
     const buffered = this.ws.bufferedAmount;
     if (buffered > this.limits.hardBufferedBytes) {
@@ -109,7 +111,7 @@ export class ClientSession {
       return 0;
     }
     let messages = this.control;
-    if (buffered > this.limits.softBufferedBytes) {
+    if (buffered > this.limits.softBufferedBytes || serverOverBudget) {
       this.stats.droppedStream += this.stream.length;
     } else if (this.stream.length) {
       messages = messages.length ? messages.concat(this.stream) : this.stream;

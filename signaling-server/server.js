@@ -181,7 +181,15 @@ export async function createServer({
   // One timer bundles every recipient's queue into one frame per interval.
   // bundleIntervalMs = 0 sends every message in its own frame (kept for comparison benchmarks).
   const flushTimer = lim.bundleIntervalMs > 0 ? setInterval(() => {
-    for (const s of sessions) s.flush();
+    // The total is kept up to date while flushing: once over the budget, the rest of this round
+    // carries no droppable traffic (joins, leaves and expressions still go).
+    let total = 0;
+    for (const s of sessions) total += s.ws.bufferedAmount;
+    for (const s of sessions) {
+      const before = s.ws.bufferedAmount;
+      s.flush({ serverOverBudget: total > lim.maxTotalBufferedBytes });
+      total += s.ws.bufferedAmount - before;
+    }
     const { totalBytes, over } = overBudget(sessions, lim.maxTotalBufferedBytes);
     for (const { session, bufferedBytes } of over) {
       stats.closedForOutgoingBudget++;
