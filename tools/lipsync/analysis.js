@@ -7,13 +7,14 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import path from 'node:path';
 import { VoiceCore } from '../../web/audio/voice-core.js';
-import { ENROLLED_MEAN_WEIGHT, VOWELS } from '../../web/audio/voice-constants.js';
+import { ENROLLED_MEAN_WEIGHT, SPEAKER_HOP, VOWELS, isSpeakerModel } from '../../web/audio/voice-constants.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 /** Default paths, relative to the repository root. */
 export const DEFAULTS = Object.freeze({
   wasm: path.join(ROOT, 'static/wasm/voice.wasm'),
   weights: path.join(ROOT, 'static/models/voice/voices.vxw'),
+  speaker: path.join(ROOT, 'static/models/voice/speaker.vxw'),
   mouth: path.join(ROOT, 'static/models/mouth.json'),
 });
 
@@ -52,6 +53,16 @@ export function loadKeyShapes(mouthPath = DEFAULTS.mouth) {
 }
 
 /**
+ * Index of each mouth parameter by name (static/models/mouth.json order).
+ * @param {string} [mouthPath]
+ * @returns {Record<string, number>}
+ */
+export function loadMouthIndex(mouthPath = DEFAULTS.mouth) {
+  const m = JSON.parse(readFileSync(mouthPath, 'utf8'));
+  return Object.fromEntries(m.parameters.map((p, i) => [p.name, i]));
+}
+
+/**
  * Index of the nearest key shape (Euclidean, ties to the lower index), as in the core.
  * @param {ArrayLike<number>} mouth
  * @param {number[][]} keys
@@ -68,19 +79,27 @@ export function nearestKey(mouth, keys) {
   return best;
 }
 
+/** The models the CLI and the tools can run: the default speaker model, or the paper's network. */
+export const MODELS = Object.freeze(['speaker', 'paper']);
+
 /**
- * Creates an analyzer with the shipped weights.
+ * Creates an analyzer with the shipped weights of `model`, or with `weights` (either format:
+ * the core tells v1 from v2 by the version in the file).
  * @param {number} sampleRateHz
  * @param {object} [o]
- * @param {number} [o.hop=512]
- * @param {Uint8Array} [o.weights] weights bytes (default static/models/voice/voices.vxw)
+ * @param {'speaker'|'paper'} [o.model='speaker'] which shipped weights to load without `weights`
+ * @param {number} [o.hop=512] hop of the paper's network (the speaker model always runs at 256)
+ * @param {Uint8Array} [o.weights] weights bytes (default static/models/voice/speaker.vxw or voices.vxw)
  * @param {string} [o.wasmPath]
- * @param {boolean} [o.onset=true] onset frames (see VoiceCore.setOnset)
+ * @param {boolean} [o.onset=true] onset frames of the paper's network (see VoiceCore.setOnset)
  * @returns {VoiceCore}
  */
-export function createCore(sampleRateHz, { hop = 512, weights, wasmPath, onset = true } = {}) {
-  const core = VoiceCore.fromModule(loadModule(wasmPath), { sampleRateHz, hop });
-  core.loadWeights(weights ?? readFileSync(DEFAULTS.weights));
+export function createCore(sampleRateHz, { model = 'speaker', hop = 512, weights, wasmPath, onset = true } = {}) {
+  if (!MODELS.includes(model)) throw new Error(`unknown model "${model}" (expected ${MODELS.join(' or ')})`);
+  const bytes = weights ?? readFileSync(model === 'paper' ? DEFAULTS.weights : DEFAULTS.speaker);
+  const v2 = isSpeakerModel(bytes);
+  const core = VoiceCore.fromModule(loadModule(wasmPath), { sampleRateHz, hop: v2 ? SPEAKER_HOP : hop });
+  core.loadWeights(bytes);
   if (!onset) core.setOnset(false);
   return core;
 }
@@ -91,11 +110,13 @@ export function createCore(sampleRateHz, { hop = 512, weights, wasmPath, onset =
  * @param {object} [o]
  * @param {number} [o.finetuneSteps=0]
  * @param {Uint8Array} [o.weights]
+ * @param {'speaker'|'paper'} [o.model='speaker']
  * @returns {{result: ReturnType<VoiceCore['enrollFinish']>, profile: Uint8Array}} result and the
- *   one-set weights file holding the chosen (and fine-tuned) network with the speaker mean
+ *   profile: the speaker model with the enrolment, or for the paper's network the one-set
+ *   weights file holding the chosen (and fine-tuned) network with the speaker mean
  */
-export function enrollFromWav(wav, { finetuneSteps = 0, weights } = {}) {
-  const core = createCore(wav.sampleRateHz, { weights });
+export function enrollFromWav(wav, { finetuneSteps = 0, weights, model } = {}) {
+  const core = createCore(wav.sampleRateHz, { weights, model });
   try {
     core.enrollBegin(-2);
     core.push(wav.samples);
@@ -116,13 +137,15 @@ export function enrollFromWav(wav, { finetuneSteps = 0, weights } = {}) {
  * @param {number} [o.meanRate] running cepstral-mean rate (default the core's)
  * @param {boolean} [o.onset=true] onset frames
  * @param {(keys: number[][]) => void} [o.onKeys] receives the key shapes stored in the weights
+ * @param {'speaker'|'paper'} [o.model='speaker'] without a profile: which shipped weights
  * @returns {import('../../web/audio/voice-core.js').VoiceFrame[]}
  */
-export function analyzeWav(wav, { profile, hop = 512, meanRate, onset = true, onKeys } = {}) {
-  const core = createCore(wav.sampleRateHz, { hop, weights: profile, onset });
+export function analyzeWav(wav, { profile, hop = 512, meanRate, onset = true, onKeys, model } = {}) {
+  const core = createCore(wav.sampleRateHz, { hop, weights: profile, onset, model });
   try {
     onKeys?.(core.keys());
-    if (profile) core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
+    // A paper-network profile's mean stands for many frames; the speaker model's file says its own.
+    if (profile && !isSpeakerModel(profile)) core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
     if (meanRate !== undefined) core.setMeanRate(meanRate);
     return core.push(wav.samples);
   } finally {

@@ -1,27 +1,29 @@
 #!/usr/bin/env node
 /**
  * lipsync CLI (issue 3), using the same wasm core as the browser:
- *   lipsync analyze [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
+ *   lipsync analyze [--model speaker|paper] [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
  *       one JSON object per frame: {"t": s, "vowel": "a"|"i"|"u"|"e"|"o"|"closed", "mouth": [13], "rms": n}
- *   lipsync enroll [--finetune N] ENROLL.wav
- *       one JSON object: chosen speaker set and the per-vowel fit
+ *       (the speaker model, the default: a frame every 16 ms; the paper's network: every hop)
+ *   lipsync enroll [--model speaker|paper] [--finetune N] ENROLL.wav
+ *       one JSON object: the per-vowel fit (paper: also the chosen speaker set)
  * Exit status: 0 success, 1 unreadable/unsupported input, 2 usage error.
  * @module tools/lipsync/cli
  */
 import { readFileSync } from 'node:fs';
 import { parseWav } from './wav.js';
-import { analyzeWav, enrollFromWav, loadKeyShapes, nearestKey, DEFAULTS } from './analysis.js';
-import { VOWELS } from '../../web/audio/voice-constants.js';
+import { analyzeWav, enrollFromWav, loadKeyShapes, DEFAULTS, MODELS } from './analysis.js';
 
-const USAGE = `usage: lipsync analyze [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
-       lipsync enroll [--finetune N] ENROLL.wav`;
+const USAGE = `usage: lipsync analyze [--model speaker|paper] [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
+       lipsync enroll [--model speaker|paper] [--finetune N] ENROLL.wav
+  --model speaker (default): the speaker model, a frame every 16 ms, decided 32 ms later;
+  --model paper: the paper's 20-20-13 network (--finetune, --hop and --no-onset apply to it only)`;
 
 class UsageError extends Error {}
 
 function parseArgs(argv) {
   const [command, ...rest] = argv;
   if (command !== 'analyze' && command !== 'enroll') throw new UsageError(command ? `unknown command "${command}"` : 'no command');
-  const opts = { command, finetune: 0, hop: 512, onset: true, files: [] };
+  const opts = { command, model: 'speaker', finetune: 0, hop: 512, onset: true, files: [], paperOnly: [] };
   for (let i = 0; i < rest.length; i++) {
     const a = rest[i];
     const value = () => {
@@ -29,15 +31,18 @@ function parseArgs(argv) {
       return rest[++i];
     };
     if (a === '--enroll' && command === 'analyze') opts.enroll = value();
-    else if (a === '--finetune') opts.finetune = Number(value());
-    else if (a === '--hop' && command === 'analyze') opts.hop = Number(value());
-    else if (a === '--no-onset' && command === 'analyze') opts.onset = false;
+    else if (a === '--model') opts.model = value();
+    else if (a === '--finetune') { opts.finetune = Number(value()); opts.paperOnly.push(a); }
+    else if (a === '--hop' && command === 'analyze') { opts.hop = Number(value()); opts.paperOnly.push(a); }
+    else if (a === '--no-onset' && command === 'analyze') { opts.onset = false; opts.paperOnly.push(a); }
     else if (a.startsWith('--')) throw new UsageError(`unknown option ${a}`);
     else opts.files.push(a);
   }
   if (opts.files.length !== 1) throw new UsageError(`expected one WAV file, got ${opts.files.length}`);
   if (!Number.isInteger(opts.finetune) || opts.finetune < 0) throw new UsageError('--finetune must be a non-negative integer');
   if (opts.hop !== 512 && opts.hop !== 256) throw new UsageError('--hop must be 512 or 256');
+  if (!MODELS.includes(opts.model)) throw new UsageError(`--model must be ${MODELS.join(' or ')}, got "${opts.model}"`);
+  if (opts.model !== 'paper' && opts.paperOnly.length) throw new UsageError(`${opts.paperOnly[0]} applies to --model paper only`);
   return opts;
 }
 
@@ -75,7 +80,15 @@ export function main(argv, io = process) {
   }
   try {
     if (opts.command === 'enroll') {
-      const { result } = enrollFromWav(readWav(opts.files[0]), { finetuneSteps: opts.finetune });
+      const { result } = enrollFromWav(readWav(opts.files[0]), { finetuneSteps: opts.finetune, model: opts.model });
+      if (opts.model === 'speaker') {
+        io.stdout.write(JSON.stringify({
+          model: 'speaker',
+          separation: round(result.separation, 3),
+          perVowel: result.perVowel.map((p) => ({ vowel: p.vowel, frames: p.frames, separation: round(p.separation, 3), accuracy: round(p.accuracy, 3) })),
+        }) + '\n');
+        return 0;
+      }
       io.stdout.write(JSON.stringify({
         speaker: result.label,
         index: result.index,
@@ -85,9 +98,9 @@ export function main(argv, io = process) {
       }) + '\n');
       return 0;
     }
-    const profile = opts.enroll ? enrollFromWav(readWav(opts.enroll), { finetuneSteps: opts.finetune }).profile : undefined;
+    const profile = opts.enroll ? enrollFromWav(readWav(opts.enroll), { finetuneSteps: opts.finetune, model: opts.model }).profile : undefined;
     const keys = loadKeyShapes(DEFAULTS.mouth);
-    const frames = analyzeWav(readWav(opts.files[0]), { profile, hop: opts.hop, onset: opts.onset, onKeys: (trained) => {
+    const frames = analyzeWav(readWav(opts.files[0]), { profile, model: opts.model, hop: opts.hop, onset: opts.onset, onKeys: (trained) => {
       const drift = Math.max(...trained.flatMap((k, i) => k.map((v, j) => Math.abs(v - keys[i][j]))));
       if (drift > 1e-3) io.stderr.write(`lipsync: warning: the weights were trained on other key shapes than static/models/mouth.json (up to ${drift.toFixed(2)} mm apart); run npm run train\n`);
     } });
@@ -95,7 +108,7 @@ export function main(argv, io = process) {
     for (const f of frames) {
       out += JSON.stringify({
         t: round(f.t, 4),
-        vowel: VOWELS[nearestKey(f.mouth, keys)],
+        vowel: f.vowel,
         mouth: Array.from(f.mouth, (v) => round(v, 3)),
         rms: round(f.rms, 6),
       }) + '\n';

@@ -18,6 +18,8 @@
 import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { Scatter, cholesky, inverseSpd } from './linalg.js';
+import { trainSoftmax } from './softmax-regression.js';
+import { mlpLogits, trainMlp } from './mlp-classifier.js';
 import { createCore } from './analysis.js';
 import { CEPSTRUM_LEN as D, SAMPLE_RATE_HZ } from '../../web/audio/voice-constants.js';
 
@@ -48,7 +50,12 @@ export const PARAMS = Object.freeze({
   adaptConf: 0.9, // posterior a frame needs to adapt
   adaptGate: 0.9, // gate openness a frame needs to adapt
   minSeparation: 1, // smallest separation of two enrolment vowels, pooled standard deviations
+  enrolFrames: 5, // frames around the centre whose enrolment log-likelihoods are averaged (1, 3, 5)
+  reserved13: 0,
+  reserved14: 0,
+  reserved15: 0,
 });
+const EYE = Float32Array.from({ length: D * D }, (_, i) => (i % (D + 1) === 0 ? 1 : 0));
 const LAB = 5;
 const CONS = 6;
 const SIL = 7;
@@ -97,25 +104,30 @@ function readF32(file) {
 
 /**
  * Loads a training speaker: its words (frames + classes) and its enrolment vowels' frames.
+ * With `warp` r the 16 kHz recordings are read as if sampled at r x 16 kHz: every frequency,
+ * formants and pitch, scales by r (a shorter or longer vocal tract), times by 1/r.
  * @param {string} wordDir directory of NNN.f32 + NNN.lab (16 kHz)
  * @param {string} [enrolDir] directory of the sustained vowels a i u e o (000..004)
+ * @param {number} [warp=1] frequency scale; r x 16000 must be a rate the core accepts
  */
-export function loadSpeaker(wordDir, enrolDir) {
+export function loadSpeaker(wordDir, enrolDir, warp = 1) {
+  const rate = Math.round(SAMPLE_RATE_HZ * warp);
+  const lab = (file) => readLab(file).map((x) => ({ ...x, start: x.start / warp, end: x.end / warp }));
   const ids = readdirSync(wordDir).filter((f) => f.endsWith('.f32')).map((f) => f.slice(0, -4)).sort();
   const words = ids.map((id) => {
-    const frames = analyse(readF32(path.join(wordDir, `${id}.f32`)), SAMPLE_RATE_HZ);
-    return { frames, classes: frameClasses(readLab(path.join(wordDir, `${id}.lab`)), frames) };
+    const frames = analyse(readF32(path.join(wordDir, `${id}.f32`)), rate);
+    return { frames, classes: frameClasses(lab(path.join(wordDir, `${id}.lab`)), frames) };
   });
   let enrol = null;
   if (enrolDir && existsSync(enrolDir)) {
     enrol = [0, 1, 2, 3, 4].map((v) => {
       const id = String(v).padStart(3, '0');
-      const frames = analyse(readF32(path.join(enrolDir, `${id}.f32`)), SAMPLE_RATE_HZ);
-      const classes = frameClasses(readLab(path.join(enrolDir, `${id}.lab`)), frames, 0.03);
+      const frames = analyse(readF32(path.join(enrolDir, `${id}.f32`)), rate);
+      const classes = frameClasses(lab(path.join(enrolDir, `${id}.lab`)), frames, 0.03);
       return frames.filter((f, i) => classes[i] === v && f.gate >= 0.9).map((f) => f.cep);
     });
   }
-  return { name: path.basename(wordDir), words, enrol };
+  return { name: `${path.basename(wordDir)}${warp === 1 ? '' : `@${warp}`}`, words, enrol };
 }
 
 function meanOf(vectors) {
@@ -166,7 +178,7 @@ function shrink(cov, d, lambda) {
  * @param {string} [o.label='speaker-model']
  * @returns {SpeakerModel}
  */
-export function train(speakers, { shrinkSi = 0.05, shrinkEnrol = 0.05, minGate = 0.1, bias = new Array(K).fill(0), label = 'speaker-model', params = {} } = {}) {
+export function train(speakers, { discriminative = null, shiftScale = 1, shrinkSi = 0.05, shrinkEnrol = 0.05, minGate = 0.1, bias = new Array(K).fill(0), label = 'speaker-model', params = {} } = {}) {
   const classScatter = Array.from({ length: K }, () => new Scatter(X));
   const within = new Float64Array(X * X);
   let nAll = 0;
@@ -235,13 +247,13 @@ export function train(speakers, { shrinkSi = 0.05, shrinkEnrol = 0.05, minGate =
   const chol = new Float32Array(D * D);
   for (let i = 0; i < D; i++) for (let j = i; j < D; j++) chol[i * D + j] = l[j * D + i];
   const shift = new Float32Array(5 * D);
-  for (let v = 0; v < 5; v++) for (let i = 0; i < D; i++) shift[v * D + i] = shiftN[v] ? shiftSum[v][i] / shiftN[v] : 0;
+  for (let v = 0; v < 5; v++) for (let i = 0; i < D; i++) shift[v * D + i] = shiftN[v] ? shiftScale * shiftSum[v][i] / shiftN[v] : 0;
   // Centre-frame means of the classes an enrolment does not record, relative to the speech mean.
   const otherMeans = new Float32Array((K - 5) * D);
   for (let k = 5; k < K; k++) for (let i = 0; i < D; i++) otherMeans[(k - 5) * D + i] = means[k][HALF * D + i];
   const siMeans = new Float32Array(5 * D);
   for (let k = 0; k < 5; k++) for (let i = 0; i < D; i++) siMeans[k * D + i] = means[k][HALF * D + i];
-  return {
+  const model = {
     label,
     siMeans,
     priorMean: Float32Array.from(priorSum),
@@ -255,6 +267,64 @@ export function train(speakers, { shrinkSi = 0.05, shrinkEnrol = 0.05, minGate =
     params: { ...PARAMS, ...params },
     enrol: null,
   };
+  if (discriminative) model.lr = trainDiscriminative(speakers, model, { minGate, ...discriminative });
+  return model;
+}
+
+/** Frames of context whose distances to the enrolment Gaussians are features. */
+const DIST_FRAMES = CONTEXT;
+/** Features of the enrolment-conditioned classifier: the stacked cepstra and the distances. */
+export const XE = X + 5 * DIST_FRAMES;
+
+/**
+ * Squared distances (pooled covariance, per dimension) of each context frame to each of the
+ * five vowel Gaussians, written after the stacked cepstra in `out` (from index X).
+ * @param {Float64Array} out stacked features (X + 25), its first X already filled (c - mean)
+ * @param {ArrayLike<number>[]} rel five vowel means relative to the speaker mean
+ * @param {Float32Array} chol U
+ */
+export function distances(out, rel, chol) {
+  const d = new Float64Array(D);
+  for (let c = 0; c < DIST_FRAMES; c++) {
+    const base = (c + HALF - (DIST_FRAMES - 1) / 2) * D;
+    for (let v = 0; v < 5; v++) {
+      for (let i = 0; i < D; i++) d[i] = out[base + i] - rel[v][i];
+      out[X + c * 5 + v] = quad(chol, d) / D;
+    }
+  }
+  return out;
+}
+
+function trainDiscriminative(speakers, model, { minGate, epochs = 6, l2 = 1e-4, lr = 0.01, quiet = true, hidden = 0 }) {
+  const rows = [];
+  for (const sp of speakers) {
+    const m = speechMean(sp.words);
+    let rel = null;
+    if (sp.enrol && sp.enrol.every((e) => e.length >= 4)) {
+      const em = sp.enrol.map(meanOf);
+      const mean0 = new Float64Array(D);
+      for (let v = 0; v < 5; v++) for (let i = 0; i < D; i++) mean0[i] += em[v][i] / 5 + (v === 0 ? model.speechOffset[i] : 0);
+      rel = em.map((e, v) => Float64Array.from({ length: D }, (_, i) => e[i] + model.shift[v * D + i] - mean0[i]));
+    }
+    for (const w of sp.words) {
+      w.frames.forEach((f, n) => {
+        const k = w.classes[n];
+        if (k < 0 || f.gate < minGate) return;
+        const x = stack(w.frames, n, m, new Float64Array(XE));
+        if (rel) distances(x, rel, model.chol);
+        rows.push({ x, k, enrolled: !!rel });
+      });
+    }
+  }
+  const fit = (dim, subset) => {
+    const xs = new Float32Array(subset.length * dim);
+    const ys = new Int8Array(subset.length);
+    subset.forEach((r, i) => { xs.set(r.x.subarray(0, dim), i * dim); ys[i] = r.k; });
+    const onEpochLog = quiet ? undefined : (e, l) => process.stderr.write(`[speaker-model] ${dim} features, epoch ${e + 1}: loss ${l.toFixed(4)}\n`);
+    if (hidden) return trainMlp(xs, ys, dim, K, { hidden, epochs, l2, lr, onEpoch: onEpochLog });
+    return trainSoftmax(xs, ys, dim, K, { epochs, l2, lr, onEpoch: quiet ? undefined : (e, l) => process.stderr.write(`[speaker-model] ${dim} features, epoch ${e + 1}: loss ${l.toFixed(4)}\n`) });
+  };
+  return { si: fit(X, rows), en: fit(XE, rows.filter((r) => r.enrolled)) };
 }
 
 /**
@@ -325,7 +395,7 @@ export class SpeakerDecoder {
     this.count = meanWeight ?? (model.enrol ? P.enrolWeight : P.priorWeight);
     this.ring = [];
     this.mouth = null;
-    this.x = new Float64Array(X);
+    this.x = new Float64Array(XE);
     // The five vowels' Gaussians (centre frame), relative to the speaker mean: from the
     // enrolment, shifted to in-word vowels, or without one the classifier's own vowel means.
     this.beta = model.enrol ? P.beta : P.betaNone;
@@ -342,17 +412,39 @@ export class SpeakerDecoder {
     const { m } = this;
     const x = stack(this.ring, HALF, this.mean, this.x);
     const s = new Float64Array(K);
+    if (m.lr) {
+      const enrolled = !!m.enrol;
+      if (enrolled) distances(x, this.rel, m.chol);
+      const net = enrolled ? m.lr.en : m.lr.si;
+      if (net.w1) {
+        mlpLogits(net, x, s);
+        for (let k = 0; k < K; k++) s[k] = this.p.alpha * s[k] + m.bias[k];
+        return s;
+      }
+      const { w, b } = net;
+      const dim = enrolled ? XE : X;
+      for (let k = 0; k < K; k++) {
+        let v = b[k];
+        for (let i = 0; i < dim; i++) v += w[k * dim + i] * x[i];
+        s[k] = this.p.alpha * v + m.bias[k];
+      }
+      return s;
+    }
     for (let k = 0; k < K; k++) {
       let v = m.b[k];
       for (let i = 0; i < X; i++) v += m.w[k * X + i] * x[i];
       s[k] = this.p.alpha * v + m.bias[k];
     }
     if (this.beta > 0) {
-      const c = this.ring[HALF].cep;
+      const nf = this.p.enrolFrames;
+      const u = this.p.euclid ? EYE.map((v) => v * this.p.euclid) : m.chol;
       const d = new Float64Array(D);
-      for (let k = 0; k < K; k++) {
-        for (let i = 0; i < D; i++) d[i] = c[i] - this.mean[i] - (k < 5 ? this.rel[k][i] : m.otherMeans[(k - 5) * D + i]);
-        s[k] += -0.5 * this.beta * quad(m.chol, d);
+      for (let j = HALF - (nf - 1) / 2; j <= HALF + (nf - 1) / 2; j++) {
+        const c = this.ring[j].cep;
+        for (let k = 0; k < K; k++) {
+          for (let i = 0; i < D; i++) d[i] = c[i] - this.mean[i] - (k < 5 ? this.rel[k][i] : m.otherMeans[(k - 5) * D + i]);
+          s[k] += -0.5 * this.beta * quad(u, d) / nf;
+        }
       }
     }
     return s;

@@ -27,8 +27,16 @@ export const RECORD_LEN = 37;
 export const MAX_BLOCK = 8192;
 /** Most frame records one push returns. */
 export const MAX_FRAMES_PER_PUSH = 257;
-/** Weights format version. */
+/** Weights format version of the paper's 20-20-13 network (`--model paper`, voices.vxw). */
 export const WEIGHTS_VERSION = 1;
+/** Weights format version of the speaker model (the default, speaker.vxw). */
+export const SPEAKER_VERSION = 2;
+/** Classes of the speaker model: a i u e o, lip closure, other consonants, silence. */
+export const SPEAKER_CLASSES = 8;
+/** Frames of context of the speaker model (the centre and two on each side: 32 ms look-ahead). */
+export const SPEAKER_CONTEXT = 5;
+/** Hop of the speaker model at 16 kHz (16 ms). */
+export const SPEAKER_HOP = 256;
 /** Most analyzers per wasm instance. */
 export const MAX_INSTANCES = 16;
 /** Floats before the per-set errors in the enrolment result. */
@@ -53,4 +61,14 @@ export const REC = Object.freeze({ RMS: 0, GATE: 1, VOWEL: 2, LEVEL_DB: 3, MOUTH
 export const CONSTANT_IDS = Object.freeze([
   SAMPLE_RATE_HZ, FRAME_LEN, HOP_DEFAULT, LPC_ORDER, CEPSTRUM_LEN, HIDDEN_LEN, MOUTH_LEN,
   KEY_COUNT, RECORD_LEN, MAX_BLOCK, MAX_FRAMES_PER_PUSH, WEIGHTS_VERSION, MAX_INSTANCES, ENROL_RESULT_HEAD,
+  SPEAKER_VERSION, SPEAKER_CLASSES, SPEAKER_CONTEXT, SPEAKER_HOP,
 ]);
+
+/**
+ * Whether a weights file is the speaker model (format version 2) rather than the paper's network.
+ * @param {Uint8Array} bytes
+ * @returns {boolean}
+ */
+export function isSpeakerModel(bytes) {
+  return bytes.length >= 6 && bytes[4] === SPEAKER_VERSION && bytes[5] === 0;
+}

@@ -5,7 +5,7 @@
  * @module web/audio/voice-core
  */
 import {
-  CEPSTRUM_LEN, ENROL_RESULT_HEAD, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, VOWELS,
+  CEPSTRUM_LEN, ENROL_RESULT_HEAD, ENROL_VOWELS, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, SPEAKER_VERSION, VOWELS,
 } from './voice-constants.js';
 
 /** Error raised by the core, with its stable code (see docs/voice.md). */
@@ -105,6 +105,12 @@ export class VoiceCore {
     }
   }
 
+  /** @returns {1|2} format version of the loaded weights: 1 the paper's network, 2 the speaker model */
+  modelVersion() { return this.check(this.x.voice_model_version(this.handle)); }
+
+  /** @returns {boolean} whether the loaded speaker model holds an enrolment */
+  enrolled() { return this.check(this.x.voice_enrolled(this.handle)) === 1; }
+
   /** @returns {string[]} labels of the loaded sets */
   labels() {
     const n = this.check(this.x.voice_set_count(this.handle));
@@ -202,25 +208,39 @@ export class VoiceCore {
   enrollCount(vowel) { return this.check(this.x.voice_enroll_count(this.handle, vowel)); }
 
   /**
-   * Ends enrolment: picks the best stored set, installs the enrolment cepstral mean, optionally
-   * fine-tunes, and returns the result.
-   * @param {number} [finetuneSteps=0] full-batch Adam steps on the enrolment frames
-   * @returns {{index:number, label:string, rmsMm:number, perVowel:{vowel:string, rmsMm:number, frames:number, accuracy:number}[], rmsAfterFinetuneMm:number, setRmsMm:number[]}}
+   * Ends enrolment and returns the result. The speaker model takes the five vowels as the
+   * speaker's own Gaussians (refusing, with ERR_ENROL_CONFUSED, a take whose vowels are not
+   * separable: `detail.expected` is the vowel to redo, `detail.got` the one it sounds like);
+   * the paper's network picks the best stored set, installs the enrolment cepstral mean and
+   * optionally fine-tunes.
+   * @param {number} [finetuneSteps=0] full-batch Adam steps on the enrolment frames (paper only)
+   * @returns {{model:'speaker'|'paper', index:number, label:string, separation?:number, rmsMm?:number, perVowel:{vowel:string, frames:number, accuracy:number, separation?:number, rmsMm?:number}[], rmsAfterFinetuneMm?:number, setRmsMm?:number[]}}
+   *   `separation`: distance, in pooled standard deviations, to the nearest other vowel;
+   *   `accuracy`: share of the vowel's frames nearest its own mean (speaker) or key shape (paper)
    */
   enrollFinish(finetuneSteps = 0) {
     const index = this.check(this.x.voice_enroll_finish(this.handle, finetuneSteps >>> 0));
     const len = this.check(this.x.voice_enroll_result_len(this.handle));
     const r = Array.from(new Float32Array(this.x.memory.buffer, this.x.voice_enroll_result_ptr(this.handle), len));
+    if (this.modelVersion() === SPEAKER_VERSION) {
+      return {
+        model: 'speaker', index, label: this.labels()[index], separation: r[1],
+        perVowel: ENROL_VOWELS.map((vowel, v) => ({ vowel, frames: r[7 + v], separation: r[2 + v], accuracy: r[12 + v] })),
+      };
+    }
     const perVowel = ['a', 'i', 'u', 'e', 'o'].map((vowel, v) => ({
       vowel, rmsMm: r[2 + v], frames: r[7 + v], accuracy: r[12 + v],
     }));
     return {
-      index, label: this.labels()[index], rmsMm: r[1], perVowel,
+      model: 'paper', index, label: this.labels()[index], rmsMm: r[1], perVowel,
       rmsAfterFinetuneMm: r[17], setRmsMm: r.slice(ENROL_RESULT_HEAD),
     };
   }
 
-  /** @returns {Uint8Array} the active network + speaker mean as a one-set .vxw file (a copy) */
+  /**
+   * @returns {Uint8Array} the profile to store (a copy): the speaker model with its enrolment,
+   *   or the paper's active network + speaker mean as a one-set .vxw file
+   */
   exportActive() {
     const n = this.check(this.x.voice_export_active(this.handle));
     return new Uint8Array(this.x.memory.buffer, this.x.voice_export_ptr(this.handle), n).slice();

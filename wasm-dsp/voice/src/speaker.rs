@@ -43,7 +43,7 @@ const LAB: usize = 5;
 const CONS: usize = 6;
 const SIL: usize = 7;
 /// Scalars stored in the file, by index.
-pub const SCALARS: usize = 12;
+pub const SCALARS: usize = 16;
 /// Weight of the classifier's log-score.
 pub const S_ALPHA: usize = 0;
 /// Weight of the enrolment Gaussians' log-likelihood.
@@ -68,6 +68,9 @@ pub const S_ADAPT_CONF: usize = 9;
 pub const S_ADAPT_GATE: usize = 10;
 /// Smallest separation (in pooled standard deviations) of two enrolment vowels' means.
 pub const S_MIN_SEPARATION: usize = 11;
+/// Frames around the centre (1, 3 or 5) whose log-likelihoods under the speaker's Gaussians are
+/// averaged. Indices 13..=15 are reserved (zero).
+pub const S_ENROL_FRAMES: usize = 12;
 /// Header bytes.
 pub const HEADER_LEN: usize = 20;
 /// Floats after the header of an un-enrolled file.
@@ -405,18 +408,23 @@ impl SpeakerState {
             s[k] = alpha * v + m.bias[k];
         }
         if self.beta > 0.0 {
-            // ||U (c - mean - rel_k)||^2 = ||U (c - mean) - U rel_k||^2.
-            let mut centred = [0.0f32; D];
-            centred.copy_from_slice(&x[HALF * D..(HALF + 1) * D]);
-            let z = m.whiten(&centred);
-            for k in 0..CLASSES {
-                let mu = if k < 5 { &self.urel[k] } else { &self.uother[k - 5] };
-                let mut q = 0.0f32;
-                for i in 0..D {
-                    let d = z[i] - mu[i];
-                    q += d * d;
+            // ||U (c - mean - rel_k)||^2 = ||U (c - mean) - U rel_k||^2, averaged over the
+            // centre frames.
+            let nf = (m.scalars[S_ENROL_FRAMES] as usize).clamp(1, CONTEXT) | 1;
+            let w = 0.5 * self.beta / nf as f32;
+            for j in HALF - nf / 2..=HALF + nf / 2 {
+                let mut centred = [0.0f32; D];
+                centred.copy_from_slice(&x[j * D..(j + 1) * D]);
+                let z = m.whiten(&centred);
+                for k in 0..CLASSES {
+                    let mu = if k < 5 { &self.urel[k] } else { &self.uother[k - 5] };
+                    let mut q = 0.0f32;
+                    for i in 0..D {
+                        let d = z[i] - mu[i];
+                        q += d * d;
+                    }
+                    s[k] -= w * q;
                 }
-                s[k] -= 0.5 * self.beta * q;
             }
         }
         s
@@ -606,7 +614,24 @@ mod tests {
         let mut m = SpeakerModel {
             keys: [[0.0; MOUTH_LEN]; KEY_COUNT],
             label: *b"speaker-test\0\0\0\0",
-            scalars: [1.0, 1.0, 0.0, 0.8, 0.5, 1.0 / 300.0, 50.0, 300.0, 0.0, 0.9, 0.9, 1.0],
+            scalars: [
+                1.0,
+                1.0,
+                0.0,
+                0.8,
+                0.5,
+                1.0 / 300.0,
+                50.0,
+                300.0,
+                0.0,
+                0.9,
+                0.9,
+                1.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
             prior_mean: [0.0; D],
             speech_offset: [0.0; D],
             w: vec![0.0; CLASSES * X],
