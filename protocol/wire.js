@@ -137,6 +137,18 @@ export const DEFAULT_LIMITS = Object.freeze({
    * same machine): for their sockets the client's address is taken from X-Forwarded-For.
    */
   trustedProxies: [],
+  /**
+   * Rooms that are always public: a JOIN with a passcode gets ERR_ROOM_PUBLIC, so nobody can lock
+   * the others out of them (issue 16 item 9). The lobby page's default room is the first.
+   */
+  publicRooms: ['lobby'],
+  /**
+   * Cluster: how long the first member of a room on a relay waits for the other relays to say
+   * whether the room exists and is private; no answer in time → ERR_CLUSTER_UNAVAILABLE.
+   */
+  clusterSettingsTimeoutMs: 2000,
+  /** Messages a connection may send while its JOIN waits for the cluster; more → ERR_RATE_LIMITED. */
+  maxMessagesWhileJoining: 64,
   /** Origins allowed to open the WebSocket; null = the page's own origin (Origin host = Host). */
   allowedOrigins: null,
   /** Test switch: fraction of AUDIO packets the server drops on purpose (0 in production). */
@@ -169,6 +181,8 @@ export const ErrorCode = Object.freeze({
   ERR_MEDIA_TOKEN: { id: 18, status: 4018, text: 'MEDIA_ATTACH names no joined session, or the connection has already joined or attached' },
   ERR_PASSCODE_BACKOFF: { id: 19, status: 4019, text: 'too many wrong passcodes from this address or for this room; try again later' },
   ERR_SERVER_FULL: { id: 20, status: 4020, text: 'the server has reached maxConnections' },
+  ERR_CLUSTER_UNAVAILABLE: { id: 21, status: 4021, text: 'the other relays did not say in time whether this room is private; try again' },
+  ERR_ROOM_PUBLIC: { id: 22, status: 4022, text: 'this room is always public: join it without a passcode' },
 });
 
 /** Error code name by numeric id. */
@@ -199,6 +213,24 @@ export class ProtocolError extends Error {
 
 const textEncoder = new TextEncoder();
 const textDecoder = new TextDecoder('utf-8', { fatal: true });
+
+/** Most AU weights one EXPRESSION may carry (each AU at most once). */
+export const MAX_EXPRESSION_AUS = 64;
+
+/**
+ * Checks a position and heading: finite, and |x|, |y|, |z| within `worldExtent` metres. Used for
+ * client STATE and JOIN and for what other relays send (protocol/cluster.js), so that no
+ * coordinate from outside ever reaches the interest grid.
+ * @param {{position:number[], heading:number}} s
+ * @param {number} [worldExtent=DEFAULT_LIMITS.worldExtent]
+ * @throws {ProtocolError} ERR_BAD_VALUE
+ */
+export function checkInWorld(s, worldExtent = DEFAULT_LIMITS.worldExtent) {
+  const finite = s.position.every(Number.isFinite) && Number.isFinite(s.heading);
+  if (!finite || Math.abs(s.position[0]) > worldExtent || Math.abs(s.position[1]) > worldExtent || Math.abs(s.position[2]) > worldExtent) {
+    throw new ProtocolError('ERR_BAD_VALUE', `position ${s.position.join(',')} heading ${s.heading}, allowed |x|, |y|, |z| <= ${worldExtent}`);
+  }
+}
 
 /** Sizes of fixed payloads. */
 export const STATE_BYTES = 16; // x, y, z, heading as f32
@@ -414,6 +446,7 @@ function readExpression(r) {
   const emotion = r.u8('emotion');
   const intensity = r.u8('intensity') / 255;
   const count = r.u8('AU count');
+  if (count > MAX_EXPRESSION_AUS) throw new ProtocolError('ERR_BAD_PAYLOAD', `${count} AU weights, at most ${MAX_EXPRESSION_AUS}`);
   const aus = {};
   for (let i = 0; i < count; i++) {
     const n = r.u8('AU number');

@@ -3,6 +3,7 @@
 // Relay 1 on http://localhost:8081, relay 2 on http://localhost:8082 (CLUSTER_BASE_PORT moves
 // them). A browser on either sees everyone; if one relay dies its browsers move to the other.
 import { spawn } from 'node:child_process';
+import { randomBytes } from 'node:crypto';
 import { fileURLToPath } from 'node:url';
 import path from 'node:path';
 
@@ -23,10 +24,12 @@ function run(name, cmd, args, env = {}) {
   return child;
 }
 
-run('nats', 'nats-server', ['-a', '127.0.0.1', '-p', String(natsPort)]);
+// NATS asks for a token, fresh for each run, as a deployment should (docs/deployment.md).
+const natsToken = process.env.CYBERSPACE_NATS_TOKEN || randomBytes(24).toString('base64url');
+run('nats', 'nats-server', ['-a', '127.0.0.1', '-p', String(natsPort), '--auth', natsToken]);
 await new Promise((r) => setTimeout(r, 500));
 ports.forEach((port, i) => run(`relay${i + 1}`, process.execPath, ['signaling-server/index.js'], {
-  PORT: String(port), CYBERSPACE_NATS: `nats://127.0.0.1:${natsPort}`, CYBERSPACE_CLUSTER_URLS: urls,
+  PORT: String(port), CYBERSPACE_NATS: `nats://127.0.0.1:${natsPort}`, CYBERSPACE_NATS_TOKEN: natsToken, CYBERSPACE_CLUSTER_URLS: urls,
 }));
 console.log(`cluster: open http://localhost:${ports[0]}/ and http://localhost:${ports[1]}/ (same rooms); Ctrl-C stops everything`);
 const stop = () => {

@@ -2,13 +2,12 @@ import {
   MsgType, ErrorCode, ProtocolError, EMOTIONS,
   decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing, decodeMouth, decodeAudio, decodeMediaAttach,
   encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong, encodeState, encodeExpression, encodeMediaReady,
-  normaliseName, isValidRoomName,
+  normaliseName, isValidRoomName, checkInWorld,
 } from '../protocol/wire.js';
 import { randomBytes } from 'node:crypto';
 import { TokenBucket } from './rate-limiter.js';
+import { hashPasscode } from './room.js';
 
-/** Most AU weights one expression may carry. */
-export const MAX_EXPRESSION_AUS = 64;
 /** Highest emotion id: the six basic emotions and neutral, then custom ones. */
 export const MAX_EMOTION_ID = 255;
 
@@ -61,6 +60,10 @@ export class ClientSession {
     /** Expressions are relayed to the whole room: their own, lower rate. */
     this.expressionBucket = new TokenBucket(limits.maxExpressionsPerSecond, limits.expressionBurst);
     this.closed = false;
+    /** A JOIN is waiting for the cluster's answer (rooms.bridge.roomSettings); `waiting` holds what came after it. */
+    this.joining = false;
+    this.waiting = null;
+    this.passcodeHash = null;
     /** A ping went out and no pong has come back yet (server.js closes the connection at the next ping). */
     this.awaitingPong = false;
     /** The session this connection carries media for (after MEDIA_ATTACH), else null. */
@@ -139,8 +142,17 @@ export class ClientSession {
         throw new ProtocolError('ERR_RATE_LIMITED', `limit ${this.limits.maxMessagesPerSecond}/s, burst ${this.limits.messageBurst}`);
       }
       this.stats.messagesIn += messages.length;
-      for (const { type, payload } of messages) {
-        this.onMessage(type, payload);
+      for (let i = 0; i < messages.length; i++) {
+        if (this.joining) {
+          // The JOIN waits for the cluster: what follows it waits too, in order (bounded).
+          this.waiting ??= [];
+          if (this.waiting.length + messages.length - i > this.limits.maxMessagesWhileJoining) {
+            throw new ProtocolError('ERR_RATE_LIMITED', `more than ${this.limits.maxMessagesWhileJoining} messages while the JOIN waits for the cluster`);
+          }
+          this.waiting.push(...messages.slice(i));
+          return;
+        }
+        this.onMessage(messages[i].type, messages[i].payload);
         if (this.closed) return;
       }
     } catch (err) {
@@ -182,8 +194,7 @@ export class ClientSession {
         if (!this.expressionBucket.take()) {
           throw new ProtocolError('ERR_RATE_LIMITED', `EXPRESSION limit ${this.limits.maxExpressionsPerSecond}/s, burst ${this.limits.expressionBurst}`);
         }
-        const e = decodeExpression(payload);
-        if (Object.keys(e.aus).length > MAX_EXPRESSION_AUS) throw new ProtocolError('ERR_BAD_PAYLOAD', `more than ${MAX_EXPRESSION_AUS} AU weights`);
+        const e = decodeExpression(payload); // at most MAX_EXPRESSION_AUS, each once
         this.expression = e;
         this.room.relay(MsgType.EXPRESSION, this, payload, performance.now());
         return;
@@ -207,24 +218,79 @@ export class ClientSession {
   }
 
   checkState(s) {
-    const ext = this.limits.worldExtent;
-    const finite = s.position.every(Number.isFinite) && Number.isFinite(s.heading);
-    if (!finite || Math.abs(s.position[0]) > ext || Math.abs(s.position[2]) > ext || Math.abs(s.position[1]) > ext) {
-      throw new ProtocolError('ERR_BAD_VALUE', `position ${s.position.join(',')} heading ${s.heading}`);
-    }
+    checkInWorld(s, this.limits.worldExtent);
   }
 
   onJoin(payload) {
-    if (this.room) throw new ProtocolError('ERR_ALREADY_JOINED');
+    if (this.room || this.joining) throw new ProtocolError('ERR_ALREADY_JOINED');
     const j = decodeJoin(payload);
     if (!isValidRoomName(j.room, this.limits.maxRoomNameLength)) throw new ProtocolError('ERR_ROOM_INVALID', JSON.stringify(j.room).slice(0, 80));
     const name = normaliseName(j.name, this.limits.maxNameLength);
     if (name === null) throw new ProtocolError('ERR_NAME_INVALID', `max ${this.limits.maxNameLength} characters`);
     this.checkState(j);
+    // Always-public rooms (the lobby): nobody may make them private (issue 16 item 9).
+    if (j.passcode && this.limits.publicRooms.includes(j.room)) throw new ProtocolError('ERR_ROOM_PUBLIC', `room ${j.room}`);
     const held = this.rooms.resume(j.resumeToken, j.room);
+    if (held) return this.completeJoin(j, name, held, undefined);
+    const bridge = this.rooms.bridge;
+    if (bridge && !this.rooms.rooms.get(j.room)?.members.size) {
+      // First member of this room on this relay: whether the room exists elsewhere, and is private,
+      // is the cluster's to say (issue 16 item 4). Messages that arrive meanwhile wait.
+      this.joining = true;
+      bridge.roomSettings(j.room).then(
+        (settings) => this.afterClusterAnswer(() => this.completeJoin(j, name, null, settings)),
+        (err) => this.afterClusterAnswer(() => { throw err; }),
+      );
+      return;
+    }
+    this.completeJoin(j, name, null, undefined);
+  }
+
+  /** Runs the rest of a JOIN once the cluster answered, then the messages that waited for it. */
+  afterClusterAnswer(fn) {
+    this.joining = false;
+    if (this.closed) return;
+    const waiting = this.waiting ?? [];
+    this.waiting = null;
+    this.handle(() => {
+      fn();
+      for (const { type, payload } of waiting) {
+        if (this.closed) return;
+        this.onMessage(type, payload);
+      }
+    });
+  }
+
+  /** Calls fn; a violation closes the connection with its code (as in onFrame). */
+  handle(fn) {
+    try {
+      fn();
+    } catch (err) {
+      if (err instanceof ProtocolError) this.fail(err.code, err.detail);
+      else {
+        this.log(`session ${this.id}: internal error ${err.stack ?? err}`);
+        this.fail('ERR_MALFORMED_FRAME', 'internal error while handling the frame');
+      }
+    }
+  }
+
+  /**
+   * Admits a validated JOIN: resumes the held seat, or checks the room's passcode, back-off and
+   * capacity and takes a new one.
+   * @param {object} j the decoded JOIN
+   * @param {string} name the normalised name
+   * @param {ClientSession|null} held the seat this JOIN resumes
+   * @param {{createdAtMs:number, passcodeHash:Uint8Array|null}|null|undefined} clusterSettings the
+   *   cluster's settings of a room this relay did not hold (null: no relay holds it; undefined: no cluster
+   *   question was asked)
+   */
+  completeJoin(j, name, held, clusterSettings) {
     const room = held ? held.room : this.rooms.getOrCreate(j.room);
     if (!held) {
-      if (room.size === 0) room.setPasscode(j.passcode);
+      if (room.size === 0) {
+        if (clusterSettings) room.adoptSettings(clusterSettings);
+        else room.setPasscode(j.passcode);
+      }
       if (room.passcodeHash && this.admission) {
         // Checked before the passcode is: a guess during the back-off is not even compared.
         const waitMs = this.admission.passcodeWaitMs(this.address, room.name);
@@ -245,6 +311,8 @@ export class ClientSession {
     }
     clearTimeout(this.joinTimer);
     this.name = name;
+    /** The hash of the passcode this member gave: checked again if the cluster's settings change. */
+    this.passcodeHash = hashPasscode(j.passcode);
     this.profileId = j.profileId;
     this.position = j.position;
     this.heading = j.heading;
@@ -254,6 +322,7 @@ export class ClientSession {
       // Same seat: the id the others know, their view updated to where the user is now.
       this.id = held.id;
       this.resumeToken = held.resumeToken;
+      this.passcodeHash = held.passcodeHash;
       room.takeOver(this, encodeState(j), encodeExpression(j.expression));
     } else {
       this.resumeToken = randomBytes(12).toString('base64url');

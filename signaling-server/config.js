@@ -6,6 +6,7 @@
  *   CYBERSPACE_PROFILE_LIMITS='{"maxTextureBytes": 524288}'
  *   CYBERSPACE_ALLOWED_ORIGINS=https://cyberspace.example,https://www.cyberspace.example
  *   CYBERSPACE_TRUSTED_PROXIES=127.0.0.1
+ *   CYBERSPACE_NATS_USER=relay CYBERSPACE_NATS_PASSWORD=…   (or CYBERSPACE_NATS_TOKEN=…)
  * @module signaling-server/config
  */
 import { DEFAULT_LIMITS } from '../protocol/wire.js';
@@ -47,7 +48,7 @@ const list = (text) => (text ?? '').split(',').map((s) => s.trim()).filter(Boole
 /**
  * The options of createServer that come from the environment.
  * @param {Record<string, string|undefined>} [env=process.env]
- * @returns {{limits: object, profileLimits: object}}
+ * @returns {{limits: object, profileLimits: object, natsAuth: object}}
  * @throws {Error} on a malformed variable
  */
 export function optionsFromEnv(env = process.env) {
@@ -55,5 +56,24 @@ export function optionsFromEnv(env = process.env) {
   if (env.CYBERSPACE_ALLOWED_ORIGINS) limits.allowedOrigins = list(env.CYBERSPACE_ALLOWED_ORIGINS);
   if (env.CYBERSPACE_TRUSTED_PROXIES) limits.trustedProxies = list(env.CYBERSPACE_TRUSTED_PROXIES);
   const profileLimits = parseLimits(env.CYBERSPACE_PROFILE_LIMITS, DEFAULT_PROFILE_LIMITS, 'CYBERSPACE_PROFILE_LIMITS');
-  return { limits, profileLimits };
+  return { limits, profileLimits, natsAuth: natsAuthFromEnv(env) };
+}
+
+/**
+ * NATS credentials of a relay from the environment: CYBERSPACE_NATS_USER with
+ * CYBERSPACE_NATS_PASSWORD (nats-server --user/--pass), or CYBERSPACE_NATS_TOKEN
+ * (nats-server --auth). Passed to the NATS client's connect().
+ * @param {Record<string, string|undefined>} [env=process.env]
+ * @returns {{user?: string, pass?: string, token?: string}} {} when none are set
+ * @throws {Error} on a user without a password (or the reverse), or both a user and a token
+ */
+export function natsAuthFromEnv(env = process.env) {
+  const user = env.CYBERSPACE_NATS_USER || '';
+  const pass = env.CYBERSPACE_NATS_PASSWORD || '';
+  const token = env.CYBERSPACE_NATS_TOKEN || '';
+  if (Boolean(user) !== Boolean(pass)) throw new Error('CYBERSPACE_NATS_USER and CYBERSPACE_NATS_PASSWORD must be set together');
+  if (user && token) throw new Error('set either CYBERSPACE_NATS_USER/CYBERSPACE_NATS_PASSWORD or CYBERSPACE_NATS_TOKEN, not both');
+  if (user) return { user, pass };
+  if (token) return { token };
+  return {};
 }

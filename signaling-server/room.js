@@ -3,6 +3,15 @@ import { MsgType, DEFAULT_LIMITS, encodeMessage, encodePeerJoined, encodePeerLef
 import { InterestGrid } from './interest-grid.js';
 
 /**
+ * SHA-256 of a room passcode, as rooms keep and compare it (null for '': no passcode).
+ * @param {string} [passcode]
+ * @returns {Buffer|null}
+ */
+export function hashPasscode(passcode) {
+  return passcode ? createHash('sha256').update(passcode).digest() : null;
+}
+
+/**
  * A room: its members and the fan-out of their messages. Rooms are created on first join and
  * dropped when the last member leaves (see RoomRegistry).
  */
@@ -21,19 +30,42 @@ export class Room {
     this.remote = new Map();
     /** Set by a cluster bridge: told of local joins, leaves and relayed messages. */
     this.bridge = null;
-    /** SHA-256 of the passcode of a private room (set by its first member), or null. */
+    /**
+     * The room's settings, the same on every relay of a cluster (protocol/cluster.js ROOM):
+     * SHA-256 of the passcode of a private room (set by its first member), or null; and when the
+     * room was created (the older settings win when two relays created the room at once).
+     */
     this.passcodeHash = null;
+    this.createdAtMs = Date.now();
   }
 
-  /** Makes the room private with `passcode` ('' leaves it public). */
+  /** Makes the room private with `passcode` ('' leaves it public); the room is created now. */
   setPasscode(passcode) {
-    this.passcodeHash = passcode ? createHash('sha256').update(passcode).digest() : null;
+    this.passcodeHash = hashPasscode(passcode);
+    this.createdAtMs = Date.now();
+  }
+
+  /**
+   * Takes the cluster's settings for this room (from another relay).
+   * @param {{createdAtMs:number, passcodeHash:Uint8Array|null}} settings
+   */
+  adoptSettings({ createdAtMs, passcodeHash }) {
+    this.createdAtMs = createdAtMs;
+    this.passcodeHash = passcodeHash ? Buffer.from(passcodeHash) : null;
   }
 
   /** Whether `passcode` opens this room (always true for a public room). */
   admits(passcode) {
+    return this.admitsHash(hashPasscode(passcode ?? ''));
+  }
+
+  /**
+   * Whether a passcode of this hash opens the room (null: no passcode was given).
+   * @param {Uint8Array|null} hash
+   */
+  admitsHash(hash) {
     if (!this.passcodeHash) return true;
-    return timingSafeEqual(this.passcodeHash, createHash('sha256').update(passcode ?? '').digest());
+    return hash !== null && hash.length === this.passcodeHash.length && timingSafeEqual(this.passcodeHash, hash);
   }
 
   /**

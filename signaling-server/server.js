@@ -10,6 +10,7 @@ import { RoomRegistry } from './room.js';
 import { serveStatic, sendText, webSocketOrigins, ROOT } from './static-files.js';
 import { createApi } from './profiles/api.js';
 import { parseRequestTarget } from './request-target.js';
+import { natsAuthFromEnv } from './config.js';
 import path from 'node:path';
 
 /** WebSocket endpoint path. */
@@ -45,6 +46,8 @@ export function originAllowed(origin, host, allowed, siblings = null) {
  * @param {string} [opts.profileDbPath] SQLite file of the profile store (default $CYBERSPACE_DB or var/profiles.sqlite)
  * @param {object} [opts.profileLimits] overrides of DEFAULT_PROFILE_LIMITS (web/fit/profile-format.js)
  * @param {string} [opts.nats] NATS server URL: join a cluster of relays (default $CYBERSPACE_NATS; none = one process)
+ * @param {{user?:string, pass?:string, token?:string}} [opts.natsAuth] NATS credentials (default from
+ *   $CYBERSPACE_NATS_USER / $CYBERSPACE_NATS_PASSWORD or $CYBERSPACE_NATS_TOKEN, config.js natsAuthFromEnv)
  * @param {string[]} [opts.clusterUrls] WebSocket URLs of every relay, served at /cluster.json so that
  *   browsers can move to another relay when theirs is gone (default $CYBERSPACE_CLUSTER_URLS, comma-separated)
  * @returns {Promise<{port:number, url:string, close:() => Promise<void>, rooms:RoomRegistry, stats:object, limits:object}>}
@@ -52,7 +55,7 @@ export function originAllowed(origin, host, allowed, siblings = null) {
 export async function createServer({
   port = 8080, host = '0.0.0.0', limits = {}, log = (m) => console.log(`[server] ${m}`),
   profileDbPath = process.env.CYBERSPACE_DB ?? path.join(ROOT, 'var/profiles.sqlite'), profileLimits = {},
-  nats = process.env.CYBERSPACE_NATS || null,
+  nats = process.env.CYBERSPACE_NATS || null, natsAuth = natsAuthFromEnv(process.env),
   clusterUrls = (process.env.CYBERSPACE_CLUSTER_URLS ?? '').split(',').filter(Boolean),
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
@@ -62,7 +65,7 @@ export async function createServer({
   // In a cluster, ids carry the relay id in their top 12 bits, so they are unique across relays.
   const relayId = nats ? randomInt(1, 4096) : 0;
   let nextId = ((relayId << 20) >>> 0) + 1;
-  const bridge = nats ? await createNatsBridge({ servers: nats, relayId, rooms, limits: lim, stats, log }) : null;
+  const bridge = nats ? await createNatsBridge({ servers: nats, relayId, rooms, limits: lim, stats, log, auth: natsAuth }) : null;
 
   const api = createApi({ dbPath: profileDbPath, log, limits: profileLimits });
   // The other relays of the cluster: their pages may connect here when their relay is gone (Origin

@@ -1,7 +1,9 @@
 import { connect } from 'nats';
+import { MsgType, ProtocolError } from '../../protocol/wire.js';
 import {
-  MsgType, ByteWriter, ByteReader, encodePeerJoined, decodePeerJoined, decodeState, decodeExpression,
-} from '../../protocol/wire.js';
+  ClusterKind, clusterSubjects, decodeClusterMessage, encodeHello, encodeClusterJoin, encodeClusterLeave,
+  encodeBeat, encodeRoomSettings, encodeClusterRelay,
+} from '../../protocol/cluster.js';
 import { RemoteMember } from '../room.js';
 
 /**
@@ -9,24 +11,31 @@ import { RemoteMember } from '../room.js';
  * clients do and subscribes to the rooms its clients are in; members of other relays appear in a
  * room as RemoteMembers and their messages go through the same interest management as local ones.
  *
- * Subjects (room names are [A-Za-z0-9_-], safe in NATS subjects):
- * - `cs.<room>`: joins, leaves, heartbeats, hellos, state, expression and mouth.
- * - `cs.<room>.a.<cx>.<cz>`: audio of speakers in grid cell (cx, cz) of `hearingRadiusM` metres;
- *   a relay subscribes only to the cells within hearing of its own clients.
+ * Subjects and the message layout are protocol/cluster.js (docs/protocol.md, "Relay-to-relay
+ * messages"). Every message from NATS is untrusted: it is decoded with the same validation as a
+ * client frame, inside a try per message; what fails is counted in `stats.cluster.dropped` (by code
+ * in `stats.cluster.droppedBy`) and logged, and the reader carries on (issue 16 item 3).
  *
- * Message layout (binary): kind u8, relayId u32, then per kind — JOIN: user record;
- * LEAVE: id u32; RELAY: type u8, senderId u32, x f32, z f32, payload; HELLO: nothing;
- * BEAT: count u16, ids u32 × count (the relay's members in that room).
+ * A private room's settings (its passcode hash) are the cluster's, not one relay's (issue 16
+ * item 4): the first member of a room on a relay waits for `roomSettings` (a NATS request answered
+ * by any relay holding the room) before it is admitted, and two relays that created the same room
+ * at once settle on the older settings (ROOM messages; ties go to the lower relay id).
  */
-export const Kind = Object.freeze({ JOIN: 1, LEAVE: 2, RELAY: 3, HELLO: 4, BEAT: 5 });
 
 /** A relay not heard for this long is taken for dead: its members leave the room. */
 export const RELAY_TIMEOUT_MS = 3000;
 const BEAT_INTERVAL_MS = 1000;
+/** Dropped messages are logged at most once per this interval (with a count of the rest). */
+const DROP_LOG_INTERVAL_MS = 1000;
 
-const roomSubject = (room) => `cs.${room}`;
 const cellOf = (x, z, size) => [Math.floor(x / size), Math.floor(z / size)];
-const audioSubject = (room, cx, cz) => `cs.${room}.a.${cx}.${cz}`;
+
+/** Whether settings `a` (from relay `aRelay`) win over `b` (from `bRelay`): older first, then lower relay id. */
+export function settingsWin(a, aRelay, b, bRelay) {
+  return a.createdAtMs < b.createdAtMs || (a.createdAtMs === b.createdAtMs && aRelay < bRelay);
+}
+
+const sameHash = (a, b) => (a === null && b === null) || (a !== null && b !== null && Buffer.compare(Buffer.from(a), Buffer.from(b)) === 0);
 
 /**
  * @param {object} opts
@@ -36,28 +45,76 @@ const audioSubject = (room, cx, cz) => `cs.${room}.a.${cx}.${cz}`;
  * @param {object} opts.limits
  * @param {object} opts.stats
  * @param {(m:string) => void} opts.log
+ * @param {{user?:string, pass?:string, token?:string}} [opts.auth={}] NATS credentials
+ *   (config.js natsAuthFromEnv: CYBERSPACE_NATS_USER / CYBERSPACE_NATS_PASSWORD or CYBERSPACE_NATS_TOKEN)
  */
-export async function createNatsBridge({ servers, relayId, rooms, limits, stats, log }) {
-  const nc = await connect({ servers, name: `cyberspace-relay-${relayId}`, maxReconnectAttempts: -1 });
-  log(`cluster: relay ${relayId} connected to NATS at ${servers}`);
-  stats.cluster = { published: 0, received: 0, remoteJoins: 0, remoteTimeouts: 0 };
-  /** Per room: the room subscription and the audio-cell subscriptions. */
+export async function createNatsBridge({ servers, relayId, rooms, limits, stats, log, auth = {} }) {
+  const nc = await connect({ servers, name: `cyberspace-relay-${relayId}`, maxReconnectAttempts: -1, ...auth });
+  log(`cluster: relay ${relayId} connected to NATS at ${servers}${auth.user ? ` as ${auth.user}` : auth.token ? ' with a token' : ''}`);
+  stats.cluster = { published: 0, received: 0, remoteJoins: 0, remoteTimeouts: 0, dropped: 0, droppedBy: {}, settingsRequests: 0, settingsConflicts: 0 };
+  /** Per room: the room subscription, the settings responder and the audio-cell subscriptions. */
   const subs = new Map();
   /** Last time each relay was heard, per room. */
   const heard = new Map();
+  let lastDropLogMs = -Infinity;
+  let unloggedDrops = 0;
 
   const publish = (subject, bytes) => {
     nc.publish(subject, bytes);
     stats.cluster.published++;
   };
-  const head = (kind) => new ByteWriter(64).u8(kind).u32(relayId);
+
+  /** Counts and logs a message that was not applied. */
+  function drop(code, detail) {
+    stats.cluster.dropped++;
+    stats.cluster.droppedBy[code] = (stats.cluster.droppedBy[code] ?? 0) + 1;
+    const now = performance.now();
+    if (now - lastDropLogMs < DROP_LOG_INTERVAL_MS) {
+      unloggedDrops++;
+      return;
+    }
+    log(`cluster: dropped a message from NATS: ${code} (${String(detail).slice(0, 200)})${unloggedDrops ? `; ${unloggedDrops} more dropped since the last report` : ''}`);
+    lastDropLogMs = now;
+    unloggedDrops = 0;
+  }
+
+  /** A subscription callback that can never throw into the NATS reader. */
+  const reader = (handle) => (err, m) => {
+    if (err) {
+      log(`cluster: subscription error ${err.message}`);
+      return;
+    }
+    try {
+      handle(m);
+    } catch (e) {
+      if (e instanceof ProtocolError) drop(e.code, e.detail || e.message);
+      else {
+        drop('internal', e.message);
+        log(`cluster: internal error on a NATS message: ${e.stack ?? e}`);
+      }
+    }
+  };
+
+  const settingsOf = (room) => ({ createdAtMs: room.createdAtMs, passcodeHash: room.passcodeHash });
 
   function roomSubs(room) {
     let s = subs.get(room.name);
     if (!s) {
-      s = { main: nc.subscribe(roomSubject(room.name), { callback: (err, m) => err || onMessage(room.name, m.data) }), cells: new Map() };
+      s = {
+        main: nc.subscribe(clusterSubjects.room(room.name), { callback: reader((m) => onMessage(room.name, m.data)) }),
+        // Any relay holding the room answers a newcomer relay's settings request.
+        settings: nc.subscribe(clusterSubjects.settings(room.name), {
+          callback: reader((m) => {
+            const r = rooms.rooms.get(room.name);
+            if (r && r.members.size > 0) m.respond(encodeRoomSettings(relayId, settingsOf(r)));
+          }),
+        }),
+        cells: new Map(),
+      };
       subs.set(room.name, s);
-      publish(roomSubject(room.name), head(Kind.HELLO).finish());
+      publish(clusterSubjects.room(room.name), encodeHello(relayId));
+      // Two relays may have created the room at the same moment: both settle on the older settings.
+      publish(clusterSubjects.room(room.name), encodeRoomSettings(relayId, settingsOf(room)));
     }
     return s;
   }
@@ -76,14 +133,35 @@ export async function createNatsBridge({ servers, relayId, rooms, limits, stats,
     for (const key of want) {
       if (s.cells.has(key)) continue;
       const [cx, cz] = key.split('.').map(Number);
-      s.cells.set(key, nc.subscribe(audioSubject(room.name, cx, cz), { callback: (err, m) => err || onMessage(room.name, m.data) }));
+      s.cells.set(key, nc.subscribe(clusterSubjects.audio(room.name, cx, cz), { callback: reader((m) => onMessage(room.name, m.data)) }));
+    }
+  }
+
+  /**
+   * Settings of another relay for a room this relay holds: adopted when they win; then local members
+   * who did not give the winning passcode are refused (they were let in by the losing settings).
+   */
+  function onSettings(room, settings, from) {
+    const mine = settingsOf(room);
+    if (mine.createdAtMs === settings.createdAtMs && sameHash(mine.passcodeHash, settings.passcodeHash)) return;
+    if (!settingsWin(settings, from, mine, relayId)) {
+      if (!sameHash(mine.passcodeHash, settings.passcodeHash)) {
+        stats.cluster.settingsConflicts++;
+        publish(clusterSubjects.room(room.name), encodeRoomSettings(relayId, mine)); // ours win: tell the loser
+      }
+      return;
+    }
+    if (!sameHash(mine.passcodeHash, settings.passcodeHash)) stats.cluster.settingsConflicts++;
+    room.adoptSettings(settings);
+    log(`cluster: room ${room.name} takes relay ${from}'s settings (${settings.passcodeHash ? 'private' : 'public'})`);
+    for (const member of [...room.members.values()]) {
+      if (!room.admitsHash(member.passcodeHash)) member.fail('ERR_PASSCODE', `room ${room.name} was made private on another relay first`);
     }
   }
 
   function onMessage(roomName, data) {
-    const r = new ByteReader(data);
-    const kind = r.u8();
-    const from = r.u32();
+    const m = decodeClusterMessage(data, limits);
+    const from = m.relayId;
     if (from === relayId) return;
     stats.cluster.received++;
     const room = rooms.rooms.get(roomName);
@@ -91,51 +169,55 @@ export async function createNatsBridge({ servers, relayId, rooms, limits, stats,
     let beats = heard.get(roomName);
     if (!beats) heard.set(roomName, (beats = new Map()));
     beats.set(from, Date.now());
-    switch (kind) {
-      case Kind.HELLO:
-        // A relay has just joined this room: tell it who is here.
-        for (const m of room.members.values()) publish(roomSubject(roomName), head(Kind.JOIN).raw(encodePeerJoined(m.record())).finish());
+    switch (m.kind) {
+      case ClusterKind.HELLO:
+        // A relay has just joined this room: tell it who is here and what the room's settings are.
+        publish(clusterSubjects.room(roomName), encodeRoomSettings(relayId, settingsOf(room)));
+        for (const member of room.members.values()) publish(clusterSubjects.room(roomName), encodeClusterJoin(relayId, member.record()));
         return;
-      case Kind.JOIN: {
-        const record = decodePeerJoined(r.raw(r.remaining));
-        if (room.members.has(record.id)) return;
-        room.addRemote(new RemoteMember(record, from, limits, stats));
+      case ClusterKind.ROOM:
+        onSettings(room, m.settings, from);
+        return;
+      case ClusterKind.JOIN: {
+        const known = room.members.get(m.user.id) ?? room.remote.get(m.user.id);
+        if (known) {
+          if (known.relayId !== from) throw new ProtocolError('ERR_BAD_VALUE', `JOIN of user ${m.user.id} from relay ${from}, which is not that user's relay`);
+          return; // a repeat (answers to another relay's HELLO)
+        }
+        if (room.size >= limits.maxUsersPerRoom) throw new ProtocolError('ERR_ROOM_FULL', `room ${roomName}: ${room.size} of ${limits.maxUsersPerRoom}`);
+        room.addRemote(new RemoteMember(m.user, from, limits, stats));
         stats.cluster.remoteJoins++;
         return;
       }
-      case Kind.LEAVE:
-        room.removeRemote(r.u32());
-        return;
-      case Kind.BEAT: {
-        const n = r.u16();
-        const ids = new Set();
-        for (let i = 0; i < n; i++) ids.add(r.u32());
-        // A leave that was lost: drop members of that relay it no longer lists.
-        for (const m of [...room.remote.values()]) if (m.relayId === from && !ids.has(m.id)) room.removeRemote(m.id);
+      case ClusterKind.LEAVE: {
+        const member = room.remote.get(m.id);
+        if (member && member.relayId !== from) throw new ProtocolError('ERR_BAD_VALUE', `LEAVE of user ${m.id} from relay ${from}, which is not that user's relay`);
+        room.removeRemote(m.id);
         return;
       }
-      case Kind.RELAY: {
-        const type = r.u8();
-        const senderId = r.u32();
-        const x = r.f32();
-        const z = r.f32();
-        const payload = r.raw(r.remaining);
-        const sender = room.remote.get(senderId);
+      case ClusterKind.BEAT: {
+        const ids = new Set(m.ids);
+        // A leave that was lost: drop members of that relay it no longer lists.
+        for (const member of [...room.remote.values()]) if (member.relayId === from && !ids.has(member.id)) room.removeRemote(member.id);
+        return;
+      }
+      case ClusterKind.RELAY: {
+        const sender = room.remote.get(m.senderId);
         if (!sender) return; // its JOIN is still on the way
-        if (type === MsgType.STATE) {
-          const s = decodeState(payload);
-          sender.position = s.position;
-          sender.heading = s.heading;
-        } else if (type === MsgType.EXPRESSION) {
-          sender.expression = decodeExpression(payload);
+        if (sender.relayId !== from) throw new ProtocolError('ERR_BAD_VALUE', `message of user ${m.senderId} from relay ${from}, which is not that user's relay`);
+        if (m.type === MsgType.STATE) {
+          sender.position = m.decoded.position;
+          sender.heading = m.decoded.heading;
+        } else if (m.type === MsgType.EXPRESSION) {
+          sender.expression = m.decoded;
         } else {
-          sender.position = [x, sender.position[1], z];
+          sender.position = [m.x, sender.position[1], m.z];
         }
-        room.relay(type, sender, payload, performance.now());
+        room.relay(m.type, sender, m.payload, performance.now());
         return;
       }
       default:
-        log(`cluster: unknown message kind ${kind} from relay ${from}`);
+        throw new ProtocolError('ERR_UNKNOWN_TYPE', `relay message kind ${m.kind}`);
     }
   }
 
@@ -143,9 +225,7 @@ export async function createNatsBridge({ servers, relayId, rooms, limits, stats,
     const now = Date.now();
     for (const room of rooms.rooms.values()) {
       if (!subs.has(room.name)) continue;
-      const w = head(Kind.BEAT).u16(room.members.size);
-      for (const id of room.members.keys()) w.u32(id);
-      publish(roomSubject(room.name), w.finish());
+      publish(clusterSubjects.room(room.name), encodeBeat(relayId, room.members.keys()));
       // Members of relays that went silent (killed, cut off) leave the room.
       const beats = heard.get(room.name) ?? new Map();
       for (const m of [...room.remote.values()]) {
@@ -160,25 +240,52 @@ export async function createNatsBridge({ servers, relayId, rooms, limits, stats,
 
   const bridge = {
     relayId,
+    /**
+     * The cluster's settings for a room this relay does not hold yet: asked of the relays that hold
+     * it (the first answer wins: they agree). Resolves null when no relay holds it (NATS answers
+     * "no responders" at once), so the joining member creates it.
+     * @param {string} roomName
+     * @returns {Promise<{createdAtMs:number, passcodeHash:Uint8Array|null}|null>}
+     * @throws {ProtocolError} ERR_CLUSTER_UNAVAILABLE when NATS does not answer within
+     *   clusterSettingsTimeoutMs (the join is refused: it cannot be told whether the room is private)
+     */
+    async roomSettings(roomName) {
+      stats.cluster.settingsRequests++;
+      let reply;
+      try {
+        reply = await nc.request(clusterSubjects.settings(roomName), encodeHello(relayId), { timeout: limits.clusterSettingsTimeoutMs });
+      } catch (err) {
+        if (err.code === '503') return null; // no responders: no relay holds the room
+        throw new ProtocolError('ERR_CLUSTER_UNAVAILABLE', `room ${roomName}: ${err.code ?? err.message}`);
+      }
+      try {
+        const m = decodeClusterMessage(reply.data, limits);
+        if (m.kind !== ClusterKind.ROOM) throw new ProtocolError('ERR_UNKNOWN_TYPE', `settings answer of kind ${m.kindName}`);
+        return m.settings;
+      } catch (e) {
+        drop(e.code ?? 'internal', e.detail || e.message);
+        throw new ProtocolError('ERR_CLUSTER_UNAVAILABLE', `room ${roomName}: unreadable settings answer`);
+      }
+    },
     /** @param {import('../room.js').Room} room @param {import('../client-session.js').ClientSession} session */
     localJoin(room, session) {
       roomSubs(room);
-      publish(roomSubject(room.name), head(Kind.JOIN).raw(encodePeerJoined(session.record())).finish());
+      publish(clusterSubjects.room(room.name), encodeClusterJoin(relayId, session.record()));
       updateCells(room);
     },
     localLeave(room, id) {
-      publish(roomSubject(room.name), head(Kind.LEAVE).u32(id).finish());
+      publish(clusterSubjects.room(room.name), encodeClusterLeave(relayId, id));
       updateCells(room);
     },
     localRelay(room, type, session, payload) {
       if (!subs.has(room.name)) return;
       const [x, , z] = session.position;
-      const bytes = head(Kind.RELAY).u8(type).u32(session.id).f32(x).f32(z).raw(payload).finish();
+      const bytes = encodeClusterRelay(relayId, type, session.id, session.position, payload);
       if (type === MsgType.AUDIO) {
         const [cx, cz] = cellOf(x, z, limits.hearingRadiusM);
-        publish(audioSubject(room.name, cx, cz), bytes);
+        publish(clusterSubjects.audio(room.name, cx, cz), bytes);
       } else {
-        publish(roomSubject(room.name), bytes);
+        publish(clusterSubjects.room(room.name), bytes);
         if (type === MsgType.STATE) {
           // Re-subscribe only when a client crossed into another audio cell.
           const cell = cellOf(x, z, limits.hearingRadiusM).join('.');
@@ -193,6 +300,7 @@ export async function createNatsBridge({ servers, relayId, rooms, limits, stats,
       const s = subs.get(room.name);
       if (!s) return;
       s.main.unsubscribe();
+      s.settings.unsubscribe();
       for (const sub of s.cells.values()) sub.unsubscribe();
       subs.delete(room.name);
       heard.delete(room.name);

@@ -15,11 +15,16 @@ export function freePort() {
 
 /**
  * Starts Debian's nats-server on a free loopback port for one test (stopped by `stop()`).
+ * @param {{user?: string, pass?: string, token?: string}} [auth] credentials the server requires
+ *   (nats-server --user/--pass, or --auth for a token); none: anyone may connect
  * @returns {Promise<{url:string, port:number, stop:() => Promise<void>}>}
  */
-export async function startNats() {
+export async function startNats(auth = {}) {
   const port = await freePort();
-  const proc = spawn('nats-server', ['-a', '127.0.0.1', '-p', String(port)], { stdio: ['ignore', 'ignore', 'pipe'] });
+  const args = ['-a', '127.0.0.1', '-p', String(port)];
+  if (auth.user) args.push('--user', auth.user, '--pass', auth.pass);
+  if (auth.token) args.push('--auth', auth.token);
+  const proc = spawn('nats-server', args, { stdio: ['ignore', 'ignore', 'pipe'] });
   let stderr = '';
   proc.stderr.on('data', (d) => { stderr += d; });
   const exited = new Promise((resolve) => proc.once('exit', resolve));

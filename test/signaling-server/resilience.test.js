@@ -79,6 +79,31 @@ test('private rooms: the first member sets the passcode; a wrong one gets ERR_PA
   });
 });
 
+test('the default lobby stays public: a JOIN with a passcode gets ERR_ROOM_PUBLIC (issue 16 item 9)', async () => {
+  await withServer({ publicRooms: ['lobby', 'hall'] }, async (server) => {
+    // Before the fix the first joiner's passcode locked everyone else out of the lobby.
+    for (const room of ['lobby', 'hall']) {
+      const squatter = await clientFor(server);
+      squatter.send({ type: MsgType.JOIN, payload: joinPayload(room, 'Squatter', { passcode: '1234' }) });
+      const info = await squatter.waitFor(() => squatter.closeInfo, 2000, 'close');
+      assert.equal(info.code, ErrorCode.ERR_ROOM_PUBLIC.status);
+      assert.equal(info.reason, 'ERR_ROOM_PUBLIC');
+      assert.equal(squatter.errors[0].code, 'ERR_ROOM_PUBLIC');
+      const visitor = await clientFor(server);
+      assert.equal((await visitor.join(room, 'Visitor')).users.length, 1, `${room} is open to anyone`);
+      // Not even once someone is inside.
+      const late = await clientFor(server);
+      late.send({ type: MsgType.JOIN, payload: joinPayload(room, 'Late', { passcode: '1234' }) });
+      assert.equal((await late.waitFor(() => late.closeInfo, 2000, 'close')).code, ErrorCode.ERR_ROOM_PUBLIC.status);
+    }
+    // Any other name: the first member may make it private.
+    const owner = await clientFor(server);
+    owner.send({ type: MsgType.JOIN, payload: joinPayload('lobby2', 'Owner', { passcode: '1234' }) });
+    await owner.waitFor(() => owner.welcome, 2000, 'WELCOME in lobby2');
+    assert.ok(server.rooms.rooms.get('lobby2').passcodeHash);
+  });
+});
+
 const upgrade = (port, headers) => new Promise((resolve) => {
   const ws = new WebSocket(`ws://127.0.0.1:${port}/ws`, { headers });
   ws.on('open', () => { ws.close(); resolve('open'); });

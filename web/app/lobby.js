@@ -20,8 +20,9 @@ form.addEventListener('submit', (ev) => {
   const room = roomInput.value.trim();
   if (name === null) return showError(`Please enter a name of 1 to ${DEFAULT_LIMITS.maxNameLength} characters.`);
   if (!isValidRoomName(room)) return showError('Room names use letters, digits, _ and - (up to 64).');
-  localStorage.setItem('cyberspace.name', name);
   const passcode = document.getElementById('passcode').value;
+  if (passcode && DEFAULT_LIMITS.publicRooms.includes(room)) return showError(`The room "${room}" is always public: leave the passcode empty, or choose another room name for a private room.`);
+  localStorage.setItem('cyberspace.name', name);
   if (passcode) sessionStorage.setItem(`cyberspace.passcode.${room}`, passcode);
   else sessionStorage.removeItem(`cyberspace.passcode.${room}`);
   location.href = `/r/${encodeURIComponent(room)}?name=${encodeURIComponent(name)}`;

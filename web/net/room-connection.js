@@ -6,7 +6,7 @@ import {
 } from '../../protocol/wire.js';
 
 /** Close codes after which reconnecting cannot help: the same JOIN would fail the same way. */
-const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_VERSION', 'ERR_PASSCODE',
+const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_VERSION', 'ERR_PASSCODE', 'ERR_ROOM_PUBLIC',
   // retrying on its own would only lengthen the back-off: the user tries again when they choose
   'ERR_PASSCODE_BACKOFF']);
 
