@@ -10,8 +10,11 @@
  * @module protocol/wire
  */
 
-/** Protocol version carried in byte 0 of every frame. */
-export const PROTOCOL_VERSION = 1;
+/**
+ * Protocol version carried in byte 0 of every frame. 2: JOIN ends with profileProof, WELCOME with
+ * mediaToken, MEDIA_READY with the next media token (issue 16 items 7 and 12).
+ */
+export const PROTOCOL_VERSION = 2;
 
 /** Bytes before the first message: the version byte. */
 export const FRAME_HEADER_BYTES = 1;
@@ -183,6 +186,7 @@ export const ErrorCode = Object.freeze({
   ERR_SERVER_FULL: { id: 20, status: 4020, text: 'the server has reached maxConnections' },
   ERR_CLUSTER_UNAVAILABLE: { id: 21, status: 4021, text: 'the other relays did not say in time whether this room is private; try again' },
   ERR_ROOM_PUBLIC: { id: 22, status: 4022, text: 'this room is always public: join it without a passcode' },
+  ERR_PROFILE_PROOF: { id: 23, status: 4023, text: 'the JOIN does not prove that its sender may wear this profile' },
 });
 
 /** Error code name by numeric id. */
@@ -486,16 +490,17 @@ function readUser(r) {
 
 /**
  * JOIN payload: room (str8), name (str8), initial state (16 B), expression, profileId (str8),
- * passcode (str8, '' = none), resumeToken (str8, '' = a new seat).
+ * passcode (str8, '' = none), resumeToken (str8, '' = a new seat), profileProof (str8: that the
+ * sender may wear profileId, protocol/profile-proof.js; '' without a profile).
  * @param {{room:string, name:string, position:number[], heading:number, expression?:Expression,
- *   profileId?:string, passcode?:string, resumeToken?:string}} j
+ *   profileId?:string, passcode?:string, resumeToken?:string, profileProof?:string}} j
  */
 export function encodeJoin(j) {
-  const w = new ByteWriter(96);
+  const w = new ByteWriter(160);
   w.str8(j.room).str8(j.name);
   writeState(w, j);
   writeExpression(w, j.expression ?? { emotion: 0, intensity: 0 });
-  w.str8(j.profileId ?? '').str8(j.passcode ?? '').str8(j.resumeToken ?? '');
+  w.str8(j.profileId ?? '').str8(j.passcode ?? '').str8(j.resumeToken ?? '').str8(j.profileProof ?? '');
   return w.finish();
 }
 /** @param {Uint8Array} p */
@@ -508,8 +513,9 @@ export function decodeJoin(p) {
   const profileId = r.str8('profile id');
   const passcode = r.str8('passcode');
   const resumeToken = r.str8('resume token');
+  const profileProof = r.str8('profile proof');
   r.end('JOIN');
-  return { room, name, position, heading, expression, profileId, passcode, resumeToken };
+  return { room, name, position, heading, expression, profileId, passcode, resumeToken, profileProof };
 }
 
 /**

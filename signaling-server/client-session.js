@@ -31,8 +31,11 @@ export class ClientSession {
    * @param {(msg: string) => void} opts.log
    * @param {import('./admission.js').Admission} [opts.admission] passcode back-off (none: no back-off)
    * @param {string} [opts.address] the client's remote address
+   * @param {(profileId: string, proof: string) => boolean} [opts.profileProofMatches] whether a
+   *   JOIN's profileProof lets it wear profileId (the profile store's joinProofMatches); none: every
+   *   JOIN with a profile is refused
    */
-  constructor({ ws, id, limits, rooms, stats, log, admission = null, address = '?' }) {
+  constructor({ ws, id, limits, rooms, stats, log, admission = null, address = '?', profileProofMatches = () => false }) {
     this.ws = ws;
     this.id = id;
     this.limits = limits;
@@ -41,6 +44,7 @@ export class ClientSession {
     this.log = log;
     this.admission = admission;
     this.address = address;
+    this.profileProofMatches = profileProofMatches;
     /** @type {import('./room.js').Room|null} */
     this.room = null;
     this.name = '';
@@ -230,6 +234,10 @@ export class ClientSession {
     this.checkState(j);
     // Always-public rooms (the lobby): nobody may make them private (issue 16 item 9).
     if (j.passcode && this.limits.publicRooms.includes(j.room)) throw new ProtocolError('ERR_ROOM_PUBLIC', `room ${j.room}`);
+    // Only its owner may wear a profile's face (issue 16 item 7: any profileId was taken verbatim).
+    if (j.profileId && !this.profileProofMatches(j.profileId, j.profileProof)) {
+      throw new ProtocolError('ERR_PROFILE_PROOF', `profile ${j.profileId.slice(0, 20)}: ${j.profileProof ? 'the proof does not match' : 'no proof'}`);
+    }
     const held = this.rooms.resume(j.resumeToken, j.room);
     if (held) return this.completeJoin(j, name, held, undefined);
     const bridge = this.rooms.bridge;

@@ -155,7 +155,10 @@ export async function createServer({
   });
 
   wss.on('connection', (ws, req) => {
-    const session = new ClientSession({ ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: clientAddress(req, lim.trustedProxies) });
+    const session = new ClientSession({
+      ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: clientAddress(req, lim.trustedProxies),
+      profileProofMatches: (profileId, proof) => api.store.joinProofMatches(profileId, proof),
+    });
     if (sessions.size >= lim.maxConnections) {
       // Refused after the handshake, so that a browser learns why (an HTTP status of a failed
       // upgrade is hidden from pages).

@@ -6,10 +6,11 @@
  * @module signaling-server/profiles/store
  */
 import Database from 'better-sqlite3';
-import { randomBytes, createHash, timingSafeEqual } from 'node:crypto';
+import { randomBytes, createHash, createHmac, timingSafeEqual } from 'node:crypto';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
 import { ProfileError } from '../../web/fit/profile-format.js';
+import { PROFILE_PROOF_CONTEXT, PROFILE_PROOF_CHARS } from '../../protocol/profile-proof.js';
 
 const SCHEMA_VERSION = 1;
 
@@ -124,6 +125,22 @@ export class ProfileStore {
     if (!token) throw new ProfileError('ERR_UNAUTHORIZED');
     if (!timingSafeEqual(row.token_hash, hashToken(token))) throw new ProfileError('ERR_FORBIDDEN');
     return row.version;
+  }
+
+  /**
+   * Whether `proof` shows that a JOIN's sender may wear profile `id` (protocol/profile-proof.js:
+   * HMAC-SHA256 keyed by the token's SHA-256, which is what this store keeps; constant-time compare).
+   * @param {string} id
+   * @param {string} proof
+   * @returns {boolean} false for an unknown profile or a wrong proof
+   */
+  joinProofMatches(id, proof) {
+    if (typeof proof !== 'string' || proof.length !== PROFILE_PROOF_CHARS || !PROFILE_ID_RE.test(id)) return false;
+    const row = this.q.token.get(id);
+    if (!row) return false;
+    const expected = createHmac('sha256', row.token_hash).update(PROFILE_PROOF_CONTEXT + id).digest();
+    const given = Buffer.from(proof, 'base64url');
+    return given.length === expected.length && timingSafeEqual(given, expected);
   }
 
   /**

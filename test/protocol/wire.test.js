@@ -12,8 +12,8 @@ const user = (id, name) => ({ id, name, position: [1.5, 0, -2.25], heading: 0.5,
 test('JOIN round-trips, byte layout as documented', () => {
   const p = encodeJoin({ room: 'r1', name: 'Aiko', position: [1, 2, 3], heading: -1, expression: { emotion: 1, intensity: 0.5 }, profileId: 'p7' });
   // str8 "r1" (3) + str8 "Aiko" (5) + 16 state + emotion, intensity, AU count, balloon count (4)
-  // + profileId "p7" (3) + passcode "" (1) + resumeToken "" (1)
-  assert.equal(p.length, 3 + 5 + 16 + 4 + 3 + 1 + 1);
+  // + profileId "p7" (3) + passcode "" (1) + resumeToken "" (1) + profileProof "" (1)
+  assert.equal(p.length, 3 + 5 + 16 + 4 + 3 + 1 + 1 + 1);
   assert.deepEqual([...p.subarray(0, 3)], [2, 0x72, 0x31]);
   const j = decodeJoin(p);
   assert.equal(j.room, 'r1');
@@ -25,6 +25,8 @@ test('JOIN round-trips, byte layout as documented', () => {
   assert.equal(j.profileId, 'p7');
   assert.equal(j.passcode, '');
   assert.equal(j.resumeToken, '');
+  assert.equal(j.profileProof, '');
+  assert.equal(decodeJoin(encodeJoin({ room: 'r', name: 'A', position: [0, 0, 0], heading: 0, profileProof: 'x'.repeat(43) })).profileProof, 'x'.repeat(43));
 });
 
 test('WELCOME carries every user with name, position, heading and emotion', () => {
@@ -67,12 +69,13 @@ const code = (fn) => { try { fn(); } catch (e) { assert.ok(e instanceof Protocol
 
 test('malformed frames give stable codes', () => {
   assert.equal(code(() => decodeFrame(new Uint8Array([]))), 'ERR_MALFORMED_FRAME');
-  assert.equal(code(() => decodeFrame(new Uint8Array([1, 5]))), 'ERR_MALFORMED_FRAME');
-  assert.equal(code(() => decodeFrame(new Uint8Array([2, 5, 0, 0]))), 'ERR_UNSUPPORTED_VERSION');
+  assert.equal(code(() => decodeFrame(new Uint8Array([PROTOCOL_VERSION, 5]))), 'ERR_MALFORMED_FRAME');
+  assert.equal(code(() => decodeFrame(new Uint8Array([PROTOCOL_VERSION + 1, 5, 0, 0]))), 'ERR_UNSUPPORTED_VERSION');
+  assert.equal(code(() => decodeFrame(new Uint8Array([1, 5, 0, 0]))), 'ERR_UNSUPPORTED_VERSION', 'version 1 clients are refused');
   // declares 16 payload bytes, carries 2
-  assert.equal(code(() => decodeFrame(new Uint8Array([1, 5, 16, 0, 1, 2]))), 'ERR_MALFORMED_FRAME');
+  assert.equal(code(() => decodeFrame(new Uint8Array([PROTOCOL_VERSION, 5, 16, 0, 1, 2]))), 'ERR_MALFORMED_FRAME');
   // a valid message followed by 2 stray bytes
-  assert.equal(code(() => decodeFrame(new Uint8Array([1, 4, 4, 0, 1, 0, 0, 0, 9, 9]))), 'ERR_MALFORMED_FRAME');
+  assert.equal(code(() => decodeFrame(new Uint8Array([PROTOCOL_VERSION, 4, 4, 0, 1, 0, 0, 0, 9, 9]))), 'ERR_MALFORMED_FRAME');
   assert.equal(code(() => decodeState(new Uint8Array(15))), 'ERR_BAD_PAYLOAD');
   assert.equal(code(() => decodeState(new Uint8Array(17))), 'ERR_BAD_PAYLOAD');
   assert.equal(code(() => decodeJoin(new Uint8Array([200, 1, 2]))), 'ERR_BAD_PAYLOAD');

@@ -1,7 +1,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { createServer } from '../../signaling-server/server.js';
-import { MsgType, ErrorCode, MOUTH_BYTES, encodeState, encodeExpression, encodeJoin, encodeFrame, encodeMessage, encodeMouth, decodeRelayed, decodeExpression } from '../../protocol/wire.js';
+import { MsgType, PROTOCOL_VERSION, ErrorCode, MOUTH_BYTES, encodeState, encodeExpression, encodeJoin, encodeFrame, encodeMessage, encodeMouth, decodeRelayed, decodeExpression } from '../../protocol/wire.js';
 import { clientFor } from '../helpers/wire-client.js';
 
 async function withServer(limits, fn) {
@@ -91,8 +91,8 @@ const violations = [
   ['text frame', (c) => c.sendRaw('hello', { binary: false }), 'ERR_TEXT_FRAME'],
   ['empty frame', (c) => c.sendRaw(new Uint8Array(0)), 'ERR_MALFORMED_FRAME'],
   ['wrong version', (c) => c.sendRaw(new Uint8Array([9, 5, 0, 0])), 'ERR_UNSUPPORTED_VERSION'],
-  ['length past the end', (c) => c.sendRaw(new Uint8Array([1, 5, 200, 0, 1, 2, 3])), 'ERR_MALFORMED_FRAME'],
-  ['unknown type', (c) => c.sendRaw(new Uint8Array([1, 0x7f, 0, 0])), 'ERR_UNKNOWN_TYPE'],
+  ['length past the end', (c) => c.sendRaw(new Uint8Array([PROTOCOL_VERSION, 5, 200, 0, 1, 2, 3])), 'ERR_MALFORMED_FRAME'],
+  ['unknown type', (c) => c.sendRaw(new Uint8Array([PROTOCOL_VERSION, 0x7f, 0, 0])), 'ERR_UNKNOWN_TYPE'],
   ['server-only type', (c) => c.sendRaw(encodeFrame([encodeMessage(MsgType.WELCOME, new Uint8Array(4))])), 'ERR_DIRECTION'],
   ['short state', (c) => c.send({ type: MsgType.STATE, payload: new Uint8Array(12) }), 'ERR_BAD_PAYLOAD'],
   ['NaN position', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [NaN, 0, 0], heading: 0 }) }), 'ERR_BAD_VALUE'],

@@ -9,6 +9,8 @@ import { VoiceSession, loadMouthModel } from '../voice-chat/voice-session.js';
 import { createVoiceSetup } from '../ui/voice-setup.js';
 import { loadStandardFace } from '../render/face/face-fields.js';
 import { loadProfileFaceParts } from '../fit/profile-avatar.js';
+import { chosenProfile, tokenFor } from '../fit/profile-client.js';
+import { profileJoinProof } from '../../protocol/profile-proof.js';
 import { loadEmotionSet, standardSet } from '../editor/emotion-store.js';
 import { EmotionId } from '../../protocol/wire.js';
 
@@ -66,7 +68,7 @@ export async function startRoomApp() {
     room,
     name,
     passcode,
-    profileId: localStorage.getItem('cyberspace.profileId') ?? '',
+    ...await ownProfile(),
     currentState: () => ({
       position: world.self.position,
       heading: world.self.heading,
@@ -324,6 +326,27 @@ async function clusterRelays() {
     return r.ok ? (await r.json()).relays : [];
   } catch {
     return [];
+  }
+}
+
+/**
+ * The chosen profile and the proof that this browser may wear it (protocol/profile-proof.js, from
+ * the owner token it holds); none when it holds no token for it or cannot compute the proof.
+ * @returns {Promise<{profileId: string, profileProof: string}>}
+ */
+async function ownProfile() {
+  const profileId = chosenProfile() ?? '';
+  if (!profileId) return { profileId: '', profileProof: '' };
+  const token = tokenFor(profileId);
+  if (!token) {
+    console.warn(`profile ${profileId} was made in another browser: joining with the standard face`);
+    return { profileId: '', profileProof: '' };
+  }
+  try {
+    return { profileId, profileProof: await profileJoinProof(profileId, token) };
+  } catch (err) {
+    console.warn(`profile ${profileId}: ${err.message}`);
+    return { profileId: '', profileProof: '' };
   }
 }
 

@@ -32,13 +32,15 @@ export class RoomConnection {
    *   called at every (re)join so the room sees where this user is now
    * @param {string} [opts.passcode=''] for a private room
    * @param {string} [opts.profileId='']
+   * @param {string} [opts.profileProof=''] that this browser may wear profileId (protocol/profile-proof.js)
    * @param {typeof WebSocket} [opts.WebSocketImpl=globalThis.WebSocket]
    * @param {number} [opts.minBackoffMs=500]
    * @param {number} [opts.maxBackoffMs=8000]
    */
-  constructor({ url, alternates = [], room, name, currentState, passcode = '', profileId = '', WebSocketImpl = globalThis.WebSocket, minBackoffMs = 500, maxBackoffMs = 8000 }) {
+  constructor({ url, alternates = [], room, name, currentState, passcode = '', profileId = '', profileProof = '', WebSocketImpl = globalThis.WebSocket, minBackoffMs = 500, maxBackoffMs = 8000 }) {
     this.passcode = passcode;
     this.profileId = profileId;
+    this.profileProof = profileProof;
     /** Re-claims this seat (same id) after a lost connection; from WELCOME. */
     this.resumeToken = '';
     this.urls = [url, ...alternates.filter((u) => u !== url)];
@@ -87,7 +89,7 @@ export class RoomConnection {
       const s = this.currentState();
       const join = {
         room: this.room, name: this.name, ...s, expression: toWireExpression(s.expression),
-        passcode: this.passcode, profileId: this.profileId, resumeToken: this.resumeToken,
+        passcode: this.passcode, profileId: this.profileId, profileProof: this.profileProof, resumeToken: this.resumeToken,
       };
       ws.send(encodeFrame([encodeMessage(MsgType.JOIN, encodeJoin(join))]));
     };
@@ -177,6 +179,13 @@ export class RoomConnection {
     if (this.stopped) return;
     // A relay that cannot be reached: try the next one of the cluster.
     if (!this.welcomed && this.urls.length > 1) this.urlIndex = (this.urlIndex + 1) % this.urls.length;
+    if (errorCode === 'ERR_PROFILE_PROOF') {
+      // The relay would not let us wear the profile (deleted, or its store is elsewhere): join
+      // again with the standard face rather than not at all.
+      console.warn(`profile ${this.profileId} refused by the relay (${this.lastError?.message ?? errorCode}): joining with the standard face`);
+      this.profileId = '';
+      this.profileProof = '';
+    }
     if (FATAL.has(errorCode)) {
       this.emit('status', { connected: false, reconnectInMs: -1, error: this.lastError?.message ?? errorCode });
       return;
