@@ -76,7 +76,7 @@ export async function createServer({
     const url = parseRequestTarget(req.url);
     if (!url) return sendText(res, 400, 'bad request target');
     if (url.pathname.startsWith('/api/')) {
-      api.handle(req, res, url).catch((err) => {
+      api.handle(req, res, url, clientAddress(req, lim.trustedProxies)).catch((err) => {
         log(`api error ${req.method} ${req.url}: ${err.stack ?? err}`);
         if (!res.headersSent) {
           res.writeHead(500, { 'Content-Type': 'application/json; charset=utf-8' });

@@ -3,7 +3,7 @@
  * and error codes are documented in docs/profiles.md; the contract (face format, limits, codes)
  * lives in web/fit/profile-format.js.
  *
- *   GET    /api/profiles                list for the lobby picker (?limit, ?offset)
+ *   GET    /api/profiles                the listed profiles (?limit, ?offset; unlisted unless the owner opts in)
  *   POST   /api/profiles                create (JSON) -> 201 {id, token, version}
  *   GET    /api/profiles/<id>           metadata + customisations
  *   PATCH  /api/profiles/<id>           change fields        (Authorization: Bearer <token>)
@@ -15,12 +15,14 @@
 import { ProfileStore, PROFILE_ID_RE } from './store.js';
 import { checkImage } from './image-check.js';
 import { parseRequestTarget } from '../request-target.js';
+import { BucketMap } from '../rate-limiter.js';
+import { addressKey } from '../admission.js';
 import {
   ProfileError, DEFAULT_PROFILE_LIMITS, validateFace, validateCustom, validateName, validateAvatar,
 } from '../../web/fit/profile-format.js';
 
 const JSON_TYPE = 'application/json; charset=utf-8';
-const BODY_FIELDS = new Set(['name', 'avatar', 'face', 'texture', 'expressions', 'balloon', 'speaker']);
+const BODY_FIELDS = new Set(['name', 'avatar', 'face', 'texture', 'expressions', 'balloon', 'speaker', 'listed']);
 const CUSTOM_FIELDS = ['expressions', 'balloon', 'speaker'];
 const IMMUTABLE = 'public, max-age=31536000, immutable';
 
@@ -34,6 +36,7 @@ function sendError(res, err) {
   const body = { error: err.code, message: err.message };
   if (err.detail) body.detail = err.detail;
   const headers = err.code === 'ERR_BODY_TOO_LARGE' ? { Connection: 'close' } : {};
+  if (err.retryAfterS) headers['Retry-After'] = String(err.retryAfterS);
   sendJson(res, err.status, body, headers);
 }
 
@@ -119,6 +122,10 @@ function parseFields(body, limits, standard) {
   let face;
   if (body.name !== undefined) data.name = validateName(body.name, limits);
   if (body.avatar !== undefined) data.avatar = validateAvatar(body.avatar);
+  if (body.listed !== undefined) {
+    if (typeof body.listed !== 'boolean') throw new ProfileError('ERR_FIELD', 'listed must be true or false');
+    data.listed = body.listed;
+  }
   if (body.face !== undefined) {
     face = body.face === null ? null : validateFace(body.face, standard);
     data.face = face === null ? null : JSON.stringify(face);
@@ -181,7 +188,10 @@ function sendVersioned(req, res, url, { etag, version, type, body }) {
 export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}) {
   const lim = Object.freeze({ ...DEFAULT_PROFILE_LIMITS, ...limits });
   const store = new ProfileStore(dbPath);
-  log(`profiles: ${dbPath} (WAL), ${store.list({ limit: 1 }).total} profiles`);
+  log(`profiles: ${dbPath} (WAL), ${store.usage().count} profiles`);
+  /** Creations per address: a burst, then createsPerHourPerAddress. */
+  const creates = new BucketMap(lim.createsPerHourPerAddress / 3600, lim.createsBurstPerAddress);
+  const quota = { maxProfiles: lim.maxProfiles, maxTotalBytes: lim.maxTotalBytes };
 
   function needProfile(id) {
     const meta = store.meta(id);
@@ -189,15 +199,23 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
     return meta;
   }
 
-  async function create(req, res) {
+  async function create(req, res, id, url, address) {
+    // Counted before the body is read: a refused creation costs no upload.
+    const key = addressKey(address);
+    if (!creates.take(key)) {
+      req.resume();
+      const err = new ProfileError('ERR_RATE_LIMITED', `${lim.createsBurstPerAddress} at once, then ${lim.createsPerHourPerAddress} an hour per address`);
+      err.retryAfterS = Math.max(1, Math.ceil(creates.waitMs(key) / 1000));
+      throw err;
+    }
     const body = await readJsonBody(req, lim);
     if (body.name === undefined) throw new ProfileError('ERR_NAME', 'name is required');
     const { data, face } = parseFields(body, lim, standard);
     data.avatar ??= face ? { kind: 'photo' } : { kind: 'cartoon', style: 'cartoon' };
     checkConsistency({ avatar: data.avatar, faceDims: face?.texture, textureDims: data.texture });
-    const { id, token, version } = store.create(data);
-    log(`profiles: created ${id} (${data.avatar.kind})`);
-    sendJson(res, 201, { id, token, version, urls: urls(id, version) }, { Location: `/api/profiles/${id}` });
+    const created = store.create(data, quota);
+    log(`profiles: created ${created.id} (${data.avatar.kind}${data.listed ? ', listed' : ''})`);
+    sendJson(res, 201, { id: created.id, token: created.token, version: created.version, listed: Boolean(data.listed), urls: urls(created.id, created.version) }, { Location: `/api/profiles/${created.id}` });
   }
 
   async function update(req, res, id) {
@@ -209,6 +227,7 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
     const ifVersion = im === undefined ? undefined : Number(String(im).replace(/^W\//, '').replace(/"/g, '').replace(/^v/, ''));
     const { version } = store.update(id, token, data, {
       ifVersion,
+      quota,
       check(meta, faceText) {
         checkConsistency({ avatar: meta.avatar, faceDims: faceText ? JSON.parse(faceText).texture : null, textureDims: meta.texture });
       },
@@ -265,8 +284,10 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
      * @param {import('node:http').IncomingMessage} req
      * @param {import('node:http').ServerResponse} res
      * @param {URL|null} [url=parseRequestTarget(req.url)] the parsed request target
+     * @param {string} [address=req.socket.remoteAddress] the client's address (admission.js
+     *   clientAddress: behind a trusted proxy, the forwarded one), for the per-address creation limit
      */
-    async handle(req, res, url = parseRequestTarget(req.url)) {
+    async handle(req, res, url = parseRequestTarget(req.url), address = req.socket?.remoteAddress) {
       try {
         if (!url) throw new ProfileError('ERR_BAD_URL', JSON.stringify(String(req.url)).slice(0, 80));
         const pathname = url.pathname.replace(/\/+$/, '');
@@ -281,7 +302,7 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
             res.setHeader('Allow', [...Object.keys(methods), ...(methods.GET ? ['HEAD'] : [])].join(', '));
             throw new ProfileError('ERR_METHOD', `${req.method} ${pathname}`);
           }
-          return await fn(req, res, id, url);
+          return await fn(req, res, id, url, address);
         }
         throw new ProfileError('ERR_NOT_FOUND', `no API route ${req.method} ${pathname}`);
       } catch (err) {

@@ -12,7 +12,8 @@ import path from 'node:path';
 import { ProfileError } from '../../web/fit/profile-format.js';
 import { PROFILE_PROOF_CONTEXT, PROFILE_PROOF_CHARS } from '../../protocol/profile-proof.js';
 
-const SCHEMA_VERSION = 1;
+/** 2: `listed` (profiles are unlisted unless their owner opts in, issue 16 item 8). */
+const SCHEMA_VERSION = 2;
 
 const SCHEMA = `
 CREATE TABLE IF NOT EXISTS profiles (
@@ -30,10 +31,16 @@ CREATE TABLE IF NOT EXISTS profiles (
   speaker TEXT,
   version INTEGER NOT NULL,
   created_at INTEGER NOT NULL,
-  updated_at INTEGER NOT NULL
+  updated_at INTEGER NOT NULL,
+  listed INTEGER NOT NULL DEFAULT 0
 ) STRICT;
 CREATE INDEX IF NOT EXISTS profiles_updated ON profiles(updated_at DESC);
 `;
+/** Created after the migrations (a version 1 table has no `listed` yet). */
+const INDEXES = 'CREATE INDEX IF NOT EXISTS profiles_listed ON profiles(listed, updated_at DESC);';
+/** Bytes a profile holds: its blobs and JSON texts (what the total quota counts). */
+const SIZE_SQL = `(COALESCE(octet_length(texture), 0) + COALESCE(octet_length(face), 0) + COALESCE(octet_length(expressions), 0)
+  + COALESCE(octet_length(balloon), 0) + COALESCE(octet_length(speaker), 0) + octet_length(name) + octet_length(avatar))`;
 
 const hashToken = (token) => createHash('sha256').update(token).digest();
 /** Profile ids: 16 characters of base64url (96 random bits). */
@@ -48,6 +55,7 @@ export const PROFILE_ID_RE = /^[A-Za-z0-9_-]{16}$/;
  * @property {string|null} [expressions] JSON text
  * @property {string|null} [balloon] JSON text
  * @property {string|null} [speaker] JSON text
+ * @property {boolean} [listed] shown in GET /api/profiles (default false)
  */
 
 /** SQLite profile store. */
@@ -67,33 +75,66 @@ export class ProfileStore {
     const v = this.db.pragma('user_version', { simple: true });
     if (v > SCHEMA_VERSION) throw new Error(`profile database schema ${v} is newer than this server (${SCHEMA_VERSION})`);
     this.db.exec(SCHEMA);
+    // Version 1 had no `listed`: its profiles become unlisted, as new ones are by default.
+    if (v === 1) this.db.exec('ALTER TABLE profiles ADD COLUMN listed INTEGER NOT NULL DEFAULT 0');
+    this.db.exec(INDEXES);
     this.db.pragma(`user_version = ${SCHEMA_VERSION}`);
     this.q = {
       insert: this.db.prepare(`INSERT INTO profiles (id, token_hash, name, avatar, face, texture, texture_type, texture_width,
-        texture_height, expressions, balloon, speaker, version, created_at, updated_at)
+        texture_height, expressions, balloon, speaker, version, created_at, updated_at, listed)
         VALUES (@id, @token_hash, @name, @avatar, @face, @texture, @texture_type, @texture_width, @texture_height,
-        @expressions, @balloon, @speaker, 1, @now, @now)`),
-      meta: this.db.prepare(`SELECT id, name, avatar, version, created_at, updated_at, face IS NOT NULL AS has_face,
+        @expressions, @balloon, @speaker, 1, @now, @now, @listed)`),
+      meta: this.db.prepare(`SELECT id, name, avatar, version, created_at, updated_at, listed, face IS NOT NULL AS has_face,
         texture IS NOT NULL AS has_texture, texture_type, texture_width, texture_height, expressions, balloon, speaker
         FROM profiles WHERE id = ?`),
       face: this.db.prepare('SELECT face, version FROM profiles WHERE id = ?'),
       texture: this.db.prepare('SELECT texture, texture_type, version FROM profiles WHERE id = ?'),
       token: this.db.prepare('SELECT token_hash, version FROM profiles WHERE id = ?'),
       list: this.db.prepare(`SELECT id, name, avatar, version, updated_at, face IS NOT NULL AS has_face
-        FROM profiles ORDER BY updated_at DESC, id LIMIT ? OFFSET ?`),
-      count: this.db.prepare('SELECT COUNT(*) AS n FROM profiles'),
+        FROM profiles WHERE listed = 1 ORDER BY updated_at DESC, id LIMIT ? OFFSET ?`),
+      countListed: this.db.prepare('SELECT COUNT(*) AS n FROM profiles WHERE listed = 1'),
+      usage: this.db.prepare(`SELECT COUNT(*) AS n, COALESCE(SUM(${SIZE_SQL}), 0) AS bytes FROM profiles`),
       remove: this.db.prepare('DELETE FROM profiles WHERE id = ?'),
     };
   }
 
   /**
+   * How many profiles the store holds and their bytes (blobs and JSON texts).
+   * @returns {{count: number, bytes: number}}
+   */
+  usage() {
+    const r = this.q.usage.get();
+    return { count: r.n, bytes: r.bytes };
+  }
+
+  /**
+   * Throws ERR_QUOTA when the store is over a quota (inside a write's transaction: it rolls back).
+   * @param {{maxProfiles?: number, maxTotalBytes?: number}} quota
+   */
+  checkQuota({ maxProfiles = Infinity, maxTotalBytes = Infinity }) {
+    const { count, bytes } = this.usage();
+    if (count > maxProfiles) throw new ProfileError('ERR_QUOTA', `${count} profiles, the server holds at most ${maxProfiles}`);
+    if (bytes > maxTotalBytes) throw new ProfileError('ERR_QUOTA', `${bytes} bytes of profiles, the server holds at most ${maxTotalBytes}`);
+  }
+
+  /**
    * Creates a profile.
-   * @param {ProfileData & {name: string, avatar: object}} data
+   * @param {ProfileData & {name: string, avatar: object, listed?: boolean}} data
+   * @param {{maxProfiles?: number, maxTotalBytes?: number}} [quota={}] refused with ERR_QUOTA when
+   *   the store would hold more (checked in the same transaction as the insert)
    * @returns {{id: string, token: string, version: number}} the token is shown once; only its hash is kept
    */
-  create(data) {
+  create(data, quota = {}) {
     const id = randomBytes(12).toString('base64url');
     const token = randomBytes(32).toString('base64url');
+    this.db.transaction(() => {
+      this.insert(id, token, data);
+      this.checkQuota(quota);
+    }).immediate();
+    return { id, token, version: 1 };
+  }
+
+  insert(id, token, data) {
     this.q.insert.run({
       id,
       token_hash: hashToken(token),
@@ -107,9 +148,9 @@ export class ProfileStore {
       expressions: data.expressions ?? null,
       balloon: data.balloon ?? null,
       speaker: data.speaker ?? null,
+      listed: data.listed ? 1 : 0,
       now: this.now(),
     });
-    return { id, token, version: 1 };
   }
 
   /**
@@ -152,9 +193,10 @@ export class ProfileStore {
    * @param {number} [o.ifVersion] optimistic concurrency: fail unless this is the current version
    * @param {(meta: object, faceText: string|null) => void} [o.check] called inside the transaction
    *   after the write with the merged row, to validate cross-field rules; throw to roll back
+   * @param {{maxTotalBytes?: number}} [o.quota] refused with ERR_QUOTA when the store would hold more
    * @returns {{version: number}}
    */
-  update(id, token, data, { ifVersion, check } = {}) {
+  update(id, token, data, { ifVersion, check, quota } = {}) {
     const run = this.db.transaction(() => {
       const version = this.authorise(id, token);
       if (ifVersion !== undefined && ifVersion !== version) {
@@ -173,8 +215,10 @@ export class ProfileStore {
         put('texture_height', data.texture?.height ?? null);
       }
       for (const k of ['expressions', 'balloon', 'speaker']) if (data[k] !== undefined) put(k, data[k]);
+      if (data.listed !== undefined) put('listed', data.listed ? 1 : 0);
       this.db.prepare(`UPDATE profiles SET ${[...sets, 'version = version + 1', 'updated_at = @now'].join(', ')} WHERE id = @id`).run(params);
       if (check) check(this.meta(id), this.q.face.get(id).face);
+      if (quota) this.checkQuota({ maxTotalBytes: quota.maxTotalBytes });
       return { version: version + 1 };
     });
     return run.immediate();
@@ -207,6 +251,7 @@ export class ProfileStore {
       version: r.version,
       createdAt: r.created_at,
       updatedAt: r.updated_at,
+      listed: r.listed === 1,
       hasFace: r.has_face === 1,
       texture: r.has_texture ? { type: r.texture_type, width: r.texture_width, height: r.texture_height } : null,
       expressions: r.expressions ? JSON.parse(r.expressions) : null,
@@ -233,14 +278,15 @@ export class ProfileStore {
   }
 
   /**
-   * Profiles for the lobby picker, most recently changed first.
+   * The listed profiles (their owners opted in), most recently changed first. Unlisted ones are
+   * reachable only by their id.
    * @param {{limit?: number, offset?: number}} [o]
-   * @returns {{total: number, profiles: object[]}}
+   * @returns {{total: number, profiles: object[]}} total: listed profiles
    */
   list({ limit = 50, offset = 0 } = {}) {
     const rows = this.q.list.all(limit, offset);
     return {
-      total: this.q.count.get().n,
+      total: this.q.countListed.get().n,
       profiles: rows.map((r) => ({ id: r.id, name: r.name, avatar: JSON.parse(r.avatar), version: r.version, updatedAt: r.updated_at, hasFace: r.has_face === 1 })),
     };
   }

@@ -6,7 +6,8 @@ import { makeFace, makePng, makeJpeg, makePngBomb } from './fixtures.js';
 let server;
 let base;
 before(async () => {
-  server = await createServer({ port: 0, host: '127.0.0.1', log: () => {}, profileDbPath: ':memory:' });
+  // Many creations from one address here; the creation limit has its own tests (quota.test.js).
+  server = await createServer({ port: 0, host: '127.0.0.1', log: () => {}, profileDbPath: ':memory:', profileLimits: { createsBurstPerAddress: 1000 } });
   base = `${server.url}/api/profiles`;
 });
 after(() => server.close());
@@ -85,8 +86,8 @@ test('update and delete need the token; version and ETag move on', async () => {
   await expectError(fetch(`${base}/${id}/face`), 404, 'ERR_NOT_FOUND');
 });
 
-test('cartoon profile without a photo; list for the lobby', async () => {
-  const { id } = await create({ name: 'Toon', avatar: { kind: 'cartoon', style: 'cartoon-clown' } });
+test('cartoon profile without a photo; listed when its owner asks', async () => {
+  const { id } = await create({ name: 'Toon', avatar: { kind: 'cartoon', style: 'cartoon-clown' }, listed: true });
   await expectError(fetch(`${base}/${id}/face`), 404, 'ERR_NOT_FOUND', /has no fitted face/);
   const list = await (await fetch(`${base}?limit=500`)).json();
   assert.equal(list.limit, 200);

@@ -28,7 +28,7 @@ test('create, read, update with the token, delete', () => {
   assert.equal(version, 1);
   assert.equal(token.length, 43);
   const meta = store.meta(id);
-  assert.deepEqual({ ...meta }, { id, name: 'Aiko', avatar: { kind: 'cartoon', style: 'cartoon' }, version: 1, createdAt: 1000, updatedAt: 1000, hasFace: false, texture: null, expressions: null, balloon: null, speaker: { weightSet: 12 } });
+  assert.deepEqual({ ...meta }, { id, name: 'Aiko', avatar: { kind: 'cartoon', style: 'cartoon' }, version: 1, createdAt: 1000, updatedAt: 1000, listed: false, hasFace: false, texture: null, expressions: null, balloon: null, speaker: { weightSet: 12 } });
   assert.deepEqual(store.update(id, token, { name: 'Aiko 2', balloon: '{"x":1}' }), { version: 2 });
   assert.equal(store.meta(id).name, 'Aiko 2');
   assert.deepEqual(store.meta(id).balloon, { x: 1 });
@@ -54,15 +54,57 @@ test('a failing cross-field check rolls the whole update back', () => {
   store.close();
 });
 
-test('list: most recent first, paginated, with the total', () => {
+test('list: listed profiles only, most recent first, paginated, with the total', () => {
   let t = 0;
   const store = new ProfileStore(':memory:', { now: () => t++ });
-  const ids = ['a', 'b', 'c'].map((n) => store.create({ name: n, avatar: { kind: 'cartoon', style: 'cartoon' } }).id);
+  const ids = ['a', 'b', 'c'].map((n) => store.create({ name: n, avatar: { kind: 'cartoon', style: 'cartoon' }, listed: true }).id);
+  const hidden = store.create({ name: 'hidden', avatar: { kind: 'cartoon', style: 'cartoon' } });
   const { total, profiles } = store.list({ limit: 2 });
   assert.equal(total, 3);
   assert.deepEqual(profiles.map((p) => p.id), [ids[2], ids[1]]);
   assert.deepEqual(store.list({ limit: 2, offset: 2 }).profiles.map((p) => p.name), ['a']);
+  assert.equal(store.meta(hidden.id).listed, false, 'unlisted by default, reachable by its id');
+  store.update(hidden.id, hidden.token, { listed: true });
+  assert.equal(store.list({ limit: 1 }).profiles[0].id, hidden.id);
+  assert.equal(store.list().total, 4);
   store.close();
+});
+
+test('quota: count and bytes are checked in the transaction of the write (ERR_QUOTA), a refused write changes nothing', () => {
+  const store = new ProfileStore(':memory:');
+  const cartoon = { name: 'a', avatar: { kind: 'cartoon', style: 'cartoon' } };
+  store.create(cartoon, { maxProfiles: 2 });
+  store.create(cartoon, { maxProfiles: 2 });
+  assert.throws(() => store.create(cartoon, { maxProfiles: 2 }), (e) => code('ERR_QUOTA')(e) && /3 profiles, the server holds at most 2/.test(e.message));
+  assert.equal(store.usage().count, 2);
+  const before = store.usage().bytes;
+  assert.ok(before > 0);
+  const big = { ...cartoon, speaker: JSON.stringify({ x: 'y'.repeat(5000) }) };
+  assert.throws(() => store.create(big, { maxTotalBytes: before + 1000 }), code('ERR_QUOTA'));
+  assert.equal(store.usage().bytes, before);
+  const { id, token } = store.create(cartoon);
+  const mid = store.usage().bytes;
+  assert.throws(() => store.update(id, token, { speaker: big.speaker }, { quota: { maxTotalBytes: mid + 1000 } }), code('ERR_QUOTA'));
+  assert.equal(store.meta(id).speaker, null, 'the update was rolled back');
+  assert.equal(store.meta(id).version, 1);
+  store.close();
+});
+
+test('schema 1 databases are migrated: their profiles become unlisted', () => {
+  const dir = tmp();
+  const file = path.join(dir, 'v1.sqlite');
+  const store = new ProfileStore(file);
+  store.create({ name: 'old', avatar: { kind: 'cartoon', style: 'cartoon' }, listed: true });
+  // Turn it back into a version 1 database (no listed column).
+  store.db.exec('DROP INDEX profiles_listed; ALTER TABLE profiles DROP COLUMN listed');
+  store.db.pragma('user_version = 1');
+  store.close();
+  const reopened = new ProfileStore(file);
+  assert.equal(reopened.db.pragma('user_version', { simple: true }), 2);
+  assert.equal(reopened.usage().count, 1);
+  assert.equal(reopened.list().total, 0);
+  reopened.close();
+  rmSync(dir, { recursive: true, force: true });
 });
 
 test('crash safety: SIGKILL during a stream of writes loses no committed profile', async () => {
@@ -92,7 +134,7 @@ test('crash safety: SIGKILL during a stream of writes loses no committed profile
     assert.match(m.name, /renamed$/, 'its committed update survived too');
     assert.equal(store.texture(id).bytes.length > 200 * 1024, true);
   }
-  const total = store.list({ limit: 1 }).total;
+  const total = store.usage().count;
   // the one being written at the kill may or may not have committed; nothing else is there
   assert.ok(total >= committed.length && total <= committed.length + 1, `total ${total}, committed ${committed.length}`);
   store.close();

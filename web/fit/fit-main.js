@@ -222,7 +222,8 @@ async function main() {
     const t0 = performance.now();
     try {
       const custom = collectCustomisations(localStorage);
-      const body = { name, avatar, ...custom.fields };
+      // Listing is the owner's choice (issue 16 item 8): unlisted unless ticked.
+      const body = { name, avatar, listed: $('listed').checked, ...custom.fields };
       if (doc.points) {
         const tex = await encodeTexture(st.photo, doc.vertices());
         const face = validateFace(buildProfileFace({
@@ -262,6 +263,7 @@ async function main() {
       st.profileId = id;
       $('name').value = profile.name;
       $('avatar-kind').value = profile.avatar.kind === 'photo' ? 'photo' : profile.avatar.style;
+      $('listed').checked = profile.listed === true;
       if (face) {
         const c = document.createElement('canvas');
         c.width = texture.width;

@@ -24,6 +24,13 @@ export const DEFAULT_PROFILE_LIMITS = Object.freeze({
   maxCustomDepth: 8,
   maxJsonDepth: 32, // levels of arrays and objects in a request body (the body itself is level 1)
   maxListLimit: 200,
+  // Creation per address (token bucket: a burst, then this many an hour; issue 16 item 8: 200
+  // uploads of 1 MB took 12 s and 219 MB of database, anonymously)
+  createsBurstPerAddress: 10,
+  createsPerHourPerAddress: 20,
+  // What the whole store may hold: profiles, and bytes of images and JSON together
+  maxProfiles: 100000,
+  maxTotalBytes: 4 * 1024 * 1024 * 1024,
 });
 
 /** Image types a texture may have (sniffed from the bytes, never trusted from the client). */
@@ -58,6 +65,8 @@ export const PROFILE_ERRORS = Object.freeze({
   ERR_TEXTURE_MISMATCH: { status: 422, message: 'face.texture width/height differ from the texture image' },
   ERR_CUSTOM: { status: 422, message: 'expressions/balloon/speaker must be JSON objects within the size limit' },
   ERR_VERSION_CONFLICT: { status: 412, message: 'If-Match version is not the current version' },
+  ERR_RATE_LIMITED: { status: 429, message: 'too many profiles created from this address; try again later (Retry-After)' },
+  ERR_QUOTA: { status: 507, message: 'the server holds as many profiles, or bytes of profiles, as it may; no new ones for now' },
 });
 
 /** A profile API error with a stable code (see PROFILE_ERRORS). */
