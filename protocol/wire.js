@@ -48,12 +48,13 @@ export const MsgType = Object.freeze({
   /** S2C: echoed client clock + server clock (f64 ms each). */
   PONG: 0x0b,
   /**
-   * C2S, first message on a second connection: the resume token of a joined session (str8). The
-   * connection then carries that session's media (AUDIO and MOUTH, both ways), so a browser can
-   * send and receive voice from a worker, away from its main thread. Answered by MEDIA_READY.
+   * C2S, first message on a second connection: a media token of a joined session (str8, from
+   * WELCOME or the last MEDIA_READY; single use). The connection then carries that session's media
+   * (AUDIO and MOUTH, both ways), so a browser can send and receive voice from a worker, away from
+   * its main thread. Answered by MEDIA_READY.
    */
   MEDIA_ATTACH: 0x0c,
-  /** S2C: the media connection is attached; payload: the session's id (u32). */
+  /** S2C: the media connection is attached; payload: the session's id (u32), the next media token (str8). */
   MEDIA_READY: 0x0d,
 });
 
@@ -181,7 +182,7 @@ export const ErrorCode = Object.freeze({
   ERR_BAD_VALUE: { id: 15, status: 4015, text: 'value out of range (non-finite or outside the world)' },
   ERR_DIRECTION: { id: 16, status: 4016, text: 'message type may not be sent by a client' },
   ERR_PASSCODE: { id: 17, status: 4017, text: 'this room is private and the passcode does not match' },
-  ERR_MEDIA_TOKEN: { id: 18, status: 4018, text: 'MEDIA_ATTACH names no joined session, or the connection has already joined or attached' },
+  ERR_MEDIA_TOKEN: { id: 18, status: 4018, text: 'MEDIA_ATTACH names no current media token of a joined session from this address, or the connection has already joined or attached' },
   ERR_PASSCODE_BACKOFF: { id: 19, status: 4019, text: 'too many wrong passcodes from this address or for this room; try again later' },
   ERR_SERVER_FULL: { id: 20, status: 4020, text: 'the server has reached maxConnections' },
   ERR_CLUSTER_UNAVAILABLE: { id: 21, status: 4021, text: 'the other relays did not say in time whether this room is private; try again' },
@@ -521,14 +522,15 @@ export function decodeJoin(p) {
 /**
  * WELCOME payload: your id (u32), server time (f64 ms), bundle interval (u16 ms),
  * max users per room (u16), user count (u16), then that many user records (you included),
- * then the resume token (str8) that re-claims this seat after a lost connection.
- * @param {{selfId:number, serverTimeMs:number, bundleIntervalMs:number, maxUsersPerRoom:number, users:UserRecord[], resumeToken?:string}} m
+ * then the resume token (str8) that re-claims this seat after a lost connection, and the media
+ * token (str8) that attaches one media connection (MEDIA_ATTACH; single use, from this address).
+ * @param {{selfId:number, serverTimeMs:number, bundleIntervalMs:number, maxUsersPerRoom:number, users:UserRecord[], resumeToken?:string, mediaToken?:string}} m
  */
 export function encodeWelcome(m) {
   const w = new ByteWriter(64 + m.users.length * 48);
   w.u32(m.selfId).f64(m.serverTimeMs).u16(m.bundleIntervalMs).u16(m.maxUsersPerRoom).u16(m.users.length);
   for (const u of m.users) writeUser(w, u);
-  w.str8(m.resumeToken ?? '');
+  w.str8(m.resumeToken ?? '').str8(m.mediaToken ?? '');
   return w.finish();
 }
 /** @param {Uint8Array} p */
@@ -542,19 +544,30 @@ export function decodeWelcome(p) {
   const users = [];
   for (let i = 0; i < n; i++) users.push(readUser(r));
   const resumeToken = r.str8('resume token');
+  const mediaToken = r.str8('media token');
   r.end('WELCOME');
-  return { selfId, serverTimeMs, bundleIntervalMs, maxUsersPerRoom, users, resumeToken };
+  return { selfId, serverTimeMs, bundleIntervalMs, maxUsersPerRoom, users, resumeToken, mediaToken };
 }
 
-/** MEDIA_ATTACH payload: the resume token from WELCOME (str8). @param {string} token */
+/** MEDIA_ATTACH payload: a media token from WELCOME or MEDIA_READY (str8). @param {string} token */
 export function encodeMediaAttach(token) { return new ByteWriter(4 + token.length * 3).str8(token).finish(); }
 /** @param {Uint8Array} p */
 export function decodeMediaAttach(p) { const r = new ByteReader(p); const token = r.str8('token'); r.end('MEDIA_ATTACH'); return token; }
 
-/** MEDIA_READY payload: the session id (u32). @param {number} id */
-export function encodeMediaReady(id) { return new ByteWriter(4).u32(id).finish(); }
-/** @param {Uint8Array} p */
-export function decodeMediaReady(p) { const r = new ByteReader(p); const id = r.u32('session id'); r.end('MEDIA_READY'); return id; }
+/**
+ * MEDIA_READY payload: the session id (u32), the media token for the next MEDIA_ATTACH (str8:
+ * the one just used is spent).
+ * @param {number} id @param {string} nextMediaToken
+ */
+export function encodeMediaReady(id, nextMediaToken) { return new ByteWriter(40).u32(id).str8(nextMediaToken).finish(); }
+/** @param {Uint8Array} p @returns {{sessionId:number, nextMediaToken:string}} */
+export function decodeMediaReady(p) {
+  const r = new ByteReader(p);
+  const sessionId = r.u32('session id');
+  const nextMediaToken = r.str8('next media token');
+  r.end('MEDIA_READY');
+  return { sessionId, nextMediaToken };
+}
 
 /** PEER_JOINED payload: one user record. @param {UserRecord} u */
 export function encodePeerJoined(u) { const w = new ByteWriter(48); writeUser(w, u); return w.finish(); }

@@ -7,6 +7,7 @@ import {
 import { randomBytes } from 'node:crypto';
 import { TokenBucket } from './rate-limiter.js';
 import { hashPasscode } from './room.js';
+import { addressKey } from './admission.js';
 
 /** Highest emotion id: the six basic emotions and neutral, then custom ones. */
 export const MAX_EMOTION_ID = 255;
@@ -68,6 +69,8 @@ export class ClientSession {
     this.joining = false;
     this.waiting = null;
     this.passcodeHash = null;
+    /** The token that attaches this session's next media connection (see newMediaToken). */
+    this.mediaToken = '';
     /** A ping went out and no pong has come back yet (server.js closes the connection at the next ping). */
     this.awaitingPong = false;
     /** The session this connection carries media for (after MEDIA_ATTACH), else null. */
@@ -336,7 +339,7 @@ export class ClientSession {
       this.resumeToken = randomBytes(12).toString('base64url');
       room.add(this);
     }
-    this.rooms.live.set(this.resumeToken, this);
+    const mediaToken = this.newMediaToken();
     const welcome = encodeWelcome({
       selfId: this.id,
       serverTimeMs: Date.now(),
@@ -344,6 +347,7 @@ export class ClientSession {
       maxUsersPerRoom: this.limits.maxUsersPerRoom,
       users: room.users(),
       resumeToken: this.resumeToken,
+      mediaToken,
     });
     // The snapshot goes out at once, ahead of any bundled message that refers to it.
     this.ws.send(encodeFrame([encodeMessage(MsgType.WELCOME, welcome)]), { binary: true });
@@ -351,21 +355,39 @@ export class ClientSession {
   }
 
   /**
-   * Makes this connection the media connection of the joined session whose resume token it names.
-   * A second attach for the same session replaces the first.
+   * Gives this session a fresh media token, the only one that attaches a media connection to it
+   * (the previous one is spent). Separate from the resume token (issue 16 item 12: the resume token
+   * doubled as it and could be replayed from another address to take over a session's media).
+   * @returns {string}
+   */
+  newMediaToken() {
+    if (this.mediaToken && this.rooms.mediaTokens.get(this.mediaToken) === this) this.rooms.mediaTokens.delete(this.mediaToken);
+    this.mediaToken = randomBytes(16).toString('base64url');
+    this.rooms.mediaTokens.set(this.mediaToken, this);
+    return this.mediaToken;
+  }
+
+  /**
+   * Makes this connection the media connection of the joined session whose media token it names:
+   * the token is spent, and MEDIA_READY carries the next one (for a re-attach after a lost media
+   * connection). Only from the session's own address (IPv6: its /64). A second attach for the same
+   * session replaces the first.
    */
   onMediaAttach(payload) {
     const token = decodeMediaAttach(payload);
     if (this.room || this.owner) throw new ProtocolError('ERR_MEDIA_TOKEN', 'this connection has already joined or attached');
-    const owner = token ? this.rooms.live.get(token) : null;
-    if (!owner || owner.closed || !owner.room) throw new ProtocolError('ERR_MEDIA_TOKEN', 'no joined session has this token');
+    const owner = token ? this.rooms.mediaTokens.get(token) : null;
+    if (!owner || owner.closed || !owner.room) throw new ProtocolError('ERR_MEDIA_TOKEN', 'no joined session has this media token (unknown, spent, or its session ended)');
+    // Not spent by a try from elsewhere: the owner's own worker can still attach with it.
+    if (addressKey(this.address) !== addressKey(owner.address)) throw new ProtocolError('ERR_MEDIA_TOKEN', 'the media token belongs to a session from another address');
+    const next = owner.newMediaToken();
     clearTimeout(this.joinTimer);
     const previous = owner.media;
     this.owner = owner;
     this.id = owner.id;
     owner.media = this;
     if (previous) previous.closeMedia('replaced by a newer media connection');
-    this.ws.send(encodeFrame([encodeMessage(MsgType.MEDIA_READY, encodeMediaReady(owner.id))]), { binary: true });
+    this.ws.send(encodeFrame([encodeMessage(MsgType.MEDIA_READY, encodeMediaReady(owner.id, next))]), { binary: true });
     this.log(`media attach room=${owner.room.name} id=${owner.id}`);
   }
 
@@ -424,7 +446,7 @@ export class ClientSession {
       this.owner = null;
       return;
     }
-    if (this.rooms.live.get(this.resumeToken) === this) this.rooms.live.delete(this.resumeToken);
+    if (this.rooms.mediaTokens.get(this.mediaToken) === this) this.rooms.mediaTokens.delete(this.mediaToken);
     this.media?.closeMedia('the session ended');
     this.media = null;
     if (this.room && hold && this.limits.resumeGraceMs > 0 && this.room.members.get(this.id) === this) {

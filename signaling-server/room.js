@@ -244,8 +244,11 @@ export class RoomRegistry {
     this.rooms = new Map();
     /** Seats of connections lost without a close frame, by resume token. */
     this.held = new Map();
-    /** Joined sessions by resume token, for MEDIA_ATTACH. @type {Map<string, object>} */
-    this.live = new Map();
+    /**
+     * Joined sessions by their current media token, for MEDIA_ATTACH (issue 16 item 12: the resume
+     * token used to double as it). Each token attaches once. @type {Map<string, object>}
+     */
+    this.mediaTokens = new Map();
     /** Cluster bridge (signaling-server/cluster/nats-bridge.js), or null for a single process. */
     this.bridge = null;
   }

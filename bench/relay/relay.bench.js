@@ -52,7 +52,7 @@ export async function runRelayCase({ n, bundled, media = false, measureMs = 4000
   const onData = (c) => (data) => {
     const now = clock();
     for (const m of decodeFrame(data)) {
-      if (m.type === MsgType.WELCOME) { c.token = decodeWelcome(m.payload).resumeToken; continue; }
+      if (m.type === MsgType.WELCOME) { c.token = decodeWelcome(m.payload).mediaToken; continue; }
       if (m.type === MsgType.MEDIA_READY) { c.attached = true; continue; }
       if (m.type === MsgType.STATE) { if (measuring) received.state++; continue; }
       if (m.type !== MsgType.AUDIO && m.type !== MsgType.MOUTH) continue;

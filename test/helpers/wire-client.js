@@ -8,9 +8,13 @@ import {
  * A scripted client speaking the real protocol over a real WebSocket, for unit tests and benchmarks.
  */
 export class WireClient {
-  /** @param {string} url ws://127.0.0.1:port/ws */
-  constructor(url) {
+  /**
+   * @param {string} url ws://127.0.0.1:port/ws
+   * @param {{headers?: object}} [o] extra upgrade headers (e.g. X-Forwarded-For behind a trusted proxy)
+   */
+  constructor(url, { headers } = {}) {
     this.url = url;
+    this.headers = headers;
     this.messages = [];
     this.waiters = [];
     this.closeInfo = null;
@@ -20,7 +24,7 @@ export class WireClient {
 
   /** Opens the socket. */
   async open() {
-    this.ws = new WebSocket(this.url);
+    this.ws = new WebSocket(this.url, this.headers ? { headers: this.headers } : undefined);
     this.ws.binaryType = 'nodebuffer';
     this.ws.on('message', (data) => this.onData(new Uint8Array(data)));
     this.closed = new Promise((resolve) => {
@@ -96,7 +100,11 @@ export class WireClient {
   close() { this.ws.close(); return this.closed; }
 }
 
-/** Opens a client against a server object from createServer. */
-export function clientFor(server) {
-  return new WireClient(`ws://127.0.0.1:${server.port}/ws`).open();
+/**
+ * Opens a client against a server object from createServer.
+ * @param {object} server
+ * @param {{headers?: object}} [o] extra upgrade headers
+ */
+export function clientFor(server, o) {
+  return new WireClient(`ws://127.0.0.1:${server.port}/ws`, o).open();
 }

@@ -168,7 +168,7 @@ test('a resumed seat in a private room needs no passcode try', async () => {
     guess.send(joinWith('vault', 'Guess', 'nope'));
     await guess.waitFor(() => guess.closeInfo, 2000, 'close');
     owner.ws._socket.destroy();
-    await waitUntil(() => server.rooms.live.size === 1, { what: 'the owner\'s seat held' });
+    await waitUntil(() => server.rooms.mediaTokens.size === 1, { what: 'the owner\'s seat held' });
     const back = await clientFor(server);
     back.send({ type: MsgType.JOIN, payload: encodeJoin({ room: 'vault', name: 'Owner', position: [0, 0, 0], heading: 0, passcode: '', resumeToken: w.resumeToken }) });
     assert.equal((await back.waitFor(() => back.welcome, 2000, 'resumed WELCOME')).selfId, w.selfId);

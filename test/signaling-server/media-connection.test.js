@@ -4,8 +4,8 @@ import { createServer } from '../../signaling-server/server.js';
 import { MsgType, ErrorCode, encodeAudio, encodeMouth, encodeState, encodeMediaAttach, decodeMediaReady, decodeRelayed } from '../../protocol/wire.js';
 import { clientFor } from '../helpers/wire-client.js';
 
-async function withServer(fn) {
-  const server = await createServer({ port: 0, host: '127.0.0.1', log: () => {} });
+async function withServer(fn, limits = {}) {
+  const server = await createServer({ port: 0, host: '127.0.0.1', log: () => {}, limits });
   try { await fn(server); } finally { await server.close(); }
 }
 
@@ -13,14 +13,14 @@ const audio = (n) => ({ type: MsgType.AUDIO, payload: encodeAudio({ captureSampl
 const mouth = (n) => ({ type: MsgType.MOUTH, payload: encodeMouth({ captureSample: n * 512, values: new Uint8Array(13).fill(128), vowel: 1, level: 100 }) });
 const senders = (c, type) => c.ofType(type).map((m) => decodeRelayed(m.payload).senderId);
 
-/** Joins `name` and attaches a media connection with its resume token. */
+/** Joins `name` and attaches a media connection with its media token. */
 async function joinWithMedia(server, room, name) {
   const main = await clientFor(server);
   const w = await main.join(room, name);
   const media = await clientFor(server);
-  media.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(w.resumeToken) });
+  media.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(w.mediaToken) });
   const ready = await media.waitFor(() => media.ofType(MsgType.MEDIA_READY)[0], 2000, 'MEDIA_READY');
-  assert.equal(decodeMediaReady(ready.payload), w.selfId);
+  assert.equal(decodeMediaReady(ready.payload).sessionId, w.selfId);
   return { main, media, id: w.selfId };
 }
 
@@ -67,16 +67,57 @@ test('MEDIA_ATTACH with an unknown token, or after JOIN, gets ERR_MEDIA_TOKEN an
     assert.equal(bad.errors[0].code, 'ERR_MEDIA_TOKEN');
     const twice = await clientFor(server);
     await twice.join('m', 'T');
-    twice.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(wa.resumeToken) });
+    twice.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(wa.mediaToken) });
     assert.equal((await twice.closed).code, ErrorCode.ERR_MEDIA_TOKEN.status);
-    // A newer attach replaces the older one.
+    // A newer attach (with the token the last MEDIA_READY gave) replaces the older one.
     const m1 = await clientFor(server);
-    m1.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(wa.resumeToken) });
-    await m1.waitFor(() => m1.ofType(MsgType.MEDIA_READY).length, 2000, 'ready 1');
+    m1.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(wa.mediaToken) });
+    const ready1 = await m1.waitFor(() => m1.ofType(MsgType.MEDIA_READY)[0], 2000, 'ready 1');
     const m2 = await clientFor(server);
-    m2.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(wa.resumeToken) });
+    m2.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(decodeMediaReady(ready1.payload).nextMediaToken) });
     await m2.waitFor(() => m2.ofType(MsgType.MEDIA_READY).length, 2000, 'ready 2');
     assert.equal((await m1.closed).code, 1000);
     assert.equal(server.rooms.rooms.get('m').size, 1, 'A is still in the room');
   });
+});
+
+test('the media token is its own, single use and bound to the session\'s address (issue 16 item 12)', async () => {
+  await withServer(async (server) => {
+    // Two addresses behind a trusted proxy on loopback.
+    const home = { headers: { 'X-Forwarded-For': '198.51.100.7' } };
+    const away = { headers: { 'X-Forwarded-For': '203.0.113.66' } };
+    const a = await clientFor(server, home);
+    const wa = await a.join('m', 'A');
+    assert.notEqual(wa.mediaToken, wa.resumeToken);
+    assert.ok(wa.mediaToken.length >= 20);
+    const attach = async (token, o) => {
+      const c = await clientFor(server, o);
+      c.send({ type: MsgType.MEDIA_ATTACH, payload: encodeMediaAttach(token) });
+      await c.waitFor(() => c.ofType(MsgType.MEDIA_READY).length || c.closeInfo, 2000, 'MEDIA_READY or close');
+      return c;
+    };
+    const refused = (c, what) => {
+      assert.equal(c.closeInfo?.code, ErrorCode.ERR_MEDIA_TOKEN.status, what);
+      assert.equal(c.errors[0].code, 'ERR_MEDIA_TOKEN', what);
+    };
+    // Before the fix the resume token attached, from any address: someone who had it took over A's voice.
+    refused(await attach(wa.resumeToken, home), 'the resume token');
+    refused(await attach(wa.mediaToken, away), 'the media token from another address');
+    // Still unspent: A's own worker attaches with it.
+    const m1 = await attach(wa.mediaToken, home);
+    const { sessionId, nextMediaToken } = decodeMediaReady(m1.ofType(MsgType.MEDIA_READY)[0].payload);
+    assert.equal(sessionId, wa.selfId);
+    assert.notEqual(nextMediaToken, wa.mediaToken);
+    // Spent: a replay from the same address is refused too, and the attached one stays.
+    refused(await attach(wa.mediaToken, home), 'a replayed media token');
+    assert.equal(m1.closeInfo, null);
+    // After a lost media connection the worker re-attaches with the token MEDIA_READY gave it.
+    m1.ws.terminate();
+    const m2 = await attach(nextMediaToken, home);
+    assert.equal(decodeMediaReady(m2.ofType(MsgType.MEDIA_READY)[0].payload).sessionId, wa.selfId);
+    // A's session ending spends its token.
+    const spare = decodeMediaReady(m2.ofType(MsgType.MEDIA_READY)[0].payload).nextMediaToken;
+    await a.close();
+    refused(await attach(spare, home), 'the token of an ended session');
+  }, { trustedProxies: ['127.0.0.1'] });
 });

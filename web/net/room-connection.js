@@ -43,6 +43,8 @@ export class RoomConnection {
     this.profileProof = profileProof;
     /** Re-claims this seat (same id) after a lost connection; from WELCOME. */
     this.resumeToken = '';
+    /** Attaches one media connection (the voice worker's); from WELCOME, single use. */
+    this.mediaToken = '';
     this.urls = [url, ...alternates.filter((u) => u !== url)];
     this.urlIndex = 0;
     this.url = url;
@@ -115,6 +117,7 @@ export class RoomConnection {
         const w = decodeWelcome(payload);
         this.selfId = w.selfId;
         this.resumeToken = w.resumeToken;
+        this.mediaToken = w.mediaToken;
         this.welcomed = true;
         this.connected = true;
         this.attempt = 0;

@@ -18,7 +18,7 @@
  */
 import {
   MsgType, ErrorCode, encodeFrame, encodeMessage, decodeFrame, decodeRelayed, decodeAudio, decodeError,
-  encodeMediaAttach, encodeAudio, encodeMouth, CAPTURE_CLOCK_HZ,
+  encodeMediaAttach, decodeMediaReady, encodeAudio, encodeMouth, CAPTURE_CLOCK_HZ,
 } from '../../protocol/wire.js';
 import { VoiceSender } from './voice-sender.js';
 import { quantiseMouth, quantiseLevel, vowelIndex } from './mouth-codec.js';
@@ -168,6 +168,8 @@ function connect() {
     }
     for (const { type, payload } of messages) {
       if (type === MsgType.MEDIA_READY) {
+        // The token just used is spent; a re-attach after a lost media connection uses this one.
+        media.token = decodeMediaReady(payload).nextMediaToken;
         media.attached = true;
         postMessage({ type: 'status', attached: true });
       } else if (type === MsgType.AUDIO || type === MsgType.MOUTH) {

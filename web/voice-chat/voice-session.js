@@ -73,8 +73,9 @@ export class VoiceSession extends EventTarget {
     this.worker.onmessage = (ev) => this.workerOnMessage(ev.data);
     this.worker.onerror = (ev) => console.error(`media worker: ${ev.message}`);
     this.worker.postMessage({ type: 'init', rest: mouthModel.rest });
-    const attach = () => this.worker.postMessage({ type: 'connect', url: new URL(conn.url, location.href).href, token: conn.resumeToken });
-    if (conn.resumeToken) attach();
+    // The media token of the latest WELCOME (single use: the worker gets the next ones from MEDIA_READY).
+    const attach = () => this.worker.postMessage({ type: 'connect', url: new URL(conn.url, location.href).href, token: conn.mediaToken });
+    if (conn.mediaToken) attach();
     conn.on('welcome', attach);
     // Media on the main connection (before the media connection attached, or without one).
     conn.on('audio', ({ id, payload }) => { if (this.isPeer(id)) this.worker.postMessage({ type: 'media', msgType: MsgType.AUDIO, id, payload }); });
