@@ -12,6 +12,9 @@
  * (not with --quick) the first 20 s of each held-out KLettres voice's syllables.
  * Usage: node bench/voice/peers.js [--quick] [--hop 256] [--no-onset]   (our hop and onset frames;
  * PEERS_DIR overrides node_modules)
+ * MBROLA mode (bench/voice/peers-mbrola.js: the peers only, wLipSync calibrated on each voice's
+ * enrolment, scored with eval-mbrola.js's rules):
+ *   node bench/voice/peers.js --mbrola [--split dev|eval] [--seconds N]
  * @module bench/voice/peers
  */
 import { createServer } from 'node:http';
@@ -20,8 +23,6 @@ import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { encodeWav } from '../../tools/lipsync/wav.js';
-import { enrollFromWav } from '../../tools/lipsync/analysis.js';
-import { FINETUNE_STEPS_DEFAULT } from '../../web/audio/voice-constants.js';
 import { KLETTRES_VOICES, REAL_DEV_VOICES, REAL_VOICES, asterisk, espeak, klettresHeldOut, peterson } from './corpora.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -56,8 +57,52 @@ function score(samples, spans, rateHz) {
   return r;
 }
 
-async function main() {
+/**
+ * Serves the repository, the peers' packages (under /peers/) and the given in-memory WAVs, and
+ * opens bench/voice/peers-page.js in headless Chromium (/usr/bin/chromium, audio not muted).
+ * @param {Map<string, Uint8Array>} wavs URL path -> WAV bytes (never written to disk)
+ * @returns {Promise<{page: import('playwright-core').Page, close: () => Promise<void>}>}
+ */
+export async function openPeersPage(wavs) {
   const { chromium } = await import('playwright-core');
+  const server = createServer((req, res) => {
+    const u = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    if (u === '/') { res.writeHead(200, { 'content-type': 'text/html' }); res.end('<!doctype html><script type="module" src="/bench/voice/peers-page.js"></script>'); return; }
+    if (wavs.has(u)) { res.writeHead(200, { 'content-type': 'audio/wav' }); res.end(wavs.get(u)); return; }
+    const file = u.startsWith('/peers/') ? path.join(PEERS, u.slice(7)) : path.join(ROOT, path.normalize(u));
+    if (!existsSync(file)) { res.writeHead(404); res.end(); return; }
+    res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
+    res.end(readFileSync(file));
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  const userDir = mkdtempSync(path.join(tmpdir(), 'peers-'));
+  const ctx = await chromium.launchPersistentContext(userDir, { executablePath: '/usr/bin/chromium', headless: true, ignoreDefaultArgs: ['--mute-audio'], args: ['--no-sandbox', '--disable-gpu', '--autoplay-policy=no-user-gesture-required', '--disable-background-timer-throttling'] });
+  const close = async () => {
+    await ctx.close();
+    server.close();
+    rmSync(userDir, { recursive: true, force: true });
+  };
+  try {
+    const page = ctx.pages()[0] ?? await ctx.newPage();
+    page.on('pageerror', (e) => console.error('page error:', String(e)));
+    await page.goto(`http://127.0.0.1:${server.address().port}/`);
+    await page.waitForFunction(() => window.peersReady, null, { timeout: 20000 });
+    return { page, close };
+  } catch (e) {
+    await close();
+    throw e;
+  }
+}
+
+async function main() {
+  if (process.argv.includes('--mbrola')) {
+    const { mbrolaPeersCli } = await import('./peers-mbrola.js');
+    await mbrolaPeersCli(process.argv.slice(2));
+    return;
+  }
+  // Our analysis only in this mode (the MBROLA mode runs the peers alone).
+  const { enrollFromWav } = await import('../../tools/lipsync/analysis.js');
+  const { FINETUNE_STEPS_DEFAULT } = await import('../../web/audio/voice-constants.js');
   let pb = peterson(path.join(ROOT, 'static/models/voice/pb52.csv'));
   pb = pb.filter((_, i) => i % (QUICK ? 8 : 4) === 0);
   // KLettres held-out voices (not the development ones), the first 20 s of each voice's test
@@ -84,23 +129,8 @@ async function main() {
       return { url, profile: Array.from(profile), spans: it.spans, rateHz: it.rateHz };
     });
   }
-  const server = createServer((req, res) => {
-    const u = decodeURIComponent(new URL(req.url, 'http://x').pathname);
-    if (u === '/') { res.writeHead(200, { 'content-type': 'text/html' }); res.end('<!doctype html><script type="module" src="/bench/voice/peers-page.js"></script>'); return; }
-    if (wavs.has(u)) { res.writeHead(200, { 'content-type': 'audio/wav' }); res.end(wavs.get(u)); return; }
-    const file = u.startsWith('/peers/') ? path.join(PEERS, u.slice(7)) : path.join(ROOT, path.normalize(u));
-    if (!existsSync(file)) { res.writeHead(404); res.end(); return; }
-    res.writeHead(200, { 'content-type': TYPES[path.extname(file)] ?? 'application/octet-stream' });
-    res.end(readFileSync(file));
-  });
-  await new Promise((r) => server.listen(0, '127.0.0.1', r));
-  const userDir = mkdtempSync(path.join(tmpdir(), 'peers-'));
-  const ctx = await chromium.launchPersistentContext(userDir, { executablePath: '/usr/bin/chromium', headless: true, ignoreDefaultArgs: ['--mute-audio'], args: ['--no-sandbox', '--disable-gpu', '--autoplay-policy=no-user-gesture-required', '--disable-background-timer-throttling'] });
+  const { page, close } = await openPeersPage(wavs);
   try {
-    const page = ctx.pages()[0] ?? await ctx.newPage();
-    page.on('pageerror', (e) => console.error('page error:', String(e)));
-    await page.goto(`http://127.0.0.1:${server.address().port}/`);
-    await page.waitForFunction(() => window.peersReady, null, { timeout: 20000 });
     let md = `Our hop: ${HOP} samples at 16 kHz; onset frames ${ONSET ? 'on' : 'off'}.\n\n| corpus | items | ${METHODS.map((k) => `${k} vowel acc. / closed / median onset`).join(' | ')} |\n|---|---|${METHODS.map(() => '---').join('|')}|\n`;
     for (const [name, list] of Object.entries(items)) {
       if (!list.length) continue;
@@ -113,13 +143,13 @@ async function main() {
       const med = (xs) => (xs.length ? [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)] : NaN);
       md += `| ${name} | ${list.length} | ${METHODS.map((k) => `${(100 * tot[k].ok / tot[k].n).toFixed(1)}% / ${(100 * tot[k].cok / tot[k].cn).toFixed(1)}% / ${(1000 * med(tot[k].lat)).toFixed(0)} ms`).join(' | ')} |\n`;
     }
-    md += '\nwlipsync@1.3.1: not runnable (needs a uLipSync profile made in Unity; none ships in the package).\n';
+    md += '\nwlipsync@1.3.1: needs a uLipSync profile, none ships in the package; see `--mbrola` (bench/voice/peers-mbrola.js) for it calibrated on each voice\'s enrolment.\n';
     process.stdout.write(md);
   } finally {
-    await ctx.close();
-    server.close();
-    rmSync(userDir, { recursive: true, force: true });
+    await close();
   }
 }
 
-main().catch((e) => { console.error(e); process.exitCode = 1; });
+if (process.argv[1] && path.resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
+  main().catch((e) => { console.error(e); process.exitCode = 1; });
+}
