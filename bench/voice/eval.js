@@ -7,7 +7,9 @@
  * Frame labels: a frame (512 samples at 16 kHz, hop 512) whose span lies inside a test vowel,
  * 30 ms clear of its edges, is labelled with that vowel; one lying entirely in the silence
  * between vowels, 30 ms clear of them, is labelled closed; the rest (onsets, offsets) is not scored.
- * Options: --finetune N (default FINETUNE_STEPS_DEFAULT of web/audio/voice-constants.js), --quick (fewer Peterson & Barney speakers), --hop 256|512.
+ * First the MBROLA voices (bench/voice/eval-mbrola.js: exact phone labels; evaluation half, then
+ * the development half), then the older corpora below for every condition.
+ * Options: --finetune N (default FINETUNE_STEPS_DEFAULT of web/audio/voice-constants.js), --quick (fewer Peterson & Barney speakers), --hop 256|512 (paper network), --no-mbrola.
  * @module bench/voice/eval
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -17,6 +19,8 @@ import { createCore, enrollFromWav } from '../../tools/lipsync/analysis.js';
 import { ENROLLED_MEAN_WEIGHT, FINETUNE_STEPS_DEFAULT, VOWELS } from '../../web/audio/voice-constants.js';
 import { KLETTRES_VOICES, REAL_DEV_VOICES, REAL_VOICES, asterisk, asteriskHeldOut, asteriskSplit, asteriskWords, espeak, klettresHeldOut, klettresLetters, peterson } from './corpora.js';
 import { mulberry32 } from './formant-synth.js';
+import { evaluateMbrola, mbrolaMarkdown } from './eval-mbrola.js';
+import { mbrolaCorpus } from './mbrola.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const args = process.argv.slice(2);
@@ -98,9 +102,11 @@ function score(frames, labels, conf) {
 }
 
 const CONDITIONS = [
-  { key: 'generic', title: 'no adaptation (generic set, running cepstral mean)' },
-  { key: 'select', title: 'enrolment: best stored set + enrolment cepstral mean' },
-  { key: 'finetune', title: `enrolment + fine-tune (${FINETUNE} steps)` },
+  { key: 'speaker', model: 'speaker', enrolled: true, title: 'speaker model (default), enrolled' },
+  { key: 'speakerNone', model: 'speaker', enrolled: false, title: 'speaker model, no enrolment (running mean)' },
+  { key: 'generic', model: 'paper', enrolled: false, title: 'paper network, no adaptation (generic set, running cepstral mean)' },
+  { key: 'select', model: 'paper', enrolled: true, title: 'paper network, enrolment: best stored set + enrolment cepstral mean' },
+  { key: 'finetune', model: 'paper', enrolled: true, finetune: true, title: `paper network, enrolment + fine-tune (${FINETUNE} steps)` },
 ];
 
 /**
@@ -114,15 +120,20 @@ export function evaluate(items, { weights } = {}) {
   for (const it of items) {
     for (const c of CONDITIONS) {
       // A speaker without the five enrolment vowels is scored without adaptation only.
-      if (c.key !== 'generic' && !it.enroll) continue;
+      if (c.enrolled && !it.enroll) continue;
       let profile;
-      if (c.key !== 'generic') {
-        const e = enrollFromWav({ sampleRateHz: it.rateHz, samples: it.enroll }, { finetuneSteps: c.key === 'finetune' ? FINETUNE : 0, weights });
-        profile = e.profile;
-        if (c.key === 'select') chosen.push(`${it.name}->${e.result.label}`);
+      if (c.enrolled) {
+        try {
+          const e = enrollFromWav({ sampleRateHz: it.rateHz, samples: it.enroll }, { finetuneSteps: c.finetune ? FINETUNE : 0, weights: c.model === 'paper' ? weights : undefined, model: c.model });
+          profile = e.profile;
+          if (c.key === 'select') chosen.push(`${it.name}->${e.result.label}`);
+        } catch (e) {
+          // A refused enrolment (e.g. ERR_ENROL_CONFUSED) counts as none for that condition.
+          chosen.push(`${it.name}: ${c.key} ${e.errorName ?? e.message}`);
+        }
       }
-      const core = createCore(it.rateHz, { weights: profile ?? weights, hop: HOP, onset: ONSET });
-      if (profile) core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
+      const core = createCore(it.rateHz, { model: c.model, weights: profile ?? (c.model === 'paper' ? weights : undefined), hop: HOP, onset: ONSET });
+      if (profile && c.model === 'paper') core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
       const frames = core.push(it.test);
       core.destroy();
       const s = score(frames, frameLabels(it.spans, frames, it.rateHz), res[c.key].conf);
@@ -148,10 +159,13 @@ function silenceTest() {
   for (const [name, gen] of Object.entries(kinds)) {
     const x = new Float32Array(48000 * 10);
     for (let i = 0; i < x.length; i++) x[i] = gen(i);
-    const core = createCore(48000);
-    const frames = core.push(x);
-    core.destroy();
-    out[name] = frames.filter((f) => f.vowel === 'closed').length / frames.length;
+    out[name] = {};
+    for (const model of ['speaker', 'paper']) {
+      const core = createCore(48000, { model });
+      const frames = core.push(x);
+      core.destroy();
+      out[name][model] = frames.filter((f) => f.vowel === 'closed').length / frames.length;
+    }
   }
   return out;
 }
@@ -185,18 +199,38 @@ function main() {
     'real recordings: all held-out tokens pooled (asterisk letters and words + KLettres), per speaker': [...heldOut, ...words, ...klettres],
     'development voices, NOT held out (KLettres cs, ru, uk: training and adaptation choices were made on them)': klettresHeldOut(REAL_DEV_VOICES),
   };
-  const report = { finetuneSteps: FINETUNE, corpora: {}, silence: silenceTest() };
-  let md = `# Voice evaluation (held-out voices), hop ${HOP}, onset frames ${ONSET ? 'on' : 'off'}\n\nFrame vowel accuracy (a i u e o frames) and silence-between-vowels -> closed.\n\n`;
-  md += `| corpus | items | scored vowel frames | ${CONDITIONS.map((c) => c.key).join(' | ')} | closed (generic / select) | median mouth-onset latency, ms (generic / select) |\n|---|---|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
+  const report = { finetuneSteps: FINETUNE, corpora: {}, silence: silenceTest(), mbrola: {} };
+  let md = '# Voice evaluation\n';
+  // Real speakers with exact labels (MBROLA diphone voices, installed now under var/mbrola):
+  // the evaluation half is reported; the development half, on which every choice was made, is
+  // shown apart. Skipped with --no-mbrola, or when the voices cannot be installed.
+  if (!args.includes('--no-mbrola')) {
+    for (const split of ['eval', 'dev']) {
+      let items;
+      try {
+        items = mbrolaCorpus({ split, quiet: true });
+      } catch (e) {
+        md += `\n## MBROLA ${split} half: not available (${e.message})\n`;
+        continue;
+      }
+      const r = evaluateMbrola(items);
+      report.mbrola[split] = r;
+      md += mbrolaMarkdown(split === 'eval'
+        ? `MBROLA evaluation half (${items.length} voices, held out: looked at only to report)`
+        : `MBROLA development half (${items.length} voices, NOT held out: every choice was made on them)`, r);
+    }
+  }
+  md += `\n## Other voices, paper network at hop ${HOP}, onset frames ${ONSET ? 'on' : 'off'}\n\nFrame vowel accuracy (a i u e o frames) and silence-between-vowels -> closed.\n\n`;
+  md += `| corpus | items | scored vowel frames | ${CONDITIONS.map((c) => c.key).join(' | ')} | closed (speaker none / enrolled) | median mouth-onset latency, ms (speaker none / enrolled) |\n|---|---|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
   const details = [];
   let md2 = '\n## Real voices per speaker (vowel-frame accuracy, scored frames)\n';
   for (const [name, items] of Object.entries(corpora)) {
     if (!items.length) { md += `| ${name} | 0 (not available) | - | ${CONDITIONS.map(() => '-').join(' | ')} | - | - |\n`; continue; }
     const { res, chosen } = evaluate(items);
     report.corpora[name] = { items: items.length, chosen, ...Object.fromEntries(Object.entries(res).map(([k, r]) => [k, { vowelAccuracy: r.vowelOk / r.vowelN, closedAccuracy: r.closedOk / r.closedN, frames: r.vowelN, confusion: r.conf, perItem: r.perItem, onsetLatencyMedianS: median(r.latencies), onsetsDetected: r.latencies.length }])) };
-    md += `| ${name} | ${items.length} | ${res.generic.vowelN} | ${CONDITIONS.map((c) => pct(res[c.key].vowelOk, res[c.key].vowelN)).join(' | ')} | ${pct(res.generic.closedOk, res.generic.closedN)} / ${pct(res.select.closedOk, res.select.closedN)} | ${(1000 * median(res.generic.latencies)).toFixed(0)} / ${(1000 * median(res.select.latencies)).toFixed(0)} |\n`;
+    md += `| ${name} | ${items.length} | ${res.generic.vowelN} | ${CONDITIONS.map((c) => pct(res[c.key].vowelOk, res[c.key].vowelN)).join(' | ')} | ${pct(res.speakerNone.closedOk, res.speakerNone.closedN)} / ${pct(res.speaker.closedOk, res.speaker.closedN)} | ${(1000 * median(res.speakerNone.latencies)).toFixed(0)} / ${(1000 * median(res.speaker.latencies)).toFixed(0)} |\n`;
     if (name.startsWith('real') || name.startsWith('development')) {
-      md2 += `\n### ${name}\n\n| speaker | ${CONDITIONS.map((c) => `${c.key} (frames)`).join(' | ')} | closed (generic) | scored frames per vowel (generic) |\n|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
+      md2 += `\n### ${name}\n\n| speaker | ${CONDITIONS.map((c) => `${c.key} (frames)`).join(' | ')} | closed (speaker, none) | scored frames per vowel |\n|---|${CONDITIONS.map(() => '---').join('|')}|---|---|\n`;
       // One row per speaker (a speaker's letter and word items are summed).
       const bySpeaker = (k, sp) => {
         const r = res[k].perItem.filter((p) => p.speaker === sp);
@@ -209,7 +243,7 @@ function main() {
       const speakers = [...new Set(items.map((it) => it.speaker ?? it.name))];
       for (const sp of speakers) {
         const cell = (k) => { const r = bySpeaker(k, sp); return r ? `${pct(r.ok, r.frames)} (${r.frames})` : 'no enrolment'; };
-        const g = bySpeaker('generic', sp);
+        const g = bySpeaker('speakerNone', sp);
         md2 += `| ${sp} | ${CONDITIONS.map((c) => cell(c.key)).join(' | ')} | ${pct(g.closed, 1)} | ${VOWELS.filter((v) => g.perVowel[v]).map((v) => `${v} ${g.perVowel[v]}`).join(', ')} |\n`;
       }
       // Mean over speakers (each speaker counts once, whatever its frame count).
@@ -221,7 +255,7 @@ function main() {
     }
     details.push(`\n## ${name}\n\n${CONDITIONS.map((c) => `${c.title}: ${pct(res[c.key].vowelOk, res[c.key].vowelN)} of ${res[c.key].vowelN} frames\n\n${confusionTable(res[c.key].conf)}\n`).join('\n')}`);
   }
-  md += `\nSilence / ambient noise alone (10 s each, 48 kHz, generic): ${Object.entries(report.silence).map(([k, v]) => `${k} ${(100 * v).toFixed(1)}% closed`).join('; ')}.\n`;
+  md += `\nSilence / ambient noise alone (10 s each, 48 kHz, no enrolment; speaker model / paper network): ${Object.entries(report.silence).map(([k, v]) => `${k} ${(100 * v.speaker).toFixed(1)} / ${(100 * v.paper).toFixed(1)}% closed`).join('; ')}.\n`;
   md += md2;
   md += details.join('\n');
   md += `\n(${((Date.now() - t0) / 1000).toFixed(1)} s)\n`;

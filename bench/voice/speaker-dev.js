@@ -22,11 +22,13 @@ const configs = process.argv.slice(2).map((a) => JSON.parse(a));
 if (!configs.length) configs.push({});
 const VOWELS = ['a', 'i', 'u', 'e', 'o'];
 const CACHE = path.join(DEFAULT_DIR, '..', 'speaker-dev-cache.v8');
+const WARPS = (process.env.WARPS ?? '1').split(',').map(Number);
+const SP_CACHE = path.join(DEFAULT_DIR, '..', `speaker-dev-train-${WARPS.join('_')}.v8`);
 
 const t0 = Date.now();
 let cache = existsSync(CACHE) ? deserialize(readFileSync(CACHE)) : null;
 if (!cache) {
-  const speakers = DIPHONE_VOICES.map((v) => loadSpeaker(path.join(DEFAULT_DIR, v.voice), path.join(ENROL_DIR, v.voice)));
+  const speakers = [];
   let items = klettresHeldOut(REAL_DEV_VOICES).map((it) => ({ ...it, kind: 'spans' }));
   try {
     const { mbrolaCorpus } = await import('./mbrola.js');
@@ -42,7 +44,12 @@ if (!cache) {
   mkdirSync(path.dirname(CACHE), { recursive: true });
   writeFileSync(CACHE, serialize(cache));
 }
-const { speakers, items } = cache;
+const { items } = cache;
+let speakers = existsSync(SP_CACHE) ? deserialize(readFileSync(SP_CACHE)) : null;
+if (!speakers) {
+  speakers = WARPS.flatMap((w) => DIPHONE_VOICES.map((v) => loadSpeaker(path.join(DEFAULT_DIR, v.voice), path.join(ENROL_DIR, v.voice), w)));
+  writeFileSync(SP_CACHE, serialize(speakers));
+}
 const { frameLabelsFromPhones } = await import('./mbrola.js');
 process.stderr.write(`[dev] ${speakers.length} training speakers, ${items.length} development items, ${((Date.now() - t0) / 1000).toFixed(1)} s\n`);
 const keys = loadKeyShapes();

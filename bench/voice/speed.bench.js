@@ -51,13 +51,13 @@ export function benchBlocks(rate, seconds) {
  * Best-of-5 microseconds per frame in wasm: `raw` calls the exports directly (what the native
  * bench measures), otherwise through VoiceCore.push, which also builds the per-frame JS objects.
  */
-function wasmUsPerFrame(rate, raw, hop = 512, reps = REPS) {
+function wasmUsPerFrame(rate, raw, hop = 512, reps = REPS, model = 'paper') {
   const blocks = benchBlocks(rate, SECONDS);
   let best = Infinity;
   let frames = 0;
   for (let rep = 0; rep < reps; rep++) {
     // Onset frames off: every frame is a scheduled one, 625 per 20 s as in the native bench.
-    const core = createCore(rate, { hop, onset: false });
+    const core = createCore(rate, { model, hop, onset: false });
     const ex = core.x;
     let n = 0;
     // The input view is re-created only when memory grows (which detaches it).
@@ -96,7 +96,7 @@ const CHROMIUM_REPS = 30;
  * @param {number[]} rates
  * @returns {Promise<{browser: string, rows: Record<number, {usPerFrame: number, frames: number}>}|null>}
  */
-async function chromiumUsPerFrame(rates) {
+async function chromiumUsPerFrame(rates, weightsPath = DEFAULTS.weights) {
   if (!existsSync(CHROMIUM)) return null;
   const user = await launchUser();
   try {
@@ -146,7 +146,7 @@ async function chromiumUsPerFrame(rates) {
       return { browser: navigator.userAgent.match(/Chrome\/[0-9.]+/)?.[0] ?? navigator.userAgent, rows };
     }, {
       wasm: readFileSync(DEFAULTS.wasm).toString('base64'),
-      weights: readFileSync(DEFAULTS.weights).toString('base64'),
+      weights: readFileSync(weightsPath).toString('base64'),
       inputSrc: `${benchSignal}\n${benchBlocks}`,
       rates,
       seconds: SECONDS,
@@ -182,6 +182,24 @@ export async function runSpeedBench() {
     rows.push({ rate, frames: w.frames, wasmUs: w.usPerFrame, wasmViaJsUs: js.usPerFrame, nativeUs: nat.usPerFrame, ratio: w.usPerFrame / nat.usPerFrame, nativeStages: nat.stages });
   }
   const hop256 = wasmUsPerFrame(48000, true, 256);
+  // The speaker model (the default): frames every 16 ms, so two per 32 ms of audio.
+  const speaker = [];
+  for (const rate of [16000, 44100, 48000]) {
+    let w = { usPerFrame: Infinity };
+    let nat = { usPerFrame: Infinity };
+    for (let round = 0; round < ROUNDS; round++) {
+      const wr = wasmUsPerFrame(rate, true, 256, REPS, 'speaker');
+      if (wr.usPerFrame < w.usPerFrame) w = wr;
+      const r = spawnSync(exe, [DEFAULTS.speaker, String(rate), String(SECONDS), String(REPS)], { encoding: 'utf8' });
+      if (r.status !== 0) throw new Error(`voice-bench failed: ${r.stderr}`);
+      const nr = JSON.parse(r.stdout.trim());
+      if (nr.usPerFrame < nat.usPerFrame) nat = nr;
+    }
+    if (nat.frames !== w.frames) throw new Error(`speaker model frame counts differ: native ${nat.frames}, wasm ${w.frames}`);
+    speaker.push({ rate, frames: w.frames, wasmUsPer32ms: 2 * w.usPerFrame, nativeUsPer32ms: 2 * nat.usPerFrame, ratio: w.usPerFrame / nat.usPerFrame });
+  }
+  const chromeSpeaker = await chromiumUsPerFrame(speaker.map((r) => r.rate), DEFAULTS.speaker);
+  for (const r of speaker) r.chromiumUsPer32ms = chromeSpeaker ? 2 * chromeSpeaker.rows[r.rate].usPerFrame : null;
   const size = statSync(DEFAULTS.wasm).size;
   const chrome = await chromiumUsPerFrame(rows.map((r) => r.rate));
   for (const r of rows) {
@@ -196,9 +214,11 @@ export async function runSpeedBench() {
   for (const r of rows) md += `| ${r.rate} Hz | ${r.frames} | ${r.wasmUs.toFixed(2)} | ${r.wasmViaJsUs.toFixed(2)} | ${r.nativeUs.toFixed(2)} | ${r.ratio.toFixed(2)} | ${f(r.chromiumUs)} | ${f(r.chromiumRatio)} |\n`;
   md += `| 48000 Hz, hop 256 (16 ms) | ${hop256.frames} | ${hop256.usPerFrame.toFixed(2)} | - | - | - | - | - |\n`;
   md += `\nstatic/wasm/voice.wasm: ${size} bytes (after wasm-opt). Best of ${ROUNDS} alternating rounds of ${REPS} runs (wasm, native) of ${SECONDS} s of input, pushed in blocks of 4 render quanta; both builds at the voice crate's opt-level "s". Chromium: best of ${CHROMIUM_REPS} timings of ${CHROMIUM_LOOPS} inputs each, after the Node and native rounds.\n`;
+  md += `\nThe speaker model (the default; frames every 16 ms, figures per 32 ms of audio = two frames; the issue's budget: <= 10 us of wasm at 48 kHz, <= 1.3 x native):\n\n| input rate | frames | wasm (Node) us / 32 ms | native us / 32 ms | wasm / native | wasm (${browser}) us / 32 ms |\n|---|---|---|---|---|---|\n`;
+  for (const r of speaker) md += `| ${r.rate} Hz | ${r.frames} | ${r.wasmUsPer32ms.toFixed(2)} | ${r.nativeUsPer32ms.toFixed(2)} | ${r.ratio.toFixed(2)} | ${f(r.chromiumUsPer32ms)} |\n`;
   for (const r of rows) md += `native stages at ${r.rate} Hz: resampler ${r.nativeStages.resampleUs.toFixed(2)} us, front end ${r.nativeStages.frontendUs.toFixed(2)} us, network ${r.nativeStages.networkUs.toFixed(2)} us\n`;
   process.stdout.write(md);
-  process.stdout.write(JSON.stringify({ bench: 'voice-speed', wasmBytes: size, browser, rows, hop256At48k: hop256 }) + '\n');
+  process.stdout.write(JSON.stringify({ bench: 'voice-speed', wasmBytes: size, browser, rows, hop256At48k: hop256, speaker }) + '\n');
 }
 
 if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) await runSpeedBench();

@@ -1,10 +1,10 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { encodeWav } from '../../tools/lipsync/wav.js';
+import { encodeWav, parseWav } from '../../tools/lipsync/wav.js';
 import { ROOT, ENROLL_WAV, noise } from '../voice/helpers.js';
 
 const CLI = path.join(ROOT, 'tools/lipsync/cli.js');
@@ -28,8 +28,44 @@ function segmentMajorities(v) {
   return out;
 }
 
-test('analyze --no-onset prints one JSON object per 32 ms frame', () => {
-  const r = run('analyze', '--no-onset', ENROLL_WAV);
+test('analyze (speaker model, the default) prints one JSON object per 16 ms frame, each decided two frames later', () => {
+  const r = run('analyze', ENROLL_WAV);
+  assert.equal(r.status, 0, r.stderr);
+  const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
+  // 84800 samples -> floor((84800 - 512) / 256) + 1 = 330 frames; the last two have no
+  // look-ahead yet when the file ends.
+  assert.equal(lines.length, 328);
+  lines.forEach((o, i) => {
+    assert.deepEqual(Object.keys(o), ['t', 'vowel', 'mouth', 'rms']);
+    assert.equal(o.t, Number(((i * 256 + 256) / 16000).toFixed(4)));
+    assert.ok(['a', 'i', 'u', 'e', 'o', 'closed'].includes(o.vowel));
+    assert.equal(o.mouth.length, 13);
+  });
+  assert.equal(lines[0].vowel, 'closed', 'leading silence');
+  // Without enrolment the five espeak vowels already come out in order.
+  assert.deepEqual(segmentMajorities(lines.map((o) => o.vowel)), ['a', 'i', 'u', 'e', 'o']);
+});
+
+test('enroll (speaker model) prints each vowel\'s separation; a take of one vowel five times is refused naming the vowel to redo', () => {
+  const r = run('enroll', ENROLL_WAV);
+  assert.equal(r.status, 0, r.stderr);
+  const o = JSON.parse(r.stdout);
+  assert.equal(o.model, 'speaker');
+  assert.deepEqual(o.perVowel.map((p) => p.vowel), ['a', 'i', 'u', 'e', 'o']);
+  assert.ok(o.perVowel.every((p) => p.frames >= 8 && p.accuracy === 1 && p.separation > 2), JSON.stringify(o));
+  // The first vowel (a) five times over: the core refuses it and names i (the second) as too like a.
+  const wav = parseWav(new Uint8Array(readFileSync(ENROLL_WAV)));
+  const x = wav.samples;
+  const a = x.subarray(0, Math.round(x.length / 5));
+  const five = new Float32Array(a.length * 5);
+  for (let k = 0; k < 5; k++) five.set(a, k * a.length);
+  const bad = run('enroll', file('five-a.wav', encodeWav(five, wav.sampleRateHz)));
+  assert.equal(bad.status, 1);
+  assert.match(bad.stderr, /ERR_ENROL_CONFUSED: two enrolment vowels sound alike.*\(redo "[iueo]": it sounds like "[aiueo]"\)/);
+});
+
+test('analyze --model paper --no-onset prints one JSON object per 32 ms frame', () => {
+  const r = run('analyze', '--model', 'paper', '--no-onset', ENROLL_WAV);
   assert.equal(r.status, 0, r.stderr);
   const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
   // 5.3 s at 16 kHz = 84800 samples -> floor((84800 - 512) / 512) + 1 = 165 frames.
@@ -44,8 +80,8 @@ test('analyze --no-onset prints one JSON object per 32 ms frame', () => {
   assert.equal(lines[0].vowel, 'closed', 'leading silence');
 });
 
-test('analyze adds an onset frame at each vowel onset; t is each frame\'s window centre', () => {
-  const r = run('analyze', ENROLL_WAV);
+test('analyze --model paper adds an onset frame at each vowel onset; t is each frame\'s window centre', () => {
+  const r = run('analyze', '--model', 'paper', ENROLL_WAV);
   assert.equal(r.status, 0, r.stderr);
   const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
   assert.deepEqual(Object.keys(lines[0]), ['t', 'vowel', 'mouth', 'rms']);
@@ -80,8 +116,8 @@ test('silence and quiet noise at 44.1 kHz stereo float are all closed', () => {
   assert.deepEqual([...new Set(v)], ['closed']);
 });
 
-test('enroll prints the chosen speaker and per-vowel fit', () => {
-  const r = run('enroll', ENROLL_WAV);
+test('enroll --model paper prints the chosen speaker and per-vowel fit', () => {
+  const r = run('enroll', '--model', 'paper', ENROLL_WAV);
   assert.equal(r.status, 0, r.stderr);
   const o = JSON.parse(r.stdout);
   assert.match(o.speaker, /^(generic|pols-[mf]-\d\d)$/);
@@ -111,7 +147,7 @@ test('unsupported or broken input: clear error, exit 1', () => {
 });
 
 test('usage errors exit 2', () => {
-  for (const args of [[], ['frobnicate', 'x.wav'], ['analyze'], ['analyze', '--hop', '100', 'x.wav'], ['analyze', '--bogus', 'x.wav']]) {
+  for (const args of [[], ['frobnicate', 'x.wav'], ['analyze'], ['analyze', '--model', 'paper', '--hop', '100', 'x.wav'], ['analyze', '--bogus', 'x.wav'], ['analyze', '--model', 'cnn', 'x.wav'], ['analyze', '--hop', '256', 'x.wav']]) {
     const r = run(...args);
     assert.equal(r.status, 2, args.join(' '));
     assert.match(r.stderr, /usage: lipsync analyze/);

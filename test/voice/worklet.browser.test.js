@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createServer } from 'node:http';
-import { existsSync, readFileSync, mkdtempSync, rmSync } from 'node:fs';
+import { existsSync, statSync, readFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { ROOT, ENROLL_WAV } from './helpers.js';
@@ -94,10 +94,11 @@ for (const rate of [48000, 0]) test(`AudioWorklet runs the wasm core on a fake m
       await page.goto(`http://127.0.0.1:${server.address().port}/enrol`);
       await page.waitForFunction(() => window.ready, null, { timeout: 10000 });
       const r = await page.evaluate(() => window.run());
-      assert.match(r.label, /^(generic|pols-[mf]-\d\d)$/);
+      // The default speaker model (16 ms frames: at least 8 per vowel after trimming).
+      assert.equal(r.label, 'speaker-v2');
       assert.equal(r.frames.length, 5);
-      assert.ok(r.frames.every((n) => n >= 4), `frames per vowel ${r.frames}`);
-      assert.equal(r.profileBytes, 336 + 3052, 'header + keys + CRC + one set');
+      assert.ok(r.frames.every((n) => n >= 8), `frames per vowel ${r.frames}`);
+      assert.equal(r.profileBytes, statSync(path.join(ROOT, 'static/models/voice/speaker.vxw')).size + 4 * (5 * 20 + 20 + 1), 'the model plus its enrolment section');
       assert.ok(r.maxProgress >= 50, `progress reached ${r.maxProgress}`);
       assert.equal(r.rows, 5);
       assert.equal(r.bars, 5);

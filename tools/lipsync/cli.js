@@ -12,6 +12,7 @@
 import { readFileSync } from 'node:fs';
 import { parseWav } from './wav.js';
 import { analyzeWav, enrollFromWav, loadKeyShapes, DEFAULTS, MODELS } from './analysis.js';
+import { ENROL_VOWELS } from '../../web/audio/voice-constants.js';
 
 const USAGE = `usage: lipsync analyze [--model speaker|paper] [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
        lipsync enroll [--model speaker|paper] [--finetune N] ENROLL.wav
@@ -117,7 +118,9 @@ export function main(argv, io = process) {
     io.stdout.write(out);
     return 0;
   } catch (e) {
-    io.stderr.write(`lipsync: ${e.message}\n`);
+    // The core names the vowel to redo and the one it sounded like.
+    const which = e.errorName === 'ERR_ENROL_CONFUSED' ? ` (redo "${ENROL_VOWELS[e.detail.expected]}": it sounds like "${ENROL_VOWELS[e.detail.got]}")` : '';
+    io.stderr.write(`lipsync: ${e.message}${which}\n`);
     return 1;
   }
 }

@@ -18,8 +18,6 @@
 import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { Scatter, cholesky, inverseSpd } from './linalg.js';
-import { trainSoftmax } from './softmax-regression.js';
-import { mlpLogits, trainMlp } from './mlp-classifier.js';
 import { createCore } from './analysis.js';
 import { CEPSTRUM_LEN as D, SAMPLE_RATE_HZ } from '../../web/audio/voice-constants.js';
 
@@ -46,16 +44,15 @@ export const PARAMS = Object.freeze({
   meanRate: 1 / 300, // floor of the running mean's rate per voiced frame
   priorWeight: 50, // frames the stored prior mean stands for
   enrolWeight: 300, // frames an enrolment mean stands for
-  adaptRate: 0, // unsupervised adaptation of the vowel Gaussians (0: off)
-  adaptConf: 0.9, // posterior a frame needs to adapt
-  adaptGate: 0.9, // gate openness a frame needs to adapt
   minSeparation: 1, // smallest separation of two enrolment vowels, pooled standard deviations
   enrolFrames: 5, // frames around the centre whose enrolment log-likelihoods are averaged (1, 3, 5)
+  reserved10: 0,
+  reserved11: 0,
+  reserved12: 0,
   reserved13: 0,
   reserved14: 0,
   reserved15: 0,
 });
-const EYE = Float32Array.from({ length: D * D }, (_, i) => (i % (D + 1) === 0 ? 1 : 0));
 const LAB = 5;
 const CONS = 6;
 const SIL = 7;
@@ -68,7 +65,7 @@ const SIL = 7;
  * @returns {{t:number, cep:Float32Array, levelDb:number, gate:number, rms:number}[]}
  */
 export function analyse(samples, rateHz) {
-  const core = createCore(rateHz, { hop: SM_HOP, onset: false });
+  const core = createCore(rateHz, { model: 'paper', hop: SM_HOP, onset: false });
   try {
     return core.push(samples).map((f) => ({ t: f.t, cep: f.cepstrum, levelDb: f.levelDb, gate: f.gate, rms: f.rms }));
   } finally {
@@ -178,7 +175,7 @@ function shrink(cov, d, lambda) {
  * @param {string} [o.label='speaker-model']
  * @returns {SpeakerModel}
  */
-export function train(speakers, { discriminative = null, shiftScale = 1, shrinkSi = 0.05, shrinkEnrol = 0.05, minGate = 0.1, bias = new Array(K).fill(0), label = 'speaker-model', params = {} } = {}) {
+export function train(speakers, { shrinkSi = 0.05, shrinkEnrol = 0.05, minGate = 0.1, bias = new Array(K).fill(0), label = 'speaker-model', params = {} } = {}) {
   const classScatter = Array.from({ length: K }, () => new Scatter(X));
   const within = new Float64Array(X * X);
   let nAll = 0;
@@ -247,7 +244,7 @@ export function train(speakers, { discriminative = null, shiftScale = 1, shrinkS
   const chol = new Float32Array(D * D);
   for (let i = 0; i < D; i++) for (let j = i; j < D; j++) chol[i * D + j] = l[j * D + i];
   const shift = new Float32Array(5 * D);
-  for (let v = 0; v < 5; v++) for (let i = 0; i < D; i++) shift[v * D + i] = shiftN[v] ? shiftScale * shiftSum[v][i] / shiftN[v] : 0;
+  for (let v = 0; v < 5; v++) for (let i = 0; i < D; i++) shift[v * D + i] = shiftN[v] ? shiftSum[v][i] / shiftN[v] : 0;
   // Centre-frame means of the classes an enrolment does not record, relative to the speech mean.
   const otherMeans = new Float32Array((K - 5) * D);
   for (let k = 5; k < K; k++) for (let i = 0; i < D; i++) otherMeans[(k - 5) * D + i] = means[k][HALF * D + i];
@@ -267,64 +264,7 @@ export function train(speakers, { discriminative = null, shiftScale = 1, shrinkS
     params: { ...PARAMS, ...params },
     enrol: null,
   };
-  if (discriminative) model.lr = trainDiscriminative(speakers, model, { minGate, ...discriminative });
   return model;
-}
-
-/** Frames of context whose distances to the enrolment Gaussians are features. */
-const DIST_FRAMES = CONTEXT;
-/** Features of the enrolment-conditioned classifier: the stacked cepstra and the distances. */
-export const XE = X + 5 * DIST_FRAMES;
-
-/**
- * Squared distances (pooled covariance, per dimension) of each context frame to each of the
- * five vowel Gaussians, written after the stacked cepstra in `out` (from index X).
- * @param {Float64Array} out stacked features (X + 25), its first X already filled (c - mean)
- * @param {ArrayLike<number>[]} rel five vowel means relative to the speaker mean
- * @param {Float32Array} chol U
- */
-export function distances(out, rel, chol) {
-  const d = new Float64Array(D);
-  for (let c = 0; c < DIST_FRAMES; c++) {
-    const base = (c + HALF - (DIST_FRAMES - 1) / 2) * D;
-    for (let v = 0; v < 5; v++) {
-      for (let i = 0; i < D; i++) d[i] = out[base + i] - rel[v][i];
-      out[X + c * 5 + v] = quad(chol, d) / D;
-    }
-  }
-  return out;
-}
-
-function trainDiscriminative(speakers, model, { minGate, epochs = 6, l2 = 1e-4, lr = 0.01, quiet = true, hidden = 0 }) {
-  const rows = [];
-  for (const sp of speakers) {
-    const m = speechMean(sp.words);
-    let rel = null;
-    if (sp.enrol && sp.enrol.every((e) => e.length >= 4)) {
-      const em = sp.enrol.map(meanOf);
-      const mean0 = new Float64Array(D);
-      for (let v = 0; v < 5; v++) for (let i = 0; i < D; i++) mean0[i] += em[v][i] / 5 + (v === 0 ? model.speechOffset[i] : 0);
-      rel = em.map((e, v) => Float64Array.from({ length: D }, (_, i) => e[i] + model.shift[v * D + i] - mean0[i]));
-    }
-    for (const w of sp.words) {
-      w.frames.forEach((f, n) => {
-        const k = w.classes[n];
-        if (k < 0 || f.gate < minGate) return;
-        const x = stack(w.frames, n, m, new Float64Array(XE));
-        if (rel) distances(x, rel, model.chol);
-        rows.push({ x, k, enrolled: !!rel });
-      });
-    }
-  }
-  const fit = (dim, subset) => {
-    const xs = new Float32Array(subset.length * dim);
-    const ys = new Int8Array(subset.length);
-    subset.forEach((r, i) => { xs.set(r.x.subarray(0, dim), i * dim); ys[i] = r.k; });
-    const onEpochLog = quiet ? undefined : (e, l) => process.stderr.write(`[speaker-model] ${dim} features, epoch ${e + 1}: loss ${l.toFixed(4)}\n`);
-    if (hidden) return trainMlp(xs, ys, dim, K, { hidden, epochs, l2, lr, onEpoch: onEpochLog });
-    return trainSoftmax(xs, ys, dim, K, { epochs, l2, lr, onEpoch: quiet ? undefined : (e, l) => process.stderr.write(`[speaker-model] ${dim} features, epoch ${e + 1}: loss ${l.toFixed(4)}\n`) });
-  };
-  return { si: fit(X, rows), en: fit(XE, rows.filter((r) => r.enrolled)) };
 }
 
 /**
@@ -395,7 +335,7 @@ export class SpeakerDecoder {
     this.count = meanWeight ?? (model.enrol ? P.enrolWeight : P.priorWeight);
     this.ring = [];
     this.mouth = null;
-    this.x = new Float64Array(XE);
+    this.x = new Float64Array(X);
     // The five vowels' Gaussians (centre frame), relative to the speaker mean: from the
     // enrolment, shifted to in-word vowels, or without one the classifier's own vowel means.
     this.beta = model.enrol ? P.beta : P.betaNone;
@@ -412,24 +352,6 @@ export class SpeakerDecoder {
     const { m } = this;
     const x = stack(this.ring, HALF, this.mean, this.x);
     const s = new Float64Array(K);
-    if (m.lr) {
-      const enrolled = !!m.enrol;
-      if (enrolled) distances(x, this.rel, m.chol);
-      const net = enrolled ? m.lr.en : m.lr.si;
-      if (net.w1) {
-        mlpLogits(net, x, s);
-        for (let k = 0; k < K; k++) s[k] = this.p.alpha * s[k] + m.bias[k];
-        return s;
-      }
-      const { w, b } = net;
-      const dim = enrolled ? XE : X;
-      for (let k = 0; k < K; k++) {
-        let v = b[k];
-        for (let i = 0; i < dim; i++) v += w[k * dim + i] * x[i];
-        s[k] = this.p.alpha * v + m.bias[k];
-      }
-      return s;
-    }
     for (let k = 0; k < K; k++) {
       let v = m.b[k];
       for (let i = 0; i < X; i++) v += m.w[k * X + i] * x[i];
@@ -437,7 +359,7 @@ export class SpeakerDecoder {
     }
     if (this.beta > 0) {
       const nf = this.p.enrolFrames;
-      const u = this.p.euclid ? EYE.map((v) => v * this.p.euclid) : m.chol;
+      const u = m.chol;
       const d = new Float64Array(D);
       for (let j = HALF - (nf - 1) / 2; j <= HALF + (nf - 1) / 2; j++) {
         const c = this.ring[j].cep;
@@ -483,11 +405,6 @@ export class SpeakerDecoder {
     let bestP = p[LAB] + p[SIL];
     for (let k = 0; k < 5; k++) if (p[k] > bestP) { best = k; bestP = p[k]; }
     const vowel = centre.gate < this.p.vowelGate ? 'closed' : ['a', 'i', 'u', 'e', 'o', 'closed'][best];
-    // Unsupervised adaptation: a confident vowel frame pulls that vowel's Gaussian towards it.
-    if (this.p.adaptRate > 0 && best < 5 && bestP >= this.p.adaptConf && centre.gate >= this.p.adaptGate) {
-      const r = this.rel[best];
-      for (let i = 0; i < D; i++) r[i] += this.p.adaptRate * (centre.cep[i] - this.mean[i] - r[i]);
-    }
     // The running mean takes voiced frames that are speech (not silence or lip closure).
     if (centre.gate >= 0.5 && p[SIL] + p[LAB] < 0.5 && this.p.meanRate > 0) {
       this.count++;

@@ -148,14 +148,27 @@ export class EnrolmentPanel extends EventTarget {
   /** Asks the worklet for the best voice; shows it; saves and emits the profile. */
   async complete() {
     this.finish.disabled = true;
-    this.result.textContent = 'Choosing the closest stored voice...';
+    this.result.textContent = 'Learning your vowels...';
     try {
       const { result, profile } = await this.capture.enrollFinish(this.finetuneSteps);
-      const fit = result.perVowel.map((p) => `${p.vowel} ${p.rmsMm.toFixed(2)} mm`).join(', ');
-      this.result.textContent = `Chosen voice: ${result.label}. Fit per vowel: ${fit}.`;
+      if (result.model === 'speaker') {
+        // How far each vowel lies from the nearest other, in pooled standard deviations.
+        const sep = result.perVowel.map((p) => `${p.vowel} ${p.separation.toFixed(1)}`).join(', ');
+        this.result.textContent = `Your five vowels are learnt. Distinctness per vowel: ${sep}.`;
+      } else {
+        const fit = result.perVowel.map((p) => `${p.vowel} ${p.rmsMm.toFixed(2)} mm`).join(', ');
+        this.result.textContent = `Chosen voice: ${result.label}. Fit per vowel: ${fit}.`;
+      }
       saveProfile(profile, result);
       this.dispatchEvent(new CustomEvent('enrolled', { detail: { result, profile } }));
     } catch (e) {
+      if (e.errorName === 'ERR_ENROL_CONFUSED' && e.detail) {
+        // The core names the vowel to redo (expected) and the one it sounded like (got).
+        const redo = e.detail.expected;
+        this.result.textContent = `Your "${ENROL_VOWELS[redo]}" sounded like your "${ENROL_VOWELS[e.detail.got]}": say ${HINTS[ENROL_VOWELS[redo]]} again, then Finish.`;
+        this.beginVowel(redo);
+        return; // Finish comes back once that vowel is recorded again.
+      }
       this.result.textContent = `Enrolment failed: ${e.message}. Retry the vowels that were too short.`;
       this.finish.disabled = false;
     }

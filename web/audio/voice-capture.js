@@ -30,15 +30,16 @@ export class VoiceCapture extends EventTarget {
   /**
    * @param {object} [options]
    * @param {string} [options.wasmUrl='/static/wasm/voice.wasm']
-   * @param {string} [options.weightsUrl='/static/models/voice/voices.vxw']
+   * @param {string} [options.weightsUrl='/static/models/voice/speaker.vxw'] the speaker model (the
+   *   default, its own 16 ms hop) or the paper's network (voices.vxw, at `hop`)
    * @param {string|URL} [options.workletUrl] URL of voice-worklet.js (default: next to this file)
-   * @param {number} [options.hop=512] 512 (32 ms, the paper's) or 256 (16 ms)
+   * @param {number} [options.hop=512] the paper's network: 512 (32 ms) or 256 (16 ms)
    * @param {ArrayBuffer|null} [options.profile=null] enrolled profile from a previous `enrolled` event
    * @param {AudioContext} [options.audioContext] use this context instead of creating one
    * @param {boolean} [options.onset=true] onset frames: voice starting while the mouth is closed
    *   gets a frame within 8 ms instead of at the next hop (frame times stay each window's centre)
    */
-  constructor({ wasmUrl = '/static/wasm/voice.wasm', weightsUrl = '/static/models/voice/voices.vxw', workletUrl = new URL('./voice-worklet.js', import.meta.url), hop = HOP_DEFAULT, profile = null, audioContext, onset = true } = {}) {
+  constructor({ wasmUrl = '/static/wasm/voice.wasm', weightsUrl = '/static/models/voice/speaker.vxw', workletUrl = new URL('./voice-worklet.js', import.meta.url), hop = HOP_DEFAULT, profile = null, audioContext, onset = true } = {}) {
     super();
     this.options = { wasmUrl, weightsUrl, workletUrl, hop, profile, onset };
     /** @type {AudioContext|null} */
@@ -130,7 +131,7 @@ export class VoiceCapture extends EventTarget {
         this.dispatchEvent(new CustomEvent('enrolled', { detail: { result: m.result, profile: m.profile } }));
         break;
       case MSG.ERROR: {
-        const err = Object.assign(new Error(m.message), { code: m.code, errorName: m.errorName, during: m.during });
+        const err = Object.assign(new Error(m.message), { code: m.code, errorName: m.errorName, detail: m.detail, during: m.during });
         if (m.during === 'init') this.readyReject?.(err);
         if (m.during === MSG.ENROLL_FINISH && this.pendingEnrol) { this.pendingEnrol.reject(err); this.pendingEnrol = null; }
         this.dispatchEvent(new CustomEvent('error', { detail: err }));

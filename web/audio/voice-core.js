@@ -5,7 +5,7 @@
  * @module web/audio/voice-core
  */
 import {
-  CEPSTRUM_LEN, ENROL_RESULT_HEAD, ENROL_VOWELS, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, SPEAKER_VERSION, VOWELS,
+  CEPSTRUM_LEN, ENROL_RESULT_HEAD, ENROL_VOWELS, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, SPEAKER_HOP, SPEAKER_VERSION, VOWELS, isSpeakerModel,
 } from './voice-constants.js';
 
 /** Error raised by the core, with its stable code (see docs/voice.md). */
@@ -90,7 +90,8 @@ export class VoiceCore {
   constant(id) { return this.x.voice_constant(id); }
 
   /**
-   * Loads a weights file (.vxw). Selects set 0.
+   * Loads a weights file (.vxw): the speaker model (format 2; frames then come every 16 ms) or
+   * the paper's network bank (format 1; selects set 0).
    * @param {Uint8Array} bytes
    * @returns {number} number of weight sets
    */
@@ -99,7 +100,10 @@ export class VoiceCore {
     if (!ptr) throw new VoiceCoreError(-6, 'ERR_BAD_POINTER: allocation failed', { expected: bytes.length, got: 0 });
     new Uint8Array(this.x.memory.buffer, ptr, bytes.length).set(bytes);
     try {
-      return this.check(this.x.voice_load_weights(this.handle, ptr, bytes.length));
+      const n = this.check(this.x.voice_load_weights(this.handle, ptr, bytes.length));
+      // The speaker model runs at its own hop whatever the analyzer was created with.
+      if (isSpeakerModel(bytes)) this.hop = SPEAKER_HOP;
+      return n;
     } finally {
       this.x.voice_free(ptr, bytes.length);
     }

@@ -25,7 +25,7 @@ class VoiceProcessor extends AudioWorkletProcessor {
       this.core.loadWeights(new Uint8Array(o.weights));
       if (o.onset === false) this.core.setOnset(false);
       if (o.profile) this.loadProfile(o.profile);
-      this.port.postMessage({ type: MSG.READY, labels: this.core.labels(), sampleRateHz: sampleRate, hop: this.hop });
+      this.port.postMessage({ type: MSG.READY, labels: this.core.labels(), sampleRateHz: sampleRate, hop: this.core.hop });
     } catch (e) {
       this.core = null;
       this.port.postMessage(errorMessage(e, 'init'));

@@ -55,5 +55,5 @@ export const MSG = Object.freeze({
  * @param {string} during what the worklet was doing
  */
 export function errorMessage(e, during) {
-  return { type: MSG.ERROR, code: e.code ?? -1, errorName: e.errorName ?? 'ERR_WORKLET', message: String(e.message), during };
+  return { type: MSG.ERROR, code: e.code ?? -1, errorName: e.errorName ?? 'ERR_WORKLET', message: String(e.message), detail: e.detail ?? null, during };
 }

@@ -19,13 +19,20 @@ fn main() {
     let rate: u32 = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(48_000);
     let seconds: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(20.0);
     let reps: usize = a.get(4).and_then(|s| s.parse().ok()).unwrap_or(5).max(1);
-    let bank = Bank::parse(&weights).expect("valid weights");
+    // Version 2 (offset 4) is the speaker model: frames every 16 ms, each decided two frames later.
+    let speaker = weights.get(4..6) == Some(&voice::speaker::VERSION.to_le_bytes()[..]);
+    let model = speaker.then(|| voice::speaker::SpeakerModel::parse(&weights).expect("valid speaker model"));
+    let bank = (!speaker).then(|| Bank::parse(&weights).expect("valid weights"));
     let x = bench_signal(rate, seconds);
     let mut best = f64::INFINITY;
     let mut frames_total = 0;
     for _ in 0..reps {
         let mut an = Analyzer::new(rate, 512).expect("analyzer");
-        an.load(bank.clone());
+        match (&model, &bank) {
+            (Some(m), _) => an.load_speaker(m.clone()),
+            (None, Some(b)) => an.load(b.clone()),
+            _ => unreachable!(),
+        }
         // Strictly every hop (as the wasm side of the bench): no onset frames.
         an.set_onset(false);
         let block = (rate as usize * 128) / 16_000 * 4; // ~one 128-sample render quantum x4
@@ -64,16 +71,22 @@ fn main() {
         fe.process(&x16, |_, _| n += 1);
         n
     });
-    let net = bank.sets[0].clone();
-    let mlp_us = per(&mut || {
-        let mut acc = 0.0f32;
-        for i in 0..10_000 {
-            let c = [i as f32 * 1e-4; 20];
-            acc += net.mouth(&c)[0];
+    // The paper's network alone (0 for the speaker model, whose classifier runs inside push).
+    let mlp_us = match &bank {
+        Some(b) => {
+            let net = b.sets[0].clone();
+            per(&mut || {
+                let mut acc = 0.0f32;
+                for i in 0..10_000 {
+                    let c = [i as f32 * 1e-4; 20];
+                    acc += net.mouth(&c)[0];
+                }
+                std::hint::black_box(acc);
+                10_000
+            })
         }
-        std::hint::black_box(acc);
-        10_000
-    });
+        None => 0.0,
+    };
     println!("{{\"impl\":\"native\",\"rate\":{rate},\"frames\":{frames_total},\"usPerFrame\":{best:.3},\"stages\":{{\"resampleUs\":{resample_us:.3},\"frontendUs\":{frontend_us:.3},\"networkUs\":{mlp_us:.3}}}}}");
 }
 

@@ -123,7 +123,7 @@ impl Analyzer {
             mean_rate: MEAN_RATE_DEFAULT,
             mean_count: PRIOR_MEAN_FRAMES,
             mean_prior: PRIOR_MEAN_FRAMES,
-            gate: Gate::default(),
+            gate: Gate::for_hop(hop),
             smoothing: SMOOTHING_DEFAULT,
             mouth: [0.0; MOUTH_LEN],
             started: false,
@@ -286,7 +286,7 @@ impl Analyzer {
     pub fn reset(&mut self) {
         self.resampler.reset();
         self.frontend.reset();
-        self.gate = Gate::default();
+        self.gate = Gate::for_hop(self.frontend.hop());
         self.started = false;
         self.onset_armed = true;
         self.onset_until = None;

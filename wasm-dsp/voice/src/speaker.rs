@@ -60,17 +60,11 @@ pub const S_MEAN_RATE: usize = 5;
 pub const S_PRIOR_WEIGHT: usize = 6;
 /// Frames an enrolment mean stands for.
 pub const S_ENROL_WEIGHT: usize = 7;
-/// Rate at which a confident vowel frame pulls its Gaussian (0: no unsupervised adaptation).
-pub const S_ADAPT_RATE: usize = 8;
-/// Posterior a frame needs to adapt.
-pub const S_ADAPT_CONF: usize = 9;
-/// Gate openness a frame needs to adapt.
-pub const S_ADAPT_GATE: usize = 10;
 /// Smallest separation (in pooled standard deviations) of two enrolment vowels' means.
-pub const S_MIN_SEPARATION: usize = 11;
+pub const S_MIN_SEPARATION: usize = 8;
 /// Frames around the centre (1, 3 or 5) whose log-likelihoods under the speaker's Gaussians are
-/// averaged. Indices 13..=15 are reserved (zero).
-pub const S_ENROL_FRAMES: usize = 12;
+/// averaged. Indices 10..=15 are reserved (zero).
+pub const S_ENROL_FRAMES: usize = 9;
 /// Header bytes.
 pub const HEADER_LEN: usize = 20;
 /// Floats after the header of an un-enrolled file.
@@ -321,7 +315,6 @@ pub struct SpeakerState {
     pub smoothing: f32,
     /// The vowels' Gaussian means relative to the speaker mean, whitened (U rel).
     urel: [[f32; D]; 5],
-    rel: [[f32; D]; 5],
     uother: [[f32; D]; 3],
     beta: f32,
     mouth: [f32; MOUTH_LEN],
@@ -368,7 +361,6 @@ impl SpeakerState {
             mean_rate: m.scalars[S_MEAN_RATE],
             smoothing: m.scalars[S_SMOOTHING],
             urel,
-            rel,
             uother,
             beta,
             mouth: m.keys[KEY_CLOSED],
@@ -492,13 +484,6 @@ impl SpeakerState {
         } else {
             best
         };
-        let adapt = m.scalars[S_ADAPT_RATE];
-        if adapt > 0.0 && best < 5 && best_p >= m.scalars[S_ADAPT_CONF] && centre.gate >= m.scalars[S_ADAPT_GATE] {
-            for i in 0..D {
-                self.rel[best][i] += adapt * (centre.cep[i] - self.mean[i] - self.rel[best][i]);
-            }
-            self.urel[best] = m.whiten(&self.rel[best]);
-        }
         if centre.gate >= 0.5 && p[SIL] + p[LAB] < 0.5 && self.mean_rate > 0.0 {
             self.count += 1.0;
             let rate = (1.0 / self.count).max(self.mean_rate);
@@ -623,11 +608,11 @@ mod tests {
                 1.0 / 300.0,
                 50.0,
                 300.0,
+                1.0,
+                1.0,
                 0.0,
-                0.9,
-                0.9,
-                1.0,
-                1.0,
+                0.0,
+                0.0,
                 0.0,
                 0.0,
                 0.0,

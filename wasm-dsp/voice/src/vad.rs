@@ -3,7 +3,8 @@
 
 /// Initial noise floor, dBFS.
 pub const FLOOR_INIT_DB: f32 = -70.0;
-/// Rise of the floor per frame while the level is above it, dB (about 8 dB/s at a 32 ms hop):
+/// Rise of the floor per 32 ms frame while the level is above it, dB (about 8 dB/s; at a 16 ms
+/// hop the rise per frame is halved, so that the floor rises as fast per second):
 /// steady noise is gated within a few seconds, while a vowel 30 dB above the floor stays open
 /// for about 4 s.
 pub const FLOOR_RISE_DB: f32 = 0.25;
@@ -18,17 +19,24 @@ pub const SOFT_WIDTH_DB: f32 = 6.0;
 #[derive(Debug, Clone)]
 pub struct Gate {
     floor_db: f32,
+    rise_db: f32,
 }
 
 impl Default for Gate {
     fn default() -> Self {
-        Gate {
-            floor_db: FLOOR_INIT_DB,
-        }
+        Gate::for_hop(512)
     }
 }
 
 impl Gate {
+    /// A gate for frames every `hop` samples at 16 kHz (the floor's rise is per second).
+    pub fn for_hop(hop: usize) -> Self {
+        Gate {
+            floor_db: FLOOR_INIT_DB,
+            rise_db: FLOOR_RISE_DB * hop as f32 / 512.0,
+        }
+    }
+
     /// Current noise-floor estimate, dBFS.
     pub fn floor_db(&self) -> f32 {
         self.floor_db
@@ -46,7 +54,7 @@ impl Gate {
         if level_db < self.floor_db {
             self.floor_db = level_db.max(-100.0);
         } else {
-            self.floor_db += (level_db - self.floor_db).min(FLOOR_RISE_DB);
+            self.floor_db += (level_db - self.floor_db).min(self.rise_db);
         }
         g
     }
@@ -71,5 +79,27 @@ mod tests {
         assert!((g.floor_db() + 35.0).abs() < 0.01);
         // Speech 25 dB over that noise opens it again.
         assert_eq!(g.update(-10.0), 1.0);
+    }
+
+    #[test]
+    fn a_quiet_high_vowel_after_loud_speech_stays_open_at_either_hop() {
+        // Two seconds of a loud vowel (-12 dBFS) after silence, then a quiet i or u 30 dB lower
+        // (-42 dBFS): the floor has risen by the same 15.6 dB in 2 s at either hop, and the quiet
+        // vowel still opens the gate fully. At 16 ms the old per-frame rise would have doubled
+        // that climb and shut it.
+        for hop in [512usize, 256] {
+            let mut g = Gate::for_hop(hop);
+            for _ in 0..16000 / hop * 2 {
+                g.update(-80.0);
+            }
+            let frames = (2 * 16000 / hop) as u32;
+            for _ in 0..frames {
+                g.update(-12.0);
+            }
+            let climb = frames as f32 * FLOOR_RISE_DB * hop as f32 / 512.0;
+            assert!((15.4..15.7).contains(&climb));
+            assert!((g.floor_db() - (-80.0 + climb)).abs() < 0.01, "hop {hop}: floor {}", g.floor_db());
+            assert_eq!(g.update(-42.0), 1.0, "hop {hop}");
+        }
     }
 }
