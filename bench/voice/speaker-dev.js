@@ -13,7 +13,7 @@ import { serialize, deserialize } from 'node:v8';
 import path from 'node:path';
 import { DEFAULT_DIR, DIPHONE_VOICES, ENROL_DIR } from '../../tools/lipsync/diphone-corpus.js';
 import { loadKeyShapes } from '../../tools/lipsync/analysis.js';
-import { analyse, decodeFrames, enrol, loadSpeaker, train } from '../../tools/lipsync/speaker-model.js';
+import { analyse, decodeFrames, enrol, loadSpeaker, noiseWords, train } from '../../tools/lipsync/speaker-model.js';
 import { segmentEnrolment } from '../../tools/lipsync/speaker-enrol.js';
 import { REAL_DEV_VOICES, klettresHeldOut } from './corpora.js';
 import { frameLabels } from './eval.js';
@@ -56,7 +56,7 @@ const keys = loadKeyShapes();
 const pct = ([a, b]) => (b ? (100 * a / b).toFixed(1) : '-');
 
 for (const cfg of configs) {
-  const model = train(speakers, cfg.train ?? {});
+  const model = train(speakers, { ...cfg.train, noise: cfg.train?.noise ? noiseWords() : null });
   const rows = [];
   const tot = { en: [0, 0], no: [0, 0], sil: [0, 0] };
   const conf = Object.fromEntries(VOWELS.map((v) => [v, Object.fromEntries([...VOWELS, 'closed'].map((p) => [p, 0]))]));

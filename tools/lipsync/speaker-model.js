@@ -127,6 +127,38 @@ export function loadSpeaker(wordDir, enrolDir, warp = 1) {
   return { name: `${path.basename(wordDir)}${warp === 1 ? '' : `@${warp}`}`, words, enrol };
 }
 
+/**
+ * Ambient noise without speech, as silence-class training frames: white, pink, brown noise and
+ * mains hum at several levels (3 s each, from the gate's starting state, so that the seconds
+ * before its floor has climbed to the noise, when the gate is still open, are in them).
+ * Deterministic.
+ * @returns {{frames: ReturnType<typeof analyse>, classes: number[]}[]}
+ */
+export function noiseWords() {
+  const rate = SAMPLE_RATE_HZ;
+  let seed = 12345;
+  const rand = () => { seed = (Math.imul(seed, 1664525) + 1013904223) >>> 0; return seed / 4294967296 * 2 - 1; };
+  const kinds = {
+    white: () => rand(),
+    pink: (() => { let b0 = 0; let b1 = 0; return () => { const w = rand(); b0 = 0.99765 * b0 + w * 0.099; b1 = 0.963 * b1 + w * 0.2965; return (b0 + b1 + w * 0.1848) / 2; }; })(),
+    brown: (() => { let b = 0; return () => (b = 0.99 * b + rand() * 0.1); })(),
+    hum: (i) => Math.sin(2 * Math.PI * 50 * i / rate) + 0.3 * Math.sin(2 * Math.PI * 150 * i / rate) + 0.05 * rand(),
+  };
+  const out = [];
+  for (const [, gen] of Object.entries(kinds)) {
+    for (const db of [-55, -45, -35, -25]) {
+      const x = new Float32Array(3 * rate);
+      let peak = 0;
+      for (let i = 0; i < x.length; i++) { x[i] = gen(i); peak = Math.max(peak, Math.abs(x[i])); }
+      const g = 10 ** (db / 20) / (peak || 1);
+      for (let i = 0; i < x.length; i++) x[i] *= g;
+      const frames = analyse(x, rate);
+      out.push({ frames, classes: frames.map(() => SIL) });
+    }
+  }
+  return out;
+}
+
 function meanOf(vectors) {
   const m = new Float64Array(D);
   for (const v of vectors) for (let i = 0; i < D; i++) m[i] += v[i] / vectors.length;
@@ -167,6 +199,7 @@ function shrink(cov, d, lambda) {
  * Trains the model on speakers from {@link loadSpeaker}.
  * @param {ReturnType<typeof loadSpeaker>[]} speakers
  * @param {object} [o]
+ * @param {ReturnType<typeof noiseWords>|null} [o.noise] ambient-noise frames added to every speaker's silence class
  * @param {number} [o.shrinkSi=0.05] shrinkage of the classifier's covariance towards its mean variance
  * @param {number} [o.shrinkEnrol=0.05] the same for the enrolment Gaussians' covariance
  * @param {number} [o.minGate=0.1] frames below this gate openness are not trained on (closed anyway)
@@ -175,7 +208,7 @@ function shrink(cov, d, lambda) {
  * @param {string} [o.label='speaker-model']
  * @returns {SpeakerModel}
  */
-export function train(speakers, { shrinkSi = 0.05, shrinkEnrol = 0.05, minGate = 0.1, bias = new Array(K).fill(0), label = 'speaker-model', params = {} } = {}) {
+export function train(speakers, { noise = null, shrinkSi = 0.05, shrinkEnrol = 0.05, minGate = 0.1, bias = new Array(K).fill(0), label = 'speaker-model', params = {} } = {}) {
   const classScatter = Array.from({ length: K }, () => new Scatter(X));
   const within = new Float64Array(X * X);
   let nAll = 0;
@@ -192,7 +225,7 @@ export function train(speakers, { shrinkSi = 0.05, shrinkEnrol = 0.05, minGate =
     for (let i = 0; i < D; i++) priorSum[i] += m[i] / speakers.length;
     // Per-speaker per-class centre-frame scatter, for the enrolment covariance (within speaker).
     const centre = Array.from({ length: 5 }, () => new Scatter(D));
-    for (const w of sp.words) {
+    for (const w of noise ? [...sp.words, ...noise] : sp.words) {
       w.frames.forEach((f, n) => {
         const k = w.classes[n];
         if (k < 0 || f.gate < minGate) return;

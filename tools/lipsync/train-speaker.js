@@ -13,7 +13,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { DEFAULT_DIR, DIPHONE_VOICES, ENROL_DIR, ENROL_SETS, buildCorpus } from './diphone-corpus.js';
 import { loadKeyShapes } from './analysis.js';
-import { loadSpeaker, toBytes, train } from './speaker-model.js';
+import { loadSpeaker, noiseWords, toBytes, train } from './speaker-model.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 
@@ -23,7 +23,10 @@ const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '.
  */
 export const TRAINING = Object.freeze({
   warps: Object.freeze([0.85, 0.92, 1, 1.08, 1.16, 1.25]),
-  train: Object.freeze({ bias: Object.freeze([0, 0, 0, 0, 0, -5, 0, -5]), shrinkSi: 0.2 }),
+  train: Object.freeze({ bias: Object.freeze([0, 0, 0, 0, 0, -5, 0, -1]), shrinkSi: 0.2 }),
+  // Ambient noise as silence frames (speaker-model.js noiseWords): without them hum and brown
+  // noise opened the mouth for seconds until the gate's floor caught up.
+  noise: true,
 });
 
 /**
@@ -45,7 +48,7 @@ export function trainSpeakerModel({ quiet = false } = {}) {
   }
   const frames = speakers.reduce((a, s) => a + s.words.reduce((b, w) => b + w.frames.length, 0), 0);
   log(`training on ${frames} frames of ${speakers.length} speaker-warps…`);
-  const model = train(speakers, { ...TRAINING.train, label: 'speaker-v2' });
+  const model = train(speakers, { ...TRAINING.train, noise: TRAINING.noise ? noiseWords() : null, label: 'speaker-v2' });
   return { model, speakers: speakers.length, frames };
 }
 
@@ -66,6 +69,7 @@ if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.a
       speakers,
       frames,
       train: TRAINING.train,
+      noise: TRAINING.noise,
       params: model.params,
     }, null, 1) + '\n');
     process.stderr.write(`[train:speaker] wrote ${path.relative(ROOT, out)} (${bytes.length} bytes) in ${((Date.now() - t0) / 1000).toFixed(0)} s\n`);
