@@ -25,7 +25,7 @@
 
 use crate::consts::{CEPSTRUM_LEN as D, FRAME_LEN, KEY_CLOSED, KEY_COUNT, LPC_ORDER, MOUTH_LEN};
 use crate::error::VoiceError;
-use crate::weights::{crc32, MAGIC};
+use crate::weights::{check_header, check_length_and_crc, crc32, Reader, MAGIC};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -126,57 +126,16 @@ pub fn file_len(enrolled: bool) -> usize {
     HEADER_LEN + 16 + 4 * (BODY_FLOATS + if enrolled { ENROL_FLOATS } else { 0 }) + 4
 }
 
-struct Floats<'a> {
-    d: &'a [u8],
-    p: usize,
-}
-
-impl Floats<'_> {
-    #[inline(never)]
-    fn fill(&mut self, out: &mut [f32]) -> Result<(), VoiceError> {
-        for o in out.iter_mut() {
-            let v = f32::from_le_bytes([
-                self.d[self.p],
-                self.d[self.p + 1],
-                self.d[self.p + 2],
-                self.d[self.p + 3],
-            ]);
-            self.p += 4;
-            if !v.is_finite() {
-                return Err(VoiceError::WeightsNonFinite);
-            }
-            *o = v;
-        }
-        Ok(())
-    }
-}
-
 impl SpeakerModel {
     /// Parses and validates a v2 file (length, magic, version, shapes, CRC-32, finiteness).
     pub fn parse(d: &[u8]) -> Result<SpeakerModel, VoiceError> {
-        if d.len() < HEADER_LEN {
-            return Err(VoiceError::WeightsTooShort.with_detail(HEADER_LEN as u32, d.len() as u32));
-        }
-        if d[0..4] != MAGIC {
-            return Err(VoiceError::WeightsMagic);
-        }
-        let version = u16_at(d, 4);
-        if version != VERSION {
-            return Err(VoiceError::WeightsVersion.with_detail(VERSION as u32, version as u32));
-        }
+        check_header(d, VERSION)?;
         let want = [CLASSES, D, CONTEXT, HOP, LPC_ORDER, FRAME_LEN];
         if let Some(i) = (0..6).find(|&i| u16_at(d, 6 + 2 * i) as usize != want[i]) {
             return Err(VoiceError::SpeakerShape.with_detail(want[i] as u32, u16_at(d, 6 + 2 * i) as u32));
         }
         let enrolled = u16_at(d, 18) & 1 == 1;
-        let len = file_len(enrolled);
-        if d.len() != len {
-            return Err(VoiceError::WeightsLength.with_detail(len as u32, d.len() as u32));
-        }
-        let stored = u32::from_le_bytes([d[len - 4], d[len - 3], d[len - 2], d[len - 1]]);
-        if crc32(&d[..len - 4]) != stored {
-            return Err(VoiceError::WeightsChecksum);
-        }
+        check_length_and_crc(d, file_len(enrolled))?;
         let mut m = SpeakerModel {
             keys: [[0.0; MOUTH_LEN]; KEY_COUNT],
             label: [0; 16],
@@ -192,30 +151,30 @@ impl SpeakerModel {
             other_means: [[0.0; D]; 3],
             enrol: None,
         };
-        let mut r = Floats { d, p: HEADER_LEN };
-        r.fill(m.keys.as_flattened_mut())?;
+        let mut r = Reader { d, p: HEADER_LEN };
+        r.read_into(m.keys.as_flattened_mut())?;
         m.label.copy_from_slice(&d[r.p..r.p + 16]);
         r.p += 16;
-        r.fill(&mut m.scalars)?;
-        r.fill(&mut m.prior_mean)?;
-        r.fill(&mut m.speech_offset)?;
-        r.fill(&mut m.w)?;
-        r.fill(&mut m.b)?;
-        r.fill(&mut m.bias)?;
-        r.fill(&mut m.chol)?;
-        r.fill(m.shift.as_flattened_mut())?;
-        r.fill(m.si_means.as_flattened_mut())?;
-        r.fill(m.other_means.as_flattened_mut())?;
+        r.read_into(&mut m.scalars)?;
+        r.read_into(&mut m.prior_mean)?;
+        r.read_into(&mut m.speech_offset)?;
+        r.read_into(&mut m.w)?;
+        r.read_into(&mut m.b)?;
+        r.read_into(&mut m.bias)?;
+        r.read_into(&mut m.chol)?;
+        r.read_into(m.shift.as_flattened_mut())?;
+        r.read_into(m.si_means.as_flattened_mut())?;
+        r.read_into(m.other_means.as_flattened_mut())?;
         if enrolled {
             let mut e = SpeakerEnrol {
                 means: [[0.0; D]; 5],
                 mean: [0.0; D],
                 frames: 0.0,
             };
-            r.fill(e.means.as_flattened_mut())?;
-            r.fill(&mut e.mean)?;
+            r.read_into(e.means.as_flattened_mut())?;
+            r.read_into(&mut e.mean)?;
             let mut f = [0.0f32];
-            r.fill(&mut f)?;
+            r.read_into(&mut f)?;
             e.frames = f[0];
             m.enrol = Some(e);
         }

@@ -62,15 +62,43 @@ pub fn crc32(data: &[u8]) -> u32 {
     crc ^ 0xFFFF_FFFF
 }
 
-struct Reader<'a> {
-    d: &'a [u8],
-    p: usize,
+/// Reads little-endian f32s at a cursor (shared with the speaker model's format).
+pub(crate) struct Reader<'a> {
+    pub(crate) d: &'a [u8],
+    pub(crate) p: usize,
+}
+
+/// The checks every VOXW version starts with: header length, magic, then `version`.
+pub(crate) fn check_header(d: &[u8], version: u16) -> Result<(), VoiceError> {
+    if d.len() < HEADER_LEN {
+        return Err(VoiceError::WeightsTooShort.with_detail(HEADER_LEN as u32, d.len() as u32));
+    }
+    if d[0..4] != MAGIC {
+        return Err(VoiceError::WeightsMagic);
+    }
+    let got = u16_at(d, 4);
+    if got != version {
+        return Err(VoiceError::WeightsVersion.with_detail(version as u32, got as u32));
+    }
+    Ok(())
+}
+
+/// The checks every VOXW version ends with: exact length `len` and the CRC-32 trailer.
+pub(crate) fn check_length_and_crc(d: &[u8], len: usize) -> Result<(), VoiceError> {
+    if d.len() != len {
+        return Err(VoiceError::WeightsLength.with_detail(len as u32, d.len() as u32));
+    }
+    let stored = u32::from_le_bytes([d[len - 4], d[len - 3], d[len - 2], d[len - 1]]);
+    if crc32(&d[..len - 4]) != stored {
+        return Err(VoiceError::WeightsChecksum);
+    }
+    Ok(())
 }
 
 impl Reader<'_> {
     /// Fills `out` with little-endian f32s; the caller has checked the total length.
     #[inline(never)]
-    fn read_into(&mut self, out: &mut [f32]) -> Result<(), VoiceError> {
+    pub(crate) fn read_into(&mut self, out: &mut [f32]) -> Result<(), VoiceError> {
         for o in out.iter_mut() {
             let b = [
                 self.d[self.p],
@@ -153,16 +181,7 @@ impl Bank {
     /// Parses and validates a weights file. Checks, in order: length of the header, magic,
     /// version, shapes, count, total length, CRC-32, finiteness of every float.
     pub fn parse(d: &[u8]) -> Result<Bank, VoiceError> {
-        if d.len() < HEADER_LEN {
-            return Err(VoiceError::WeightsTooShort.with_detail(HEADER_LEN as u32, d.len() as u32));
-        }
-        if d[0..4] != MAGIC {
-            return Err(VoiceError::WeightsMagic);
-        }
-        let version = u16_at(d, 4);
-        if version != VERSION {
-            return Err(VoiceError::WeightsVersion.with_detail(VERSION as u32, version as u32));
-        }
+        check_header(d, VERSION)?;
         let count = u16_at(d, 6) as usize;
         let shape = [
             u16_at(d, 8),
@@ -186,14 +205,7 @@ impl Bank {
         if count == 0 || count > 255 {
             return Err(VoiceError::WeightsCount.with_detail(255, count as u32));
         }
-        let len = file_len(count);
-        if d.len() != len {
-            return Err(VoiceError::WeightsLength.with_detail(len as u32, d.len() as u32));
-        }
-        let stored = u32::from_le_bytes([d[len - 4], d[len - 3], d[len - 2], d[len - 1]]);
-        if crc32(&d[..len - 4]) != stored {
-            return Err(VoiceError::WeightsChecksum);
-        }
+        check_length_and_crc(d, file_len(count))?;
         let mut r = Reader { d, p: HEADER_LEN };
         let mut keys = [[0.0f32; NO]; KEY_COUNT];
         r.read_into(keys.as_flattened_mut())?;
