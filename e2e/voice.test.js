@@ -87,14 +87,26 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   await A.page.getByRole('menuitem', { name: 'Voice setup' }).click();
   // Like a user who starts when ready: during the long silence before "a" (the recording loops;
   // only the silence around the loop's end lasts over 2 s), not in the middle of a vowel.
-  await waitForOwnSilence(A.page, 2500);
-  await A.page.getByRole('button', { name: 'Record all five in one take' }).click();
-  // Done once the five sustained vowels (~2 s each) have been heard: after most of a pass has been
-  // recorded, the first silence longer than the 0.7 s between the vowels is the end of "o".
-  await A.page.waitForFunction(() => Number(document.querySelector('.voice-take-status')?.textContent.match(/(\d+) voiced frames/)?.[1] ?? 0) >= 150, null, { timeout: 40000, polling: 100 });
-  await waitForOwnSilence(A.page, 1500);
-  await A.page.getByRole('button', { name: 'Done' }).click();
-  const label = await waitForState(A.page, () => window.cyberspace.state().audio.voiceLabel !== 'generic' && window.cyberspace.state().audio.voiceLabel, { timeoutMs: 20000 });
+  // A user whose take is refused (the dialog says why) records it again: at most three takes.
+  let label = null;
+  for (let take = 1; take <= 3 && !label; take++) {
+    await waitForOwnSilence(A.page, 2500);
+    await A.page.getByRole('button', { name: 'Record all five in one take' }).click();
+    // Done once the five sustained vowels (~2 s each) have been heard: after most of a pass has
+    // been recorded (300 voiced frames of 16 ms), the first silence longer than the 0.7 s
+    // between the vowels is the end of "o".
+    await A.page.waitForFunction(() => Number(document.querySelector('.voice-take-status')?.textContent.match(/(\d+) voiced frames/)?.[1] ?? 0) >= 300, null, { timeout: 40000, polling: 100 });
+    await waitForOwnSilence(A.page, 1500);
+    await A.page.getByRole('button', { name: 'Done' }).click();
+    const outcome = await waitForState(A.page, () => {
+      const s = window.cyberspace.state().audio.voiceLabel;
+      const text = document.querySelector('.voice-take-status')?.textContent ?? '';
+      return (s !== 'generic' && `label:${s}`) || (text.startsWith('Enrolment failed') && `failed:${text}`);
+    }, { timeoutMs: 20000 });
+    if (outcome.startsWith('label:')) label = outcome.slice(6);
+    else t.diagnostic(`take ${take} refused: ${outcome.slice(7)}`);
+  }
+  assert.ok(label, 'A enrolled within three takes');
   t.diagnostic(`A enrolled as ${label}`);
   await screenshot(A.page, '21-alice-enrolled');
   await A.page.getByRole('button', { name: 'Close' }).click();

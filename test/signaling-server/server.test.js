@@ -37,10 +37,10 @@ async function calmPair(server) {
 async function assertPairHealthy(a, b) {
   const before = b.states().length;
   a.send({ type: MsgType.STATE, payload: encodeState({ position: [3, 0, 4], heading: 1 }) });
-  await b.waitFor(() => b.states().length > before, 2000, 'relayed state');
-  const s = b.states().at(-1);
-  assert.equal(s.senderId, a.welcome.selfId);
-  assert.deepEqual(s.position, [3, 0, 4]);
+  // Wait for A's own state: a flooder's last relayed states may still arrive around it (issue 17 §5).
+  const fromA = () => b.states().slice(before).find((x) => x.senderId === a.welcome.selfId);
+  await b.waitFor(() => fromA(), 2000, 'relayed state');
+  assert.deepEqual(fromA().position, [3, 0, 4]);
 }
 
 test('join: welcome snapshot, peer joined/left, ids assigned by the server', async () => {

@@ -2,6 +2,7 @@
  * The voice menu of the room page: voice enrolment (the paper's five vowels, vowel by vowel or in
  * one take) and the live scope. Plain DOM around the panels of web/audio/.
  */
+import { ENROL_VOWELS } from '../audio/voice-constants.js';
 import { el } from './dom.js';
 import { EnrolmentPanel, saveProfile } from '../audio/enrolment-panel.js';
 import { ScopePanel } from '../audio/scope-panel.js';
@@ -54,13 +55,15 @@ export function createVoiceSetup({ root, capture, mouthModel, onEnrolled = () =>
     done.addEventListener('click', async () => {
       done.disabled = true;
       c.removeEventListener('enrolprogress', onProgress);
-      status.textContent = 'Choosing the closest stored voice…';
+      status.textContent = 'Learning your vowels…';
       try {
         const { result, profile } = await c.enrollFinish();
-        status.textContent = `Chosen voice: ${result.label}.`;
+        status.textContent = result.model === 'speaker' ? 'Your five vowels are learnt.' : `Chosen voice: ${result.label}.`;
         enrolled(result, profile);
       } catch (err) {
-        status.textContent = `Enrolment failed: ${err.message}. Record again, a little louder and longer.`;
+        // The speaker model names the vowel that sounded like another (ERR_ENROL_CONFUSED).
+        const which = err.errorName === 'ERR_ENROL_CONFUSED' && err.detail ? ` Your "${ENROL_VOWELS[err.detail.expected]}" sounded like your "${ENROL_VOWELS[err.detail.got]}".` : '';
+        status.textContent = `Enrolment failed: ${err.message}.${which} Record again, a little louder and longer.`;
         start.disabled = false;
       }
     });
