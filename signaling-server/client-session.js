@@ -35,8 +35,10 @@ export class ClientSession {
    * @param {(profileId: string, proof: string) => boolean} [opts.profileProofMatches] whether a
    *   JOIN's profileProof lets it wear profileId (the profile store's joinProofMatches); none: every
    *   JOIN with a profile is refused
+   * @param {() => number} [opts.now=performance.now] clock in ms of the rate limits and of interest
+   *   management (injectable for tests)
    */
-  constructor({ ws, id, limits, rooms, stats, log, admission = null, address = '?', profileProofMatches = () => false }) {
+  constructor({ ws, id, limits, rooms, stats, log, admission = null, address = '?', profileProofMatches = () => false, now = () => performance.now() }) {
     this.ws = ws;
     this.id = id;
     this.limits = limits;
@@ -46,6 +48,7 @@ export class ClientSession {
     this.admission = admission;
     this.address = address;
     this.profileProofMatches = profileProofMatches;
+    this.now = now;
     /** @type {import('./room.js').Room|null} */
     this.room = null;
     this.name = '';
@@ -61,9 +64,9 @@ export class ClientSession {
     this.control = [];
     /** Messages a backlogged recipient may skip (state, mouth, audio). @type {Uint8Array[]} */
     this.stream = [];
-    this.bucket = new TokenBucket(limits.maxMessagesPerSecond, limits.messageBurst);
+    this.bucket = new TokenBucket(limits.maxMessagesPerSecond, limits.messageBurst, now);
     /** Expressions are relayed to the whole room: their own, lower rate. */
-    this.expressionBucket = new TokenBucket(limits.maxExpressionsPerSecond, limits.expressionBurst);
+    this.expressionBucket = new TokenBucket(limits.maxExpressionsPerSecond, limits.expressionBurst, now);
     this.closed = false;
     /** A JOIN is waiting for the cluster's answer (rooms.bridge.roomSettings); `waiting` holds what came after it. */
     this.joining = false;
@@ -194,7 +197,7 @@ export class ClientSession {
         this.checkState(s);
         this.position = s.position;
         this.heading = s.heading;
-        this.room.relay(MsgType.STATE, this, payload, performance.now());
+        this.room.relay(MsgType.STATE, this, payload, this.now());
         return;
       }
       case MsgType.EXPRESSION: {
@@ -203,12 +206,12 @@ export class ClientSession {
         }
         const e = decodeExpression(payload); // at most MAX_EXPRESSION_AUS, each once
         this.expression = e;
-        this.room.relay(MsgType.EXPRESSION, this, payload, performance.now());
+        this.room.relay(MsgType.EXPRESSION, this, payload, this.now());
         return;
       }
       case MsgType.MOUTH:
         decodeMouth(payload);
-        this.room.relay(MsgType.MOUTH, this, payload, performance.now());
+        this.room.relay(MsgType.MOUTH, this, payload, this.now());
         return;
       case MsgType.AUDIO:
         decodeAudio(payload);
@@ -217,7 +220,7 @@ export class ClientSession {
           this.stats.audioDroppedByTest++;
           return;
         }
-        this.room.relay(MsgType.AUDIO, this, payload, performance.now());
+        this.room.relay(MsgType.AUDIO, this, payload, this.now());
         return;
       default:
         throw new ProtocolError('ERR_UNKNOWN_TYPE', `type 0x${type.toString(16)}`);

@@ -50,6 +50,9 @@ export function originAllowed(origin, host, allowed, siblings = null) {
  *   $CYBERSPACE_NATS_USER / $CYBERSPACE_NATS_PASSWORD or $CYBERSPACE_NATS_TOKEN, config.js natsAuthFromEnv)
  * @param {string[]} [opts.clusterUrls] WebSocket URLs of every relay, served at /cluster.json so that
  *   browsers can move to another relay when theirs is gone (default $CYBERSPACE_CLUSTER_URLS, comma-separated)
+ * @param {() => number} [opts.now=performance.now] clock in ms of the rate limits (messages, connections,
+ *   passcode tries) and of interest management's reduced rates (injectable for tests); the timers
+ *   (bundling, pings, join timeout, resume grace) run on real time
  * @returns {Promise<{port:number, url:string, close:() => Promise<void>, rooms:RoomRegistry, stats:object, limits:object}>}
  */
 export async function createServer({
@@ -57,6 +60,7 @@ export async function createServer({
   profileDbPath = process.env.CYBERSPACE_DB ?? path.join(ROOT, 'var/profiles.sqlite'), profileLimits = {},
   nats = process.env.CYBERSPACE_NATS || null, natsAuth = natsAuthFromEnv(process.env),
   clusterUrls = (process.env.CYBERSPACE_CLUSTER_URLS ?? '').split(',').filter(Boolean),
+  now = () => performance.now(),
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
   const rooms = new RoomRegistry(lim.nearRadiusM);
@@ -122,7 +126,7 @@ export async function createServer({
 
   // Pages served by the other relays of the cluster may connect here when their relay is gone.
   const siblingOrigins = relayOrigins.length ? relayOrigins.map((o) => o.replace(/^ws/, 'http')) : null;
-  const admission = new Admission(lim);
+  const admission = new Admission(lim, { now });
   httpServer.on('connection', (socket) => {
     if (!admission.admitSocket(socket)) stats.refusedSockets++;
   });
@@ -156,7 +160,7 @@ export async function createServer({
 
   wss.on('connection', (ws, req) => {
     const session = new ClientSession({
-      ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: clientAddress(req, lim.trustedProxies),
+      ws, id: nextId++, limits: lim, rooms, stats, log, admission, address: clientAddress(req, lim.trustedProxies), now,
       profileProofMatches: (profileId, proof) => api.store.joinProofMatches(profileId, proof),
     });
     if (sessions.size >= lim.maxConnections) {

@@ -4,6 +4,7 @@ import WebSocket from 'ws';
 import { createServer } from '../../signaling-server/server.js';
 import { MsgType, ErrorCode, encodeJoin, encodeState } from '../../protocol/wire.js';
 import { WireClient, clientFor } from '../helpers/wire-client.js';
+import { waitUntil } from '../helpers/wait.js';
 
 async function withServer(limits, fn) {
   const server = await createServer({ port: 0, host: '127.0.0.1', limits, log: () => {} });
@@ -20,7 +21,7 @@ test('a connection lost without a close frame resumes its seat: same id, no leav
     const wa = await a.join('seat', 'A', { position: [1, 0, 2], heading: 0 }, { emotion: 1, intensity: 1 });
     assert.ok(wa.resumeToken.length >= 16);
     a.ws._socket.destroy(); // the network drops: no close frame
-    await new Promise((r) => setTimeout(r, 200));
+    await waitUntil(() => server.rooms.held.size === 1, { what: 'the server holding the lost seat' });
     const a2 = await clientFor(server);
     a2.send({ type: MsgType.JOIN, payload: joinPayload('seat', 'A', { position: [4, 0, 4], resumeToken: wa.resumeToken }) });
     const w2 = await a2.waitFor(() => a2.welcome, 2000, 'WELCOME');
@@ -33,17 +34,20 @@ test('a connection lost without a close frame resumes its seat: same id, no leav
 });
 
 test('an unclaimed seat is released after the grace period; a clean close leaves at once', async () => {
-  await withServer({ resumeGraceMs: 300 }, async (server) => {
+  await withServer({ resumeGraceMs: 1000 }, async (server) => {
     const watcher = await clientFor(server);
     await watcher.join('seat', 'W');
     const a = await clientFor(server);
     const wa = await a.join('seat', 'A');
     a.ws._socket.destroy();
-    await new Promise((r) => setTimeout(r, 100));
-    assert.equal(watcher.left().length, 0, 'still held');
-    await watcher.waitFor(() => watcher.left().includes(wa.selfId), 2000, 'PEER_LEFT after grace');
+    await waitUntil(() => server.rooms.held.size === 1, { what: 'the server holding the lost seat' });
+    // B joins while the seat is held: the watcher's PEER_JOINED for B comes behind any PEER_LEFT
+    // for A on its ordered control queue, so once it is there, A's leave has not been sent.
     const b = await clientFor(server);
     const wb = await b.join('seat', 'B');
+    await watcher.waitFor(() => watcher.joined().some((u) => u.id === wb.selfId), 2000, 'PEER_JOINED of B');
+    assert.equal(watcher.left().length, 0, 'still held');
+    await watcher.waitFor(() => watcher.left().includes(wa.selfId), 3000, 'PEER_LEFT after grace');
     const t0 = Date.now();
     await b.close();
     await watcher.waitFor(() => watcher.left().includes(wb.selfId), 1000, 'PEER_LEFT at once');
@@ -73,8 +77,8 @@ test('private rooms: the first member sets the passcode; a wrong one gets ERR_PA
     friend.send({ type: MsgType.JOIN, payload: joinPayload('secret', 'Friend', { passcode: 'open sesame' }) });
     const wf = await friend.waitFor(() => friend.welcome, 2000, 'friend WELCOME');
     assert.equal(wf.users.length, 2);
-    await owner.waitFor(() => owner.joined().length === 1, 2000, 'the friend arriving');
-    await new Promise((r) => setTimeout(r, 60));
+    // PEER_JOINED of a refused one would have come before the friend's on the ordered control queue.
+    await owner.waitFor(() => owner.joined().some((u) => u.id === wf.selfId), 2000, 'the friend arriving');
     assert.deepEqual(owner.joined().map((u) => u.name), ['Friend'], 'the owner saw only the friend arrive');
   });
 });
@@ -129,7 +133,7 @@ test('per-address limits: concurrent connections and connection rate get HTTP 42
     for (let i = 0; i < 3; i++) open.push(await new WireClient(`ws://127.0.0.1:${server.port}/ws`).open());
     assert.equal(await upgrade(server.port, {}), 429);
     await open[0].close();
-    await new Promise((r) => setTimeout(r, 50));
+    await waitUntil(() => server.admission.webSocketsTotal === 2, { what: 'the server seeing the closed connection gone' });
     assert.equal(await upgrade(server.port, {}), 'open');
   });
   await withServer({ maxConnectsPerMinute: 5 }, async (server) => {

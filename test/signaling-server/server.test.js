@@ -3,10 +3,17 @@ import assert from 'node:assert/strict';
 import { createServer } from '../../signaling-server/server.js';
 import { MsgType, PROTOCOL_VERSION, ErrorCode, MOUTH_BYTES, encodeState, encodeExpression, encodeJoin, encodeFrame, encodeMessage, encodeMouth, decodeRelayed, decodeExpression } from '../../protocol/wire.js';
 import { clientFor } from '../helpers/wire-client.js';
+import { waitUntil } from '../helpers/wait.js';
 
-async function withServer(limits, fn) {
+/**
+ * Runs fn against a fresh server.
+ * @param {object} limits overrides of DEFAULT_LIMITS
+ * @param {(server: object, logs: string[]) => Promise<void>} fn
+ * @param {{now?: () => number}} [o] the server's clock of rate limits and interest management
+ */
+async function withServer(limits, fn, { now } = {}) {
   const logs = [];
-  const server = await createServer({ port: 0, host: '127.0.0.1', limits, log: (m) => logs.push(m) });
+  const server = await createServer({ port: 0, host: '127.0.0.1', limits, log: (m) => logs.push(m), now });
   try {
     await fn(server, logs);
   } finally {
@@ -61,8 +68,8 @@ test('join: welcome snapshot, peer joined/left, ids assigned by the server', asy
     await b.close();
     await a.waitFor(() => a.left().includes(wb.selfId), 2000, 'PEER_LEFT');
     await a.close();
-    await new Promise((r) => setTimeout(r, 30));
-    assert.equal(server.rooms.rooms.size, 0, 'empty rooms are dropped');
+    // The client's close resolves on its side; the server drops the room when it sees the close.
+    await waitUntil(() => server.rooms.rooms.size === 0, { what: 'the empty room to be dropped' });
   });
 });
 
@@ -176,12 +183,14 @@ test('bundling: many senders reach a recipient in few frames', async () => {
       senders.push(s);
     }
     const framesBefore = server.stats.framesOut;
+    const inBefore = server.stats.messagesIn;
     for (let k = 0; k < 5; k++) {
       for (const s of senders) s.send({ type: MsgType.STATE, payload: encodeState({ position: [k, 0, 0], heading: 0 }) });
-      await new Promise((res) => setTimeout(res, 5));
+      // Round by round: the next round goes once the server has taken this one.
+      await waitUntil(() => server.stats.messagesIn >= inBefore + 8 * (k + 1), { everyMs: 1, what: `round ${k + 1} of 5 taken by the server` });
     }
     await r.waitFor(() => r.states().length >= 40, 3000, '40 relayed states');
-    // 40 states to R (plus 40*7 among the senders) in ~25 ms: one frame per recipient per 20 ms.
+    // 40 states to R (plus 40*7 among the senders) within a few ms: one frame per recipient per 20 ms.
     const frames = server.stats.framesOut - framesBefore;
     assert.ok(frames <= 9 * 4, `expected <= 36 frames for 9 recipients over ~2-3 intervals, got ${frames}`);
   });
@@ -194,11 +203,16 @@ test('a reader that stops reading is dropped with ERR_SLOW_CLIENT, memory bounde
     await slow.join('calm', 'Slow');
     slow.ws._socket.pause(); // stop reading: the server's send buffer for it grows
     const big = new Uint8Array(1200);
-    const deadline = Date.now() + 8000;
-    while (!server.stats.errors.ERR_SLOW_CLIENT && Date.now() < deadline) {
-      for (let i = 0; i < 20; i++) a.send({ type: MsgType.AUDIO, payload: big });
-      await new Promise((res) => setTimeout(res, 5));
-    }
+    // 20 packets at a time, the next 20 once the server has taken them, until it drops the reader.
+    let taken = server.stats.messagesIn;
+    await waitUntil(() => {
+      if (server.stats.errors.ERR_SLOW_CLIENT) return true;
+      if (server.stats.messagesIn >= taken) {
+        for (let i = 0; i < 20; i++) a.send({ type: MsgType.AUDIO, payload: big });
+        taken += 20;
+      }
+      return false;
+    }, { timeoutMs: 8000, what: 'ERR_SLOW_CLIENT for the reader that stopped reading' });
     assert.equal(server.stats.errors.ERR_SLOW_CLIENT, 1);
     await a.waitFor(() => a.left().includes(slow.welcome.selfId), 3000, 'PEER_LEFT of the slow client');
     await assertPairHealthy(b, a);
@@ -206,6 +220,8 @@ test('a reader that stops reading is dropped with ERR_SLOW_CLIENT, memory bounde
 });
 
 test('interest management: full rate near, reduced far, positions only for the far crowd, audio within hearing', async () => {
+  // The server's clock is driven here: the reduced rates count in it, not in wall-clock time.
+  const clock = { ms: 0 };
   await withServer({ nearRadiusM: 15, hearingRadiusM: 25, viewRangeM: 60, farStateIntervalMs: 200, crowdStateIntervalMs: 1000, farMouthDivisor: 3 }, async (server) => {
     const speaker = await clientFor(server);
     await speaker.join('crowd', 'Speaker', { position: [0, 0, 0], heading: 0 });
@@ -214,42 +230,55 @@ test('interest management: full rate near, reduced far, positions only for the f
     const hearing = await at('Hearing', 20);
     const far = await at('Far', 40);
     const crowd = await at('Crowd', 100);
-    const sends = 30; // 30 states, 30 mouths and 30 audio packets over ~600 ms
+    const sends = 30; // 30 states, 30 mouths and 30 audio packets, one of each every 20 ms: 0..580 ms
+    const speakerId = speaker.welcome.selfId;
     for (let i = 0; i < sends; i++) {
+      clock.ms = i * 20;
+      const taken = server.stats.messagesIn + 3;
       speaker.send(
         { type: MsgType.STATE, payload: encodeState({ position: [0, 0, i * 0.01], heading: 0 }) },
         { type: MsgType.MOUTH, payload: new Uint8Array(MOUTH_BYTES) },
         { type: MsgType.AUDIO, payload: new Uint8Array(60) },
       );
-      await new Promise((r) => setTimeout(r, 20));
+      // The server reads the clock when it takes the frame: it must have taken it before the clock moves on.
+      await waitUntil(() => server.stats.messagesIn >= taken, { everyMs: 1, what: `frame ${i + 1} of ${sends} taken by the server` });
     }
-    await near.waitFor(() => near.states().filter((s) => s.senderId === speaker.welcome.selfId).length === sends, 3000, 'all states near');
-    await new Promise((r) => setTimeout(r, 100));
-    const count = (c, type) => c.ofType(type).filter((m) => decodeRelayed(m.payload).senderId === speaker.welcome.selfId).length;
+    // A last state at 1600 ms goes to everyone (a crowd-rate state), behind everything sent before
+    // it in each recipient's ordered stream: once it has arrived, nothing else from above will.
+    clock.ms = 1600;
+    const last = (c) => c.states().some((s) => s.senderId === speakerId && s.heading === 1);
+    speaker.send({ type: MsgType.STATE, payload: encodeState({ position: [0, 0, 0.3], heading: 1 }) });
+    for (const [c, where] of [[near, 'near'], [hearing, 'hearing'], [far, 'far'], [crowd, 'crowd']]) {
+      await c.waitFor(() => last(c), 3000, `the last state at ${where}`);
+    }
+    const count = (c, type) => c.ofType(type).filter((m) => decodeRelayed(m.payload).senderId === speakerId).length - (type === MsgType.STATE ? 1 : 0);
+    assert.equal(count(near, MsgType.STATE), sends, 'near: every state');
     assert.equal(count(near, MsgType.MOUTH), sends);
     assert.equal(count(near, MsgType.AUDIO), sends);
     assert.equal(count(hearing, MsgType.AUDIO), sends, 'audio reaches 20 m (hearing radius 25 m)');
     assert.equal(count(far, MsgType.AUDIO), 0, 'no audio beyond the hearing radius');
-    const farStates = count(far, MsgType.STATE);
-    assert.ok(farStates >= 2 && farStates <= 5, `far: ${farStates} states in ~600 ms at most every 200 ms`);
+    assert.equal(count(far, MsgType.STATE), 3, 'far: at most one state every 200 ms (at 0, 200 and 400 ms of 0..580)');
     assert.equal(count(far, MsgType.MOUTH), sends / 3, 'far: one mouth frame in three');
-    const crowdStates = count(crowd, MsgType.STATE);
-    assert.ok(crowdStates >= 1 && crowdStates <= 2, `crowd: ${crowdStates} states in ~600 ms at most every 1 s`);
+    assert.equal(count(crowd, MsgType.STATE), 1, 'crowd: at most one state every 1 s (at 0 ms of 0..580)');
     assert.equal(count(crowd, MsgType.MOUTH), 0);
     assert.equal(count(crowd, MsgType.AUDIO), 0);
-  });
+  }, { now: () => clock.ms });
 });
 
 test('test switch testDropAudioFraction drops that share of audio packets, nothing else', async () => {
+  const clock = { ms: 0 };
   await withServer({ testDropAudioFraction: 0.5 }, async (server) => {
     const [a, b] = await calmPair(server);
     for (let i = 0; i < 200; i++) {
       a.send({ type: MsgType.AUDIO, payload: new Uint8Array(40) });
-      if (i % 50 === 49) await new Promise((r) => setTimeout(r, 30));
+      if (i % 50 === 49) clock.ms += 30; // 30 ms pass for the rate limit between bursts of 50
     }
-    await new Promise((r) => setTimeout(r, 150));
+    // A state after the audio, in the same ordered stream to B: once it is there, all the audio is.
+    const before = b.states().length;
+    a.send({ type: MsgType.STATE, payload: encodeState({ position: [1, 0, 1], heading: 0 }) });
+    await b.waitFor(() => b.states().slice(before).some((s) => s.senderId === a.welcome.selfId), 3000, 'the state sent after the audio');
     const got = b.ofType(MsgType.AUDIO).length;
     assert.equal(got + server.stats.audioDroppedByTest, 200);
     assert.ok(got > 60 && got < 140, `about half of 200 delivered: ${got}`);
-  });
+  }, { now: () => clock.ms });
 });
