@@ -11,9 +11,19 @@ fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../test/face/fixtures").join(name)
 }
 
+/// How the committed face fixtures are made again (after a deliberate change to the face model or
+/// the rules); a missing one is a failure, never a reason to skip.
+const REGENERATE: &str = "they are committed in test/face/fixtures/; `bash scripts/face/regenerate.sh` writes them all again \
+     (rig inputs: `node scripts/face/write-rig-fixtures.js`; native fields: \
+     `cd wasm-dsp && FACE_UPDATE_FIXTURES=1 cargo test --release -p face --test standard_face`)";
+
+fn read_fixture(name: &str) -> Vec<u8> {
+    let path = fixture(name);
+    std::fs::read(&path).unwrap_or_else(|e| panic!("fixture {} missing or unreadable ({e}): {REGENERATE}", path.display()))
+}
+
 fn load(name: &str) -> RigInput {
-    let bytes = std::fs::read(fixture(name)).expect("fixture missing: run node scripts/face/write-rig-fixtures.js");
-    parse(&bytes).expect("fixture parses")
+    parse(&read_fixture(name)).expect("fixture parses")
 }
 
 fn field(rig: &Rig, c: usize) -> Vec<Vec3> {
@@ -23,11 +33,7 @@ fn field(rig: &Rig, c: usize) -> Vec<Vec3> {
 }
 
 fn inputs() -> Vec<(&'static str, RigInput)> {
-    let mut v = vec![("mouth", load("mouth-rig.bin"))];
-    if fixture("au-rig.bin").exists() {
-        v.push(("au", load("au-rig.bin")));
-    }
-    v
+    vec![("mouth", load("mouth-rig.bin")), ("au", load("au-rig.bin"))]
 }
 
 #[test]
@@ -148,7 +154,7 @@ fn personal_face_scales_displacements_by_face_size() {
 fn blob_round_trips_and_rejects_bad_input() {
     let input = load("mouth-rig.bin");
     let bytes = encode(&input);
-    assert_eq!(std::fs::read(fixture("mouth-rig.bin")).unwrap(), bytes, "encode(parse(x)) == x");
+    assert_eq!(read_fixture("mouth-rig.bin"), bytes, "encode(parse(x)) == x");
     let mut bad = bytes.clone();
     bad[0] = b'X';
     assert!(matches!(parse(&bad), Err(FaceError::BlobMagic { .. })));
@@ -165,19 +171,20 @@ fn blob_round_trips_and_rejects_bad_input() {
     assert_eq!(FaceError::BlobMagic { got: 0 }.to_string(), "rig blob must start with FRIG, got 0x00000000");
 }
 
-/// Native reference for the wasm build. The committed file is compared bit for bit unless
-/// FACE_UPDATE_FIXTURES=1, which rewrites it (after a deliberate change to the rules).
+/// Native reference for the wasm build. The committed file is compared (within 1e-5 mm) unless
+/// FACE_UPDATE_FIXTURES=1, which rewrites it (after a deliberate change to the rules). A missing
+/// file fails: writing it here would compare the build with itself (issue 17 section 5).
 #[test]
 fn native_reference_fields() {
     for (name, input) in inputs() {
         let rig = Rig::new(input).unwrap();
         let bytes: Vec<u8> = rig.fields().iter().flat_map(|x| x.to_le_bytes()).collect();
-        let path = fixture(&format!("{name}-fields.native.bin"));
-        if std::env::var("FACE_UPDATE_FIXTURES").is_ok() || !path.exists() {
-            std::fs::write(&path, &bytes).unwrap();
+        let file = format!("{name}-fields.native.bin");
+        if std::env::var("FACE_UPDATE_FIXTURES").is_ok() {
+            std::fs::write(fixture(&file), &bytes).unwrap();
             continue;
         }
-        let old = std::fs::read(&path).unwrap();
+        let old = read_fixture(&file);
         assert_eq!(old.len(), bytes.len(), "{name}: field size changed; rerun with FACE_UPDATE_FIXTURES=1");
         let a: Vec<f32> = old.chunks(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
         let b: Vec<f32> = bytes.chunks(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
