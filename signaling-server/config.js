@@ -10,7 +10,7 @@
  * @module signaling-server/config
  */
 import { DEFAULT_LIMITS } from '../protocol/wire.js';
-import { DEFAULT_PROFILE_LIMITS } from '../web/fit/profile-format.js';
+import { DEFAULT_PROFILE_LIMITS } from '../protocol/profile-format.js';
 
 /**
  * Overrides of `defaults` from a JSON object, each checked against the default's kind: a

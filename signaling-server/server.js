@@ -44,7 +44,7 @@ export function originAllowed(origin, host, allowed, siblings = null) {
  * @param {Partial<typeof DEFAULT_LIMITS>} [opts.limits] overrides of DEFAULT_LIMITS
  * @param {(msg: string) => void} [opts.log=console.log]
  * @param {string} [opts.profileDbPath] SQLite file of the profile store (default $CYBERSPACE_DB or var/profiles.sqlite)
- * @param {object} [opts.profileLimits] overrides of DEFAULT_PROFILE_LIMITS (web/fit/profile-format.js)
+ * @param {object} [opts.profileLimits] overrides of DEFAULT_PROFILE_LIMITS (protocol/profile-format.js)
  * @param {string} [opts.nats] NATS server URL: join a cluster of relays (default $CYBERSPACE_NATS; none = one process)
  * @param {{user?:string, pass?:string, token?:string}} [opts.natsAuth] NATS credentials (default from
  *   $CYBERSPACE_NATS_USER / $CYBERSPACE_NATS_PASSWORD or $CYBERSPACE_NATS_TOKEN, config.js natsAuthFromEnv)

@@ -122,7 +122,7 @@ async function benchStore(dbFile, bytes, faceText) {
   }
   console.log(`store alone: insert ${fmt(ins)}; read face + texture ${fmt(read)}`);
   const { checkImage } = await import('../../signaling-server/profiles/image-check.js');
-  const { validateFace } = await import('../../web/fit/profile-format.js');
+  const { validateFace } = await import('../../protocol/profile-format.js');
   const face = JSON.parse(faceText);
   const img = [];
   const val = [];

@@ -14,8 +14,8 @@
 import { analyse } from '../../tools/lipsync/speaker-model.js';
 import { segmentEnrolment } from '../../tools/lipsync/speaker-enrol.js';
 import { createCore, loadKeyShapes, loadMouthIndex } from '../../tools/lipsync/analysis.js';
-import { ENROLLED_MEAN_WEIGHT, FINETUNE_STEPS_DEFAULT, VOWELS } from '../../web/audio/voice-constants.js';
-import { bilabialSpans, frameLabelsFromPhones } from './mbrola.js';
+import { ENROLLED_MEAN_WEIGHT, FINETUNE_STEPS_DEFAULT, VOWELS } from '../../protocol/voice-constants.js';
+import { SCORE_OUTPUTS, emptyScore, scoreItem } from './mbrola.js';
 
 /** Inner-lip gap (mm) at or under which a mouth counts as nearly closed: under half the smallest vowel's (i, u: 4 mm). */
 export const NEAR_CLOSED_MM = 1.5;
@@ -78,32 +78,21 @@ export const SYSTEMS = Object.freeze([
 ]);
 
 /**
- * Scores one system's frames on one item.
+ * Our bilabial rule: a frame shows the lips closed when `vowel` is closed or the inner lips are at
+ * most {@link NEAR_CLOSED_MM} apart.
+ * @param {ReturnType<typeof loadMouthIndex>} [ix]
+ */
+export function nearClosed(ix = loadMouthIndex()) {
+  return (f) => f.vowel === 'closed' || Math.abs(f.mouth[ix.lower_inner_y] - f.mouth[ix.upper_inner_y]) <= NEAR_CLOSED_MM;
+}
+
+/**
+ * Scores one system's frames on one item (mbrola.js `scoreItem` with {@link nearClosed}).
  * @param {{t:number, vowel:string, mouth:ArrayLike<number>}[]} frames
  * @param {{phones:object[], rateHz:number}} it
  */
 export function scoreFrames(frames, it, ix = loadMouthIndex()) {
-  const labels = frameLabelsFromPhones(it.phones, frames.map((f) => f.t), it.rateHz);
-  const conf = Object.fromEntries(V5.map((t) => [t, Object.fromEntries(VOWELS.map((p) => [p, 0]))]));
-  const s = { ok: 0, n: 0, closedOk: 0, closedN: 0, conf, labOk: 0, labN: 0 };
-  frames.forEach((f, i) => {
-    const l = labels[i];
-    if (!l) return;
-    if (l === 'closed') { s.closedN++; s.closedOk += f.vowel === 'closed'; return; }
-    s.n++;
-    s.ok += f.vowel === l;
-    conf[l][f.vowel]++;
-  });
-  const near = (f) => f.vowel === 'closed' || Math.abs(f.mouth[ix.lower_inner_y] - f.mouth[ix.upper_inner_y]) <= NEAR_CLOSED_MM;
-  for (const b of bilabialSpans(it.phones)) {
-    const a = b.start / it.rateHz;
-    const e = b.end / it.rateHz;
-    const inside = frames.filter((f) => f.t >= a && f.t < e);
-    if (!inside.length) continue;
-    s.labN++;
-    s.labOk += inside.some(near);
-  }
-  return s;
+  return scoreItem(frames, it, { closed: nearClosed(ix) });
 }
 
 /**
@@ -113,7 +102,7 @@ export function scoreFrames(frames, it, ix = loadMouthIndex()) {
  */
 export function evaluateMbrola(items) {
   const keys = loadKeyShapes();
-  const total = Object.fromEntries(SYSTEMS.map((s) => [s.key, { ok: 0, n: 0, closedOk: 0, closedN: 0, labOk: 0, labN: 0, conf: Object.fromEntries(V5.map((t) => [t, Object.fromEntries(VOWELS.map((p) => [p, 0]))])) }]));
+  const total = Object.fromEntries(SYSTEMS.map((s) => [s.key, emptyScore()]));
   const perVoice = [];
   const enrolErrors = [];
   for (const it of items) {
@@ -130,7 +119,7 @@ export function evaluateMbrola(items) {
       row[sys.key] = s;
       const t = total[sys.key];
       for (const f of ['ok', 'n', 'closedOk', 'closedN', 'labOk', 'labN']) t[f] += s[f];
-      for (const a of V5) for (const b of VOWELS) t.conf[a][b] += s.conf[a][b];
+      for (const a of V5) for (const b of SCORE_OUTPUTS) t.conf[a][b] += s.conf[a][b];
     }
     perVoice.push(row);
   }

@@ -9,14 +9,14 @@
  * between vowels, 30 ms clear of them, is labelled closed; the rest (onsets, offsets) is not scored.
  * First the MBROLA voices (bench/voice/eval-mbrola.js: exact phone labels; evaluation half, then
  * the development half), then the older corpora below for every condition.
- * Options: --finetune N (default FINETUNE_STEPS_DEFAULT of web/audio/voice-constants.js), --quick (fewer Peterson & Barney speakers), --hop 256|512 (paper network), --no-mbrola.
+ * Options: --finetune N (default FINETUNE_STEPS_DEFAULT of protocol/voice-constants.js), --quick (fewer Peterson & Barney speakers), --hop 256|512 (paper network), --no-mbrola.
  * @module bench/voice/eval
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createCore, enrollFromWav } from '../../tools/lipsync/analysis.js';
-import { ENROLLED_MEAN_WEIGHT, FINETUNE_STEPS_DEFAULT, VOWELS } from '../../web/audio/voice-constants.js';
+import { ENROLLED_MEAN_WEIGHT, FINETUNE_STEPS_DEFAULT, VOWELS } from '../../protocol/voice-constants.js';
 import { KLETTRES_VOICES, REAL_DEV_VOICES, REAL_VOICES, asterisk, asteriskHeldOut, asteriskSplit, asteriskWords, espeak, klettresHeldOut, klettresLetters, peterson } from './corpora.js';
 import { mulberry32 } from './formant-synth.js';
 import { evaluateMbrola, mbrolaMarkdown } from './eval-mbrola.js';

@@ -536,6 +536,46 @@ export function bilabialSpans(phones) {
   return phones.filter((p) => p.cls === 'lab').map(({ start, end }) => ({ start, end }));
 }
 
+/** Confusion columns of {@link scoreItem}: our five vowels, closed, and any other decision. */
+export const SCORE_OUTPUTS = Object.freeze([...VOWELS, 'closed', 'other']);
+
+/**
+ * Scores one system's decisions on one labelled item, the one rule for ours and the peers:
+ * every vowel frame (and its confusion), every silence frame (must be closed), and every
+ * bilabial (m b p), which counts as closed when at least one frame inside it shows the lips closed.
+ * @param {{t:number, vowel:string}[]} frames decisions, `t` the frame centre (s)
+ * @param {{phones:object[], rateHz:number}} it
+ * @param {object} [o]
+ * @param {(f: object) => boolean} [o.closed] whether a frame shows the lips closed (default: `vowel` closed)
+ * @returns {{ok:number, n:number, closedOk:number, closedN:number, labOk:number, labN:number, conf:Record<string, Record<string, number>>}}
+ */
+export function scoreItem(frames, it, { closed = (f) => f.vowel === 'closed' } = {}) {
+  const labels = frameLabelsFromPhones(it.phones, frames.map((f) => f.t), it.rateHz);
+  const s = emptyScore();
+  frames.forEach((f, i) => {
+    const l = labels[i];
+    if (!l) return;
+    if (l === 'closed') { s.closedN++; s.closedOk += f.vowel === 'closed'; return; }
+    s.n++;
+    s.ok += f.vowel === l;
+    s.conf[l][SCORE_OUTPUTS.includes(f.vowel) ? f.vowel : 'other']++;
+  });
+  for (const b of bilabialSpans(it.phones)) {
+    const a = b.start / it.rateHz;
+    const e = b.end / it.rateHz;
+    const inside = frames.filter((f) => f.t >= a && f.t < e);
+    if (!inside.length) continue;
+    s.labN++;
+    s.labOk += inside.some(closed);
+  }
+  return s;
+}
+
+/** An empty {@link scoreItem} total. */
+export function emptyScore() {
+  return { ok: 0, n: 0, closedOk: 0, closedN: 0, labOk: 0, labN: 0, conf: Object.fromEntries(VOWELS.map((t) => [t, Object.fromEntries(SCORE_OUTPUTS.map((p) => [p, 0]))])) };
+}
+
 // ---------------------------------------------------------------------------------------------
 // CLI: build and check
 

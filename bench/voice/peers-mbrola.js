@@ -47,7 +47,7 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { encodeWav } from '../../tools/lipsync/wav.js';
-import { VOWELS, bilabialSpans, frameLabelsFromPhones, mbrolaCorpus } from './mbrola.js';
+import { SCORE_OUTPUTS as OUTS, VOWELS, emptyScore, mbrolaCorpus, scoreItem } from './mbrola.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 /** Where the run's figures go (bench/artifacts is git-ignored). */
@@ -73,7 +73,6 @@ export const PEER_SYSTEMS = Object.freeze([
   { key: 'wawa', title: 'wawa-lipsync 0.0.2' },
   { key: 'loudness', title: 'loudness (a above -40 dBFS, else closed)' },
 ]);
-const OUTS = [...VOWELS, 'closed', 'other'];
 
 /**
  * Output delay (ms) per system for the latency-aligned table: chosen on the dev half, first 12 s
@@ -187,36 +186,13 @@ export function wlipsyncVowel(s) {
 }
 
 /** An empty score record. */
-const emptyScore = () => ({ ok: 0, n: 0, closedOk: 0, closedN: 0, labOk: 0, labN: 0, conf: Object.fromEntries(VOWELS.map((t) => [t, Object.fromEntries(OUTS.map((p) => [p, 0]))])) });
-
 /**
- * Scores one system's outputs on one item with eval-mbrola.js's rules (module header).
+ * Scores one system's outputs on one item: mbrola.js `scoreItem` (the rules of eval-mbrola.js);
+ * the peers have no mouth to measure, so a bilabial is closed only by a closed output.
  * @param {{t: number, vowel: string}[]} frames sample times (s from the test audio's start) and outputs
  * @param {{phones: object[], rateHz: number}} it
- * @returns {{ok: number, n: number, closedOk: number, closedN: number, labOk: number, labN: number, conf: object}}
  */
-export function scorePeerFrames(frames, it) {
-  const labels = frameLabelsFromPhones(it.phones, frames.map((f) => f.t), it.rateHz);
-  const s = emptyScore();
-  frames.forEach((f, i) => {
-    const l = labels[i];
-    if (!l) return;
-    if (l === 'closed') { s.closedN++; s.closedOk += f.vowel === 'closed'; return; }
-    s.n++;
-    s.ok += f.vowel === l;
-    const out = OUTS.includes(f.vowel) ? f.vowel : 'other';
-    s.conf[l][out]++;
-  });
-  for (const b of bilabialSpans(it.phones)) {
-    const a = b.start / it.rateHz;
-    const e = b.end / it.rateHz;
-    const inside = frames.filter((f) => f.t >= a && f.t < e);
-    if (!inside.length) continue;
-    s.labN++;
-    s.labOk += inside.some((f) => f.vowel === 'closed');
-  }
-  return s;
-}
+export const scorePeerFrames = (frames, it) => scoreItem(frames, it);
 
 /**
  * Per-system frames of one item's page samples.

@@ -102,7 +102,7 @@ async function main() {
   }
   // Our analysis only in this mode (the MBROLA mode runs the peers alone).
   const { enrollFromWav } = await import('../../tools/lipsync/analysis.js');
-  const { FINETUNE_STEPS_DEFAULT } = await import('../../web/audio/voice-constants.js');
+  const { FINETUNE_STEPS_DEFAULT } = await import('../../protocol/voice-constants.js');
   let pb = peterson(path.join(ROOT, 'static/models/voice/pb52.csv'));
   pb = pb.filter((_, i) => i % (QUICK ? 8 : 4) === 0);
   // KLettres held-out voices (not the development ones), the first 20 s of each voice's test

@@ -12,7 +12,7 @@ import { existsSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { serialize, deserialize } from 'node:v8';
 import path from 'node:path';
 import { DEFAULT_DIR, DIPHONE_VOICES, ENROL_DIR } from '../../tools/lipsync/diphone-corpus.js';
-import { loadKeyShapes } from '../../tools/lipsync/analysis.js';
+import { loadKeyShapes, loadMouthIndex } from '../../tools/lipsync/analysis.js';
 import { analyse, decodeFrames, enrol, loadSpeaker, noiseWords, train } from '../../tools/lipsync/speaker-model.js';
 import { segmentEnrolment } from '../../tools/lipsync/speaker-enrol.js';
 import { REAL_DEV_VOICES, klettresHeldOut } from './corpora.js';
@@ -51,6 +51,8 @@ if (!speakers) {
   writeFileSync(SP_CACHE, serialize(speakers));
 }
 const { frameLabelsFromPhones } = await import('./mbrola.js');
+const { scoreFrames } = await import('./eval-mbrola.js');
+const mouthIx = loadMouthIndex();
 process.stderr.write(`[dev] ${speakers.length} training speakers, ${items.length} development items, ${((Date.now() - t0) / 1000).toFixed(1)} s\n`);
 const keys = loadKeyShapes();
 const pct = ([a, b]) => (b ? (100 * a / b).toFixed(1) : '-');
@@ -58,7 +60,7 @@ const pct = ([a, b]) => (b ? (100 * a / b).toFixed(1) : '-');
 for (const cfg of configs) {
   const model = train(speakers, { ...cfg.train, noise: cfg.train?.noise ? noiseWords() : null });
   const rows = [];
-  const tot = { en: [0, 0], no: [0, 0], sil: [0, 0] };
+  const tot = { en: [0, 0], no: [0, 0], sil: [0, 0], silEn: [0, 0], labEn: [0, 0], labNo: [0, 0] };
   const conf = Object.fromEntries(VOWELS.map((v) => [v, Object.fromEntries([...VOWELS, 'closed'].map((p) => [p, 0]))]));
   for (const it of items) {
     let m = null;
@@ -79,6 +81,12 @@ for (const cfg of configs) {
         n++; ok += f.vowel === l;
         if (key === 'en') conf[l][f.vowel]++;
       });
+      if (it.kind === 'phones') {
+        const sc = scoreFrames(frames, it, mouthIx);
+        const lab = key === 'en' ? tot.labEn : tot.labNo;
+        lab[0] += sc.labOk; lab[1] += sc.labN;
+        if (key === 'en') { tot.silEn[0] += sOk; tot.silEn[1] += sN; }
+      }
       res[key] = [ok, n];
       tot[key][0] += ok; tot[key][1] += n;
       if (key === 'no') { tot.sil[0] += sOk; tot.sil[1] += sN; res.sil = [sOk, sN]; }
@@ -91,6 +99,7 @@ for (const cfg of configs) {
   const mbEn = mb.reduce((a, r) => [a[0] + r.en[0], a[1] + r.en[1]], [0, 0]);
   const mbNo = mb.reduce((a, r) => [a[0] + r.no[0], a[1] + r.no[1]], [0, 0]);
   console.log(`POOLED enrolled ${pct(tot.en)} none ${pct(tot.no)} silence ${pct(tot.sil)} | MBROLA dev enrolled ${pct(mbEn)} min ${Math.min(...mb.map((r) => 100 * r.en[0] / r.en[1])).toFixed(1)} none ${pct(mbNo)}`);
+  console.log(`  silence enrolled ${pct(tot.silEn)} | bilabials closed enrolled ${pct(tot.labEn)} none ${pct(tot.labNo)}`);
   for (const v of VOWELS) console.log(`  ${v}: ${[...VOWELS, 'closed'].map((p) => `${p} ${conf[v][p]}`).join(', ')}`);
 }
 console.error(`[dev] ${((Date.now() - t0) / 1000).toFixed(1)} s`);

@@ -1,7 +1,7 @@
 /**
  * HTTP API of the profile store, under /api/ (issue 6, "Your own face"). Routes, bodies, caching
  * and error codes are documented in docs/profiles.md; the contract (face format, limits, codes)
- * lives in web/fit/profile-format.js.
+ * lives in protocol/profile-format.js.
  *
  *   GET    /api/profiles                the listed profiles (?limit, ?offset; unlisted unless the owner opts in)
  *   POST   /api/profiles                create (JSON) -> 201 {id, token, version}
@@ -19,7 +19,7 @@ import { BucketMap } from '../rate-limiter.js';
 import { addressKey } from '../admission.js';
 import {
   ProfileError, DEFAULT_PROFILE_LIMITS, validateFace, validateCustom, validateName, validateAvatar,
-} from '../../web/fit/profile-format.js';
+} from '../../protocol/profile-format.js';
 
 const JSON_TYPE = 'application/json; charset=utf-8';
 const BODY_FIELDS = new Set(['name', 'avatar', 'face', 'texture', 'expressions', 'balloon', 'speaker', 'listed']);

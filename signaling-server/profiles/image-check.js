@@ -13,7 +13,7 @@
  * @module signaling-server/profiles/image-check
  */
 import { inflateSync, crc32 as zlibCrc32 } from 'node:zlib';
-import { ProfileError, DEFAULT_PROFILE_LIMITS } from '../../web/fit/profile-format.js';
+import { ProfileError, DEFAULT_PROFILE_LIMITS } from '../../protocol/profile-format.js';
 
 const corrupt = (detail) => new ProfileError('ERR_IMAGE_CORRUPT', detail);
 

@@ -9,7 +9,7 @@ import Database from 'better-sqlite3';
 import { randomBytes, createHash, createHmac, timingSafeEqual } from 'node:crypto';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { ProfileError } from '../../web/fit/profile-format.js';
+import { ProfileError } from '../../protocol/profile-format.js';
 import { PROFILE_PROOF_CONTEXT, PROFILE_PROOF_CHARS } from '../../protocol/profile-proof.js';
 
 /** 2: `listed` (profiles are unlisted unless their owner opts in, issue 16 item 8). */

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { collectCustomisations } from '../../web/fit/customisations.js';
-import { DEFAULT_PROFILE_LIMITS } from '../../web/fit/profile-format.js';
+import { DEFAULT_PROFILE_LIMITS } from '../../protocol/profile-format.js';
 
 const storage = (entries) => {
   const m = new Map(Object.entries(entries));

@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { FitDocument, mirrorPairs, skinEdges, FIT_REGIONS } from '../../web/fit/fit-document.js';
 import { placeFromEyes, buildProfileFace, personalModel, fitSimilarity, standard2d, EYE_CORNERS } from '../../web/fit/personal-model.js';
-import { validateFace } from '../../web/fit/profile-format.js';
+import { validateFace } from '../../protocol/profile-format.js';
 import { model } from './fixtures.js';
 
 const start = () => placeFromEyes(model, [200, 200], [300, 200]);

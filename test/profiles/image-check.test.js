@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { checkImage, sniffImageType, pngInflatedBytes } from '../../signaling-server/profiles/image-check.js';
-import { DEFAULT_PROFILE_LIMITS, ProfileError } from '../../web/fit/profile-format.js';
+import { DEFAULT_PROFILE_LIMITS, ProfileError } from '../../protocol/profile-format.js';
 import { makePng, makeJpeg, makePngBomb, ROOT } from './fixtures.js';
 
 const code = (c, re) => (e) => e instanceof ProfileError && e.code === c && (!re || re.test(e.message));

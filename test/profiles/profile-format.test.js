@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   validateFace, validateName, validateAvatar, validateCustom, ProfileError, PROFILE_ERRORS, SKIN_VERTICES,
-} from '../../web/fit/profile-format.js';
+} from '../../protocol/profile-format.js';
 import { model, makeFace } from './fixtures.js';
 
 const code = (c) => (e) => e instanceof ProfileError && e.code === c && e.status === PROFILE_ERRORS[c].status;
@@ -48,6 +48,9 @@ test('names, avatars and customisations', () => {
   assert.equal(validateName('  Aiko '), 'Aiko');
   assert.equal(validateName('名前'.repeat(16)), '名前'.repeat(16));
   for (const bad of ['', '   ', 'a'.repeat(33), 'a\u0007b', 42]) assert.throws(() => validateName(bad), code('ERR_NAME'));
+  // The room's rule (protocol/wire.js normaliseName): C1 controls refused, NFC form kept.
+  assert.throws(() => validateName('a\u0085b'), code('ERR_NAME'));
+  assert.equal(validateName('Cafe\u0301'), 'Caf\u00e9');
   assert.deepEqual(validateAvatar({ kind: 'photo' }), { kind: 'photo' });
   assert.deepEqual(validateAvatar({ kind: 'cartoon', style: 'cartoon-blue' }), { kind: 'cartoon', style: 'cartoon-blue' });
   for (const bad of [null, { kind: 'cartoon', style: 'nope' }, { kind: 'photo', x: 1 }, 'photo']) assert.throws(() => validateAvatar(bad), code('ERR_AVATAR'));

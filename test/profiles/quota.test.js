@@ -4,7 +4,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { createServer } from '../../signaling-server/server.js';
-import { DEFAULT_PROFILE_LIMITS } from '../../web/fit/profile-format.js';
+import { DEFAULT_PROFILE_LIMITS } from '../../protocol/profile-format.js';
 import { makeFace, makePng } from './fixtures.js';
 
 async function withServer(profileLimits, fn) {

@@ -6,7 +6,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { ProfileStore, PROFILE_ID_RE } from '../../signaling-server/profiles/store.js';
-import { ProfileError } from '../../web/fit/profile-format.js';
+import { ProfileError } from '../../protocol/profile-format.js';
 
 const code = (c) => (e) => e instanceof ProfileError && e.code === c;
 const tmp = () => mkdtempSync(path.join(os.tmpdir(), 'profiles-'));

@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { statSync } from 'node:fs';
 import { voiceModule, WASM } from './helpers.js';
-import * as C from '../../web/audio/voice-constants.js';
+import * as C from '../../protocol/voice-constants.js';
 
 test('JS constants equal the values the wasm core exports', () => {
   const { exports } = new WebAssembly.Instance(voiceModule(), {});

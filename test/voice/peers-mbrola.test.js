@@ -123,6 +123,22 @@ test('scorePeerFrames: the MBROLA frame rules, bilabials closed by any closed sa
   assert.equal(s.conf.a.a, 1);
 });
 
+test('our scoring is the same rule, with the lips nearly closed (inner lips <= 1.5 mm) closing a bilabial', async () => {
+  const { scoreFrames, NEAR_CLOSED_MM } = await import('../../bench/voice/eval-mbrola.js');
+  const { loadMouthIndex } = await import('../../tools/lipsync/analysis.js');
+  const ix = loadMouthIndex();
+  const mouth = (gapMm) => { const m = new Array(13).fill(0); m[ix.upper_inner_y] = gapMm / 2; m[ix.lower_inner_y] = -gapMm / 2; return m; };
+  const frames = [
+    { t: 0.35, vowel: 'a', mouth: mouth(8) },
+    { t: 0.42, vowel: 'a', mouth: mouth(NEAR_CLOSED_MM) }, // inside m: nearly closed closes it
+    { t: 0.5, vowel: 'i', mouth: mouth(4) },
+    { t: 0.72, vowel: 'i', mouth: mouth(NEAR_CLOSED_MM + 0.5) }, // inside p: open
+  ];
+  const s = scoreFrames(frames, IT, ix);
+  assert.deepEqual([s.ok, s.n, s.labOk, s.labN], [2, 2, 1, 2]);
+  assert.deepEqual([scorePeerFrames(frames, IT).labOk], [0], 'a peer needs a closed output');
+});
+
 test('peerFrames and summarise: wLipSync mapped from its raw state, pooled and per-voice figures', () => {
   const samples = [{ t: 0.35, headaudio: 'a', wawa: 'e', loudness: 'a', wlName: 'A', wlLevel: 0.5 }, { t: 0.5, headaudio: 'i', wawa: 'i', loudness: 'a', wlName: '-', wlLevel: 0.9 }];
   const f = peerFrames(samples);

@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { ROOT, ENROLL_WAV } from './helpers.js';
 import { cholesky, inverseSpd, Scatter } from '../../tools/lipsync/linalg.js';
-import { K, PARAMS, SM_CLASSES, SpeakerDecoder, analyse, decodeFrames, enrol, toBytes, train } from '../../tools/lipsync/speaker-model.js';
+import { K, PARAMS, SM_CLASSES, SpeakerDecoder, analyse, decodeFrames, enrol, featureMap, melCepstrum, melWarpMatrix, toBytes, train } from '../../tools/lipsync/speaker-model.js';
 import { segmentEnrolment } from '../../tools/lipsync/speaker-enrol.js';
 import { createCore, loadKeyShapes } from '../../tools/lipsync/analysis.js';
 import { parseWav } from '../../tools/lipsync/wav.js';
@@ -56,7 +56,9 @@ function syntheticSpeakers(n, seed) {
 }
 
 test('train() learns classes that a new speaker\'s frames are decided into, with and without enrolment', () => {
-  const model = train(syntheticSpeakers(6, 1));
+  // The synthetic clusters are points in cepstrum space, not the cepstra of all-pole filters:
+  // features are taken as they are (melAlpha 0), not mel-warped through an LPC model.
+  const model = train(syntheticSpeakers(6, 1), { params: { melAlpha: 0 } });
   assert.equal(model.w.length, K * 100);
   const [test1] = syntheticSpeakers(1, 99);
   const keys = loadKeyShapes();
@@ -75,6 +77,18 @@ test('train() learns classes that a new speaker\'s frames are decided into, with
     });
     assert.ok(ok / n > 0.95, `${m.enrol ? 'enrolled' : 'no enrolment'}: ${ok}/${n}`);
   }
+});
+
+test('mel-warped cepstrum: a one-pole filter warps exactly, alpha 0 is the identity', () => {
+  // 1 / (1 - p z^-1) with z^-1 -> (z^-1 + a) / (1 + a z^-1): c~n = (q^n - (-a)^n) / n, q = (p - a) / (1 - p a).
+  const p = 0.5;
+  const a = 0.42;
+  const cep = Float32Array.from({ length: 20 }, (_, i) => p ** (i + 1) / (i + 1));
+  const got = melCepstrum(cep, melWarpMatrix(a));
+  const q = (p - a) / (1 - p * a);
+  got.forEach((v, i) => assert.ok(Math.abs(v - (q ** (i + 1) - (-a) ** (i + 1)) / (i + 1)) < 1e-6, `c~${i + 1}: ${v}`));
+  assert.deepEqual(melCepstrum(cep, melWarpMatrix(0)), cep);
+  assert.equal(featureMap({ params: { melAlpha: 0 } })(cep), cep);
 });
 
 test('the wasm core decides exactly as the reference decoder, with and without enrolment', () => {
@@ -158,7 +172,7 @@ test('weights files: a corrupt or future speaker model gets its error, a version
 });
 
 test('SpeakerDecoder: silence stays closed and the first decision waits for two frames of look-ahead', () => {
-  const model = train(syntheticSpeakers(3, 5));
+  const model = train(syntheticSpeakers(3, 5), { params: { melAlpha: 0 } });
   const dec = new SpeakerDecoder(model, { keys: loadKeyShapes() });
   const quiet = { t: 0, cep: new Float32Array(20), gate: 0, levelDb: -90, rms: 0 };
   assert.equal(dec.push({ ...quiet, t: 0.016 }), null);

@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import path from 'node:path';
 import { VoiceCore } from '../../web/audio/voice-core.js';
-import { ENROLLED_MEAN_WEIGHT, SPEAKER_HOP, VOWELS, isSpeakerModel } from '../../web/audio/voice-constants.js';
+import { ENROLLED_MEAN_WEIGHT, SPEAKER_HOP, VOWELS, isSpeakerModel } from '../../protocol/voice-constants.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 /** Default paths, relative to the repository root. */

@@ -12,7 +12,7 @@
 import { readFileSync } from 'node:fs';
 import { parseWav } from './wav.js';
 import { analyzeWav, enrollFromWav, loadKeyShapes, DEFAULTS, MODELS } from './analysis.js';
-import { ENROL_VOWELS } from '../../web/audio/voice-constants.js';
+import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 
 const USAGE = `usage: lipsync analyze [--model speaker|paper] [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
        lipsync enroll [--model speaker|paper] [--finetune N] ENROLL.wav

@@ -2,7 +2,7 @@
  * The speaker model (weights format v2): how a frame becomes a vowel and a mouth by default.
  *
  *  - A speaker-independent linear Gaussian classifier (shared covariance) over five frames of
- *    context (+-2 at a 16 ms hop) of LPC cepstra minus the speaker's mean, trained on real
+ *    context (+-2 at a 16 ms hop) of mel-warped LPC cepstra (PARAMS.melAlpha) minus the speaker's mean, trained on real
  *    speakers' labelled words (Festival's diphone voices, tools/lipsync/diphone-corpus.js).
  *  - After enrolment, the speaker's own five vowels as Gaussians on the centre frame: each the
  *    enrolment vowel's mean shifted by the average difference, over the training speakers,
@@ -19,7 +19,7 @@ import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { Scatter, cholesky, inverseSpd } from './linalg.js';
 import { createCore } from './analysis.js';
-import { CEPSTRUM_LEN as D, SAMPLE_RATE_HZ } from '../../web/audio/voice-constants.js';
+import { CEPSTRUM_LEN as D, SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 
 /** Classes of the model, in output order: our five vowels, lip closure (m b p), other consonants, silence. */
 export const SM_CLASSES = Object.freeze(['a', 'i', 'u', 'e', 'o', 'lab', 'cons', 'sil']);
@@ -46,7 +46,7 @@ export const PARAMS = Object.freeze({
   enrolWeight: 300, // frames an enrolment mean stands for
   minSeparation: 1, // smallest separation of two enrolment vowels, pooled standard deviations
   enrolFrames: 5, // frames around the centre whose enrolment log-likelihoods are averaged (1, 3, 5)
-  reserved10: 0,
+  melAlpha: 0.42, // the features: 0 = LPC cepstrum, else its mel-warped cepstrum (all-pass coefficient)
   reserved11: 0,
   reserved12: 0,
   reserved13: 0,
@@ -56,6 +56,75 @@ export const PARAMS = Object.freeze({
 const LAB = 5;
 const CONS = 6;
 const SIL = 7;
+/** Linear cepstra (extended from the LPC model) behind the mel-warped cepstrum. */
+export const MEL_TERMS = 64;
+const LPC_ORDER = 16;
+
+/**
+ * The matrix (20 x MEL_TERMS, row-major) taking linear cepstra c1..c64 to the cepstra c~1..c~20
+ * of the same log spectrum on a frequency axis warped by the first-order all-pass of coefficient
+ * `alpha` (Oppenheim and Johnson 1972; 0.42 at 16 kHz is close to the mel scale). Mirrors
+ * wasm-dsp/voice/src/frontend.rs `mel_warp_matrix`.
+ * @param {number} alpha
+ */
+export function melWarpMatrix(alpha) {
+  const w = new Float64Array(D * MEL_TERMS);
+  const b = 1 - alpha * alpha;
+  for (let u = 0; u < MEL_TERMS; u++) {
+    let d = new Float64Array(D + 1);
+    for (let i = MEL_TERMS; i >= 0; i--) {
+      const g = d;
+      d = new Float64Array(D + 1);
+      d[0] = (i === u + 1 ? 1 : 0) + alpha * g[0];
+      d[1] = b * g[0] + alpha * g[1];
+      for (let j = 2; j <= D; j++) d[j] = g[j - 1] + alpha * (g[j] - d[j - 1]);
+    }
+    for (let j = 0; j < D; j++) w[j * MEL_TERMS + u] = d[j + 1];
+  }
+  return w;
+}
+
+/**
+ * The mel-warped cepstrum of a frame from its LPC cepstrum c1..c20 (the predictor recovered from
+ * c1..c16, the cepstrum extended to c64, warped by `w`); f64 in the order of the Rust core's
+ * `mel_cepstrum`, rounded to f32 as it.
+ * @param {ArrayLike<number>} cep
+ * @param {Float64Array} w from {@link melWarpMatrix}
+ */
+export function melCepstrum(cep, w) {
+  const c = new Float64Array(MEL_TERMS + 1);
+  const a = new Float64Array(LPC_ORDER + 1);
+  for (let n = 1; n <= D; n++) c[n] = cep[n - 1];
+  for (let n = 1; n <= LPC_ORDER; n++) {
+    let s = 0;
+    for (let k = 1; k < n; k++) s += k * c[k] * a[n - k];
+    a[n] = -c[n] - s / n;
+  }
+  for (let n = D + 1; n <= MEL_TERMS; n++) {
+    let s = 0;
+    for (let k = n - LPC_ORDER; k < n; k++) s += k * c[k] * a[n - k];
+    c[n] = -s / n;
+  }
+  const out = new Float32Array(D);
+  for (let j = 0; j < D; j++) {
+    let s = 0;
+    for (let u = 0; u < MEL_TERMS; u++) s += w[j * MEL_TERMS + u] * c[u + 1];
+    out[j] = s;
+  }
+  return out;
+}
+
+/**
+ * The function from a raw LPC cepstrum to the model's features (its `melAlpha`, as stored: f32).
+ * @param {{params: {melAlpha: number}}} model
+ * @returns {(cep: ArrayLike<number>) => ArrayLike<number>}
+ */
+export function featureMap(model) {
+  const alpha = Math.fround(model.params.melAlpha ?? 0);
+  if (alpha === 0) return (cep) => cep;
+  const w = melWarpMatrix(alpha);
+  return (cep) => melCepstrum(cep, w);
+}
 
 /**
  * Analyses a 16 kHz (or any rate) recording into frames at the speaker model's hop: cepstra,
@@ -173,7 +242,7 @@ function speechMean(words) {
 }
 
 /**
- * Stacks frames n-2..n+2 of raw cepstra minus `mean` (edges repeat the first/last frame).
+ * Stacks frames n-2..n+2 of features minus `mean` (edges repeat the first/last frame).
  * @param {{cep:ArrayLike<number>}[]} frames
  * @param {number} n
  * @param {ArrayLike<number>} mean
@@ -209,6 +278,11 @@ function shrink(cov, d, lambda) {
  * @returns {SpeakerModel}
  */
 export function train(speakers, { noise = null, shrinkSi = 0.05, shrinkEnrol = 0.05, minGate = 0.1, bias = new Array(K).fill(0), label = 'speaker-model', params = {} } = {}) {
+  // Every frame in the model's features, once.
+  const feat = featureMap({ params: { ...PARAMS, ...params } });
+  const words = (ws) => ws.map((w) => ({ ...w, frames: w.frames.map((f) => ({ ...f, cep: feat(f.cep) })) }));
+  speakers = speakers.map((sp) => ({ ...sp, words: words(sp.words), enrol: sp.enrol && sp.enrol.map((fs) => fs.map(feat)) }));
+  if (noise) noise = words(noise);
   const classScatter = Array.from({ length: K }, () => new Scatter(X));
   const within = new Float64Array(X * X);
   let nAll = 0;
@@ -317,12 +391,15 @@ export function train(speakers, { noise = null, shrinkSi = 0.05, shrinkEnrol = 0
  */
 
 /**
- * Enrols a speaker from the frames of their five vowels (raw cepstra).
+ * Enrols a speaker from the frames of their five vowels (raw LPC cepstra; the model's features
+ * are taken here).
  * @param {SpeakerModel} model
  * @param {ArrayLike<number>[][]} vowelFrames five arrays of cepstra (a i u e o)
  * @returns {SpeakerModel} a copy with `enrol` set
  */
 export function enrol(model, vowelFrames) {
+  const feat = featureMap(model);
+  vowelFrames = vowelFrames.map((fs) => fs.map(feat));
   const means = new Float32Array(5 * D);
   const mean = new Float32Array(D);
   let frames = 0;
@@ -364,6 +441,7 @@ export class SpeakerDecoder {
     this.p = P;
     this.m = model;
     this.keys = keys;
+    this.feat = featureMap(model);
     this.mean = Float64Array.from(model.enrol ? model.enrol.mean.map((v, i) => v + model.speechOffset[i]) : model.priorMean);
     this.count = meanWeight ?? (model.enrol ? P.enrolWeight : P.priorWeight);
     this.ring = [];
@@ -412,6 +490,7 @@ export class SpeakerDecoder {
    * @returns {{t:number, vowel:string, mouth:number[], post:Float64Array, gate:number, rms:number}|null}
    */
   push(frame) {
+    frame = { ...frame, cep: this.feat(frame.cep) };
     if (this.ring.length === 0) for (let i = 0; i < HALF; i++) this.ring.push(frame);
     this.ring.push(frame);
     if (this.ring.length > CONTEXT) this.ring.shift();
@@ -423,13 +502,17 @@ export class SpeakerDecoder {
     const z = p.reduce((a, v) => a + v, 0);
     for (let k = 0; k < K; k++) p[k] /= z;
     // Mouth: vowels' key shapes and closed for lip closure and silence; other consonants take
-    // no shape of their own (renormalised away).
-    const open = 1 - p[CONS];
+    // no shape of their own (renormalised away: the blend is over the other classes' own
+    // exponentials, so that a frame that is surely a consonant does not divide by 1 - p_cons ~ 0).
+    let topOther = -Infinity;
+    for (let k = 0; k < K; k++) if (k !== CONS) topOther = Math.max(topOther, s[k]);
+    const e = s.map((v, k) => (k === CONS ? 0 : Math.exp(v - topOther)));
+    const zOther = e.reduce((a, v) => a + v, 0);
     const closedKey = this.keys[5];
     const target = closedKey.map((c, j) => {
-      let v = (p[LAB] + p[SIL]) * c;
-      for (let k = 0; k < 5; k++) v += p[k] * this.keys[k][j];
-      v /= open;
+      let v = (e[LAB] + e[SIL]) * c;
+      for (let k = 0; k < 5; k++) v += e[k] * this.keys[k][j];
+      v /= zOther;
       return c + centre.gate * (v - c);
     });
     if (!this.mouth) this.mouth = [...closedKey];

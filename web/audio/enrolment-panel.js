@@ -9,7 +9,7 @@
  *
  * @module web/audio/enrolment-panel
  */
-import { ENROL_VOWELS, FINETUNE_STEPS_DEFAULT } from './voice-constants.js';
+import { ENROL_VOWELS, FINETUNE_STEPS_DEFAULT } from '../../protocol/voice-constants.js';
 
 /** Voiced frames (32 ms each) collected per vowel before moving on: about 1 s. */
 export const FRAMES_PER_VOWEL = 30;

@@ -8,7 +8,7 @@
  *
  * @module web/audio/scope-panel
  */
-import { CEPSTRUM_LEN, MOUTH_LEN } from './voice-constants.js';
+import { CEPSTRUM_LEN, MOUTH_LEN } from '../../protocol/voice-constants.js';
 
 /** Scope panel bound to a VoiceCapture's `frame` events. */
 export class ScopePanel {

@@ -9,7 +9,7 @@
  *
  * @module web/audio/voice-capture
  */
-import { FINETUNE_STEPS_DEFAULT, HOP_DEFAULT } from './voice-constants.js';
+import { FINETUNE_STEPS_DEFAULT, HOP_DEFAULT } from '../../protocol/voice-constants.js';
 import { MSG, PROCESSOR_NAME } from './worklet-messages.js';
 
 /**

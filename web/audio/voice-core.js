@@ -6,7 +6,7 @@
  */
 import {
   CEPSTRUM_LEN, ENROL_RESULT_HEAD, ENROL_VOWELS, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, SPEAKER_HOP, SPEAKER_VERSION, VOWELS, isSpeakerModel,
-} from './voice-constants.js';
+} from '../../protocol/voice-constants.js';
 
 /** Error raised by the core, with its stable code (see docs/voice.md). */
 export class VoiceCoreError extends Error {

@@ -8,7 +8,7 @@
  * @module web/audio/voice-worklet
  */
 import { VoiceCore } from './voice-core.js';
-import { ENROLLED_MEAN_WEIGHT, HOP_DEFAULT } from './voice-constants.js';
+import { ENROLLED_MEAN_WEIGHT, HOP_DEFAULT } from '../../protocol/voice-constants.js';
 import { MSG, PROCESSOR_NAME, errorMessage } from './worklet-messages.js';
 
 class VoiceProcessor extends AudioWorkletProcessor {

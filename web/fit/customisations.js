@@ -8,7 +8,7 @@
  */
 import { EMOTION_STORE_KEY } from '../editor/emotion-store.js';
 import { loadSavedProfile } from '../audio/enrolment-panel.js';
-import { validateCustom, DEFAULT_PROFILE_LIMITS } from './profile-format.js';
+import { validateCustom, DEFAULT_PROFILE_LIMITS } from '../../protocol/profile-format.js';
 
 /**
  * @param {Storage} [storage=localStorage]

@@ -5,7 +5,7 @@
  * pointer events, the tests drive it directly.
  * @module web/fit/fit-document
  */
-import { SKIN_VERTICES } from './profile-format.js';
+import { SKIN_VERTICES } from '../../protocol/profile-format.js';
 import { fitSimilarity, standard2d } from './personal-model.js';
 
 /** Regions a region drag can move (face-model.json `regions`, skin only). */

@@ -12,7 +12,7 @@ import { detectFace, loadLandmarker } from './landmarks.js';
 import { placeFromEyes, buildProfileFace } from './personal-model.js';
 import { photoFromFile, acceptDrops, startCamera, encodeTexture, blobToBase64, PhotoError } from './photo-input.js';
 import { createProfile, updateProfile, loadProfileFace, tokenFor, chooseProfile, chosenProfile } from './profile-client.js';
-import { validateFace } from './profile-format.js';
+import { validateFace } from '../../protocol/profile-format.js';
 import { collectCustomisations } from './customisations.js';
 
 const $ = (id) => document.getElementById(id);

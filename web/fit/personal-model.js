@@ -8,7 +8,7 @@
  * Pure math, no DOM.
  * @module web/fit/personal-model
  */
-import { FACE_FORMAT, FACE_VERSION, SKIN_VERTICES, SIZE_LANDMARKS } from './profile-format.js';
+import { FACE_FORMAT, FACE_VERSION, SKIN_VERTICES, SIZE_LANDMARKS } from '../../protocol/profile-format.js';
 import { fitPersonalModel, fitSimilarity as umeyama } from '../render/face/personal-model.js';
 
 /** Eye-centre landmarks used for the two-click placement: the mean of each eye's ring corners. */

@@ -3,7 +3,7 @@
  * the texture out (cropped around the fitted face, re-encoded as JPEG within a bounded size).
  * @module web/fit/photo-input
  */
-import { DEFAULT_PROFILE_LIMITS } from './profile-format.js';
+import { DEFAULT_PROFILE_LIMITS } from '../../protocol/profile-format.js';
 
 /** Largest photo file the tool opens (bytes); the stored texture is re-encoded far smaller. */
 export const MAX_PHOTO_BYTES = 25 * 1024 * 1024;

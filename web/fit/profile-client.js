@@ -5,7 +5,7 @@
  * result into an avatar with web/render/face/.
  * @module web/fit/profile-client
  */
-import { validateFace, PROFILE_ERRORS } from './profile-format.js';
+import { validateFace, PROFILE_ERRORS } from '../../protocol/profile-format.js';
 import { personalModel } from './personal-model.js';
 
 /** localStorage key of the profile chosen for joining rooms (read by the room page). */

@@ -2,7 +2,7 @@
  * The voice menu of the room page: voice enrolment (the paper's five vowels, vowel by vowel or in
  * one take) and the live scope. Plain DOM around the panels of web/audio/.
  */
-import { ENROL_VOWELS } from '../audio/voice-constants.js';
+import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 import { el } from './dom.js';
 import { EnrolmentPanel, saveProfile } from '../audio/enrolment-panel.js';
 import { ScopePanel } from '../audio/scope-panel.js';

@@ -1,6 +1,6 @@
 //! Constants shared by the core, the trainer, the worklet and the CLI.
 //!
-//! The JavaScript copy lives in `web/audio/voice-constants.js`; `test/voice/constants.test.js`
+//! The JavaScript copy lives in `protocol/voice-constants.js`; `test/voice/constants.test.js`
 //! checks it against the values this module exports through `voice_constant`.
 
 /// Analysis sample rate in Hz (the paper's 16 kHz).

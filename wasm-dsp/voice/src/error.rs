@@ -84,7 +84,7 @@ impl VoiceError {
             VoiceError::WeightsNonFinite => "ERR_WEIGHTS_NON_FINITE: a weight is NaN or infinite",
             VoiceError::WeightsCount => "ERR_WEIGHTS_COUNT: set count must be 1..=255",
             VoiceError::SpeakerShape => {
-                "ERR_SPEAKER_SHAPE: expected 8 classes, 20 cepstra, 5 frames of context, hop 256, LPC order 16, frame 512"
+                "ERR_SPEAKER_SHAPE: expected 8 classes, 20 cepstra, 5 frames of context, hop 256, LPC order 16, frame 512, a mel all-pass coefficient of at most 0.9 (detail x1000)"
             }
             VoiceError::NoWeights => "ERR_NO_WEIGHTS: load weights before analysing",
             VoiceError::SetIndex => "ERR_SET_INDEX: weight-set index out of range",

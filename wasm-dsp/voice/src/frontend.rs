@@ -163,6 +163,70 @@ impl FrontEnd {
     }
 }
 
+/// Linear cepstra (c1..c64, extended from the LPC model) behind the mel-warped cepstrum.
+pub const MEL_TERMS: usize = 64;
+
+/// The matrix (20 x [`MEL_TERMS`], row-major) taking linear cepstra c1..c64 to the cepstra
+/// c~1..c~20 of the same log spectrum on a frequency axis warped by the first-order all-pass of
+/// coefficient `alpha` (0.42 at 16 kHz is close to the mel scale): the recursion of Oppenheim
+/// and Johnson (1972), applied to each unit vector. The gain c0 only reaches c~0 and is left out.
+pub fn mel_warp_matrix(alpha: f64) -> alloc::vec::Vec<f64> {
+    let mut w = alloc::vec![0.0f64; CEPSTRUM_LEN * MEL_TERMS];
+    let b = 1.0 - alpha * alpha;
+    for u in 0..MEL_TERMS {
+        let mut d = [0.0f64; CEPSTRUM_LEN + 1];
+        for i in (0..=MEL_TERMS).rev() {
+            let g = d;
+            let ci = if i == u + 1 { 1.0 } else { 0.0 };
+            d[0] = ci + alpha * g[0];
+            d[1] = b * g[0] + alpha * g[1];
+            for j in 2..=CEPSTRUM_LEN {
+                d[j] = g[j - 1] + alpha * (g[j] - d[j - 1]);
+            }
+        }
+        for j in 0..CEPSTRUM_LEN {
+            w[j * MEL_TERMS + u] = d[j + 1];
+        }
+    }
+    w
+}
+
+/// The mel-warped cepstrum of a frame from its LPC cepstrum c1..c20: the predictor a1..a16 is
+/// recovered from c1..c16, the cepstrum extended to c64 by the same recursion as
+/// [`lpc_cepstrum`], then warped by `w` from [`mel_warp_matrix`]. In f64, in the order of
+/// `tools/lipsync/speaker-model.js` `melCepstrum`, so both give the same f32 values.
+pub fn mel_cepstrum(cep: &[f32; CEPSTRUM_LEN], w: &[f64]) -> [f32; CEPSTRUM_LEN] {
+    let mut c = [0.0f64; MEL_TERMS + 1];
+    let mut a = [0.0f64; LPC_ORDER + 1];
+    for n in 1..=CEPSTRUM_LEN {
+        c[n] = cep[n - 1] as f64;
+    }
+    for n in 1..=LPC_ORDER {
+        let mut s = 0.0f64;
+        for k in 1..n {
+            s += k as f64 * c[k] * a[n - k];
+        }
+        a[n] = -c[n] - s / n as f64;
+    }
+    for n in CEPSTRUM_LEN + 1..=MEL_TERMS {
+        let mut s = 0.0f64;
+        for k in n - LPC_ORDER..n {
+            s += k as f64 * c[k] * a[n - k];
+        }
+        c[n] = -s / n as f64;
+    }
+    let mut out = [0.0f32; CEPSTRUM_LEN];
+    for j in 0..CEPSTRUM_LEN {
+        let row = &w[j * MEL_TERMS..(j + 1) * MEL_TERMS];
+        let mut s = 0.0f64;
+        for u in 0..MEL_TERMS {
+            s += row[u] * c[u + 1];
+        }
+        out[j] = s as f32;
+    }
+    out
+}
+
 /// Autocorrelation r[0..=16] of the windowed frame `w[..512]` (followed by zeros).
 ///
 /// Lags in blocks of eight (0..8, 8..16) share one load of `w[i..i + 4]`; of the eight shifted
@@ -304,6 +368,27 @@ mod tests {
                 c[n - 1]
             );
         }
+    }
+
+    #[test]
+    fn mel_warp_of_one_pole_is_exact() {
+        // 1 / (1 - p z^-1) with z^-1 -> (z^-1 + a) / (1 + a z^-1) is, up to gain,
+        // (1 + a z^-1) / (1 - q z^-1) with q = (p - a) / (1 - p a): c~_n = (q^n - (-a)^n) / n.
+        let (p, a) = (0.5f64, 0.42f64);
+        let cep: [f32; CEPSTRUM_LEN] =
+            core::array::from_fn(|i| (p.powi(i as i32 + 1) / (i + 1) as f64) as f32);
+        let got = mel_cepstrum(&cep, &mel_warp_matrix(a));
+        let q = (p - a) / (1.0 - p * a);
+        for n in 1..=CEPSTRUM_LEN {
+            let want = (q.powi(n as i32) - (-a).powi(n as i32)) / n as f64;
+            assert!(
+                (got[n - 1] as f64 - want).abs() < 1e-6,
+                "c~{n}: {} vs {want}",
+                got[n - 1]
+            );
+        }
+        // alpha 0 is the identity.
+        assert_eq!(mel_cepstrum(&cep, &mel_warp_matrix(0.0)), cep);
     }
 
     #[test]

@@ -63,8 +63,12 @@ pub const S_ENROL_WEIGHT: usize = 7;
 /// Smallest separation (in pooled standard deviations) of two enrolment vowels' means.
 pub const S_MIN_SEPARATION: usize = 8;
 /// Frames around the centre (1, 3 or 5) whose log-likelihoods under the speaker's Gaussians are
-/// averaged. Indices 10..=15 are reserved (zero).
+/// averaged.
 pub const S_ENROL_FRAMES: usize = 9;
+/// All-pass coefficient of the model's features: 0 = the LPC cepstrum itself, otherwise its
+/// mel-warped cepstrum ([`crate::frontend::mel_cepstrum`]); at most 0.9 in size. Indices
+/// 11..=15 are reserved (zero).
+pub const S_MEL_ALPHA: usize = 10;
 /// Header bytes.
 pub const HEADER_LEN: usize = 20;
 /// Floats after the header of an un-enrolled file.
@@ -113,8 +117,10 @@ pub struct SpeakerModel {
     pub si_means: [[f32; D]; 5],
     /// Centre-frame means of lip closure, consonant and silence (relative to the speech mean).
     pub other_means: [[f32; D]; 3],
-    /// The enrolment, if any.
+    /// The enrolment, if any (means of the model's features).
     pub enrol: Option<SpeakerEnrol>,
+    /// Mel-warp matrix for [`S_MEL_ALPHA`] (empty: the features are the LPC cepstrum).
+    pub mel: Vec<f64>,
 }
 
 fn u16_at(d: &[u8], p: usize) -> u16 {
@@ -132,7 +138,9 @@ impl SpeakerModel {
         check_header(d, VERSION)?;
         let want = [CLASSES, D, CONTEXT, HOP, LPC_ORDER, FRAME_LEN];
         if let Some(i) = (0..6).find(|&i| u16_at(d, 6 + 2 * i) as usize != want[i]) {
-            return Err(VoiceError::SpeakerShape.with_detail(want[i] as u32, u16_at(d, 6 + 2 * i) as u32));
+            return Err(
+                VoiceError::SpeakerShape.with_detail(want[i] as u32, u16_at(d, 6 + 2 * i) as u32)
+            );
         }
         let enrolled = u16_at(d, 18) & 1 == 1;
         check_length_and_crc(d, file_len(enrolled))?;
@@ -150,12 +158,22 @@ impl SpeakerModel {
             si_means: [[0.0; D]; 5],
             other_means: [[0.0; D]; 3],
             enrol: None,
+            mel: Vec::new(),
         };
         let mut r = Reader { d, p: HEADER_LEN };
         r.read_into(m.keys.as_flattened_mut())?;
         m.label.copy_from_slice(&d[r.p..r.p + 16]);
         r.p += 16;
         r.read_into(&mut m.scalars)?;
+        let alpha = m.scalars[S_MEL_ALPHA];
+        if !(alpha.abs() <= 0.9) {
+            // expected: at most 0.9 (x1000), got: the stored value (x1000, saturated).
+            return Err(VoiceError::SpeakerShape
+                .with_detail(900, (alpha.abs() * 1000.0).min(u32::MAX as f32) as u32));
+        }
+        if alpha != 0.0 {
+            m.mel = crate::frontend::mel_warp_matrix(alpha as f64);
+        }
         r.read_into(&mut m.prior_mean)?;
         r.read_into(&mut m.speech_offset)?;
         r.read_into(&mut m.w)?;
@@ -187,7 +205,16 @@ impl SpeakerModel {
         let mut out = Vec::with_capacity(len);
         out.extend_from_slice(&MAGIC);
         let flags = self.enrol.is_some() as usize;
-        for v in [VERSION as usize, CLASSES, D, CONTEXT, HOP, LPC_ORDER, FRAME_LEN, flags] {
+        for v in [
+            VERSION as usize,
+            CLASSES,
+            D,
+            CONTEXT,
+            HOP,
+            LPC_ORDER,
+            FRAME_LEN,
+            flags,
+        ] {
             out.extend_from_slice(&(v as u16).to_le_bytes());
         }
         for x in self.keys.as_flattened() {
@@ -216,6 +243,15 @@ impl SpeakerModel {
         let c = crc32(&out);
         out.extend_from_slice(&c.to_le_bytes());
         out
+    }
+
+    /// The model's features of a frame from its raw LPC cepstrum.
+    pub fn features(&self, cep: &[f32; D]) -> [f32; D] {
+        if self.mel.is_empty() {
+            *cep
+        } else {
+            crate::frontend::mel_cepstrum(cep, &self.mel)
+        }
     }
 
     /// `U x` for a D-vector.
@@ -263,7 +299,7 @@ pub struct Decision {
 pub struct SpeakerState {
     ring: [RingFrame; CONTEXT],
     filled: usize,
-    /// Current speaker mean (raw cepstrum).
+    /// Current speaker mean (of the model's features).
     pub mean: [f32; D],
     count: f32,
     /// Frames the starting mean stands for.
@@ -368,7 +404,11 @@ impl SpeakerState {
                 centred.copy_from_slice(&x[j * D..(j + 1) * D]);
                 let z = m.whiten(&centred);
                 for k in 0..CLASSES {
-                    let mu = if k < 5 { &self.urel[k] } else { &self.uother[k - 5] };
+                    let mu = if k < 5 {
+                        &self.urel[k]
+                    } else {
+                        &self.uother[k - 5]
+                    };
                     let mut q = 0.0f32;
                     for i in 0..D {
                         let d = z[i] - mu[i];
@@ -383,6 +423,10 @@ impl SpeakerState {
 
     /// Takes the next frame; returns the decision for the frame two hops earlier.
     pub fn push(&mut self, m: &SpeakerModel, f: RingFrame) -> Option<Decision> {
+        let f = RingFrame {
+            cep: m.features(&f.cep),
+            ..f
+        };
         if self.filled == 0 {
             for i in 0..HALF {
                 self.ring[i] = f;
@@ -417,17 +461,32 @@ impl SpeakerState {
             *v /= z;
         }
         let closed = m.keys[KEY_CLOSED];
-        let open = 1.0 - p[CONS];
+        // The blend renormalises consonants away over the other classes' own exponentials (not
+        // by 1 - p_cons, which is ~0 on a frame that is surely a consonant).
+        let mut top_other = f32::NEG_INFINITY;
+        for k in 0..CLASSES {
+            if k != CONS {
+                top_other = top_other.max(s[k]);
+            }
+        }
+        let mut e = [0.0f32; CLASSES];
+        let mut z_other = 0.0f32;
+        for k in 0..CLASSES {
+            if k != CONS {
+                e[k] = crate::mathf::expf(s[k] - top_other);
+                z_other += e[k];
+            }
+        }
         if !self.started {
             self.mouth = closed;
             self.started = true;
         }
         for j in 0..MOUTH_LEN {
-            let mut v = (p[LAB] + p[SIL]) * closed[j];
+            let mut v = (e[LAB] + e[SIL]) * closed[j];
             for k in 0..5 {
-                v += p[k] * m.keys[k][j];
+                v += e[k] * m.keys[k][j];
             }
-            let target = closed[j] + centre.gate * (v / open - closed[j]);
+            let target = closed[j] + centre.gate * (v / z_other - closed[j]);
             self.mouth[j] += self.smoothing * (target - self.mouth[j]);
         }
         let mut best = KEY_CLOSED;
@@ -466,8 +525,11 @@ impl SpeakerState {
 /// Returns the enrolment and, per vowel, (separation to the nearest other, self share).
 pub fn enrol(
     m: &SpeakerModel,
-    frames: [&[[f32; D]]; 5],
+    raw: [&[[f32; D]]; 5],
 ) -> Result<(SpeakerEnrol, [(f32, f32); 5]), VoiceError> {
+    let feats: [Vec<[f32; D]>; 5] =
+        core::array::from_fn(|v| raw[v].iter().map(|c| m.features(c)).collect());
+    let frames: [&[[f32; D]]; 5] = core::array::from_fn(|v| feats[v].as_slice());
     let mut e = SpeakerEnrol {
         means: [[0.0; D]; 5],
         mean: [0.0; D],
@@ -496,7 +558,9 @@ pub fn enrol(
             if o == v {
                 continue;
             }
-            let d: f32 = (0..D).map(|i| (u[v][i] - u[o][i]) * (u[v][i] - u[o][i])).sum();
+            let d: f32 = (0..D)
+                .map(|i| (u[v][i] - u[o][i]) * (u[v][i] - u[o][i]))
+                .sum();
             let d = crate::mathf::sqrtf(d);
             if d < sep {
                 sep = d;
@@ -530,7 +594,11 @@ pub fn enrol(
             Some((share, v, if other[confused] > 0 { confused } else { near }))
         } else if sep < m.scalars[S_MIN_SEPARATION] {
             // Ranked after every vowel whose own frames fail (those are the ones to redo).
-            Some((MIN_ENROL_SELF + sep / m.scalars[S_MIN_SEPARATION].max(1e-6), v, near))
+            Some((
+                MIN_ENROL_SELF + sep / m.scalars[S_MIN_SEPARATION].max(1e-6),
+                v,
+                near,
+            ))
         } else {
             None
         };
@@ -586,6 +654,7 @@ mod tests {
             si_means: [[0.0; D]; 5],
             other_means: [[0.0; D]; 3],
             enrol: None,
+            mel: Vec::new(),
         };
         m.keys[0][12] = -10.0;
         if enrolled {
@@ -621,6 +690,18 @@ mod tests {
             assert_eq!(SpeakerModel::parse(&bad), Err(VoiceError::SpeakerShape));
             assert_eq!(crate::error::last_detail(), (5, 7));
         }
+        // A mel-warped model: the matrix comes back from the stored coefficient; one out of
+        // range is refused with its value.
+        let mut m = sample(true);
+        m.scalars[S_MEL_ALPHA] = 0.42;
+        m.mel = crate::frontend::mel_warp_matrix(0.42f32 as f64);
+        assert_eq!(SpeakerModel::parse(&m.to_bytes()).unwrap(), m);
+        m.scalars[S_MEL_ALPHA] = 1.5;
+        assert_eq!(
+            SpeakerModel::parse(&m.to_bytes()),
+            Err(VoiceError::SpeakerShape)
+        );
+        assert_eq!(crate::error::last_detail(), (900, 1500));
     }
 
     #[test]
@@ -649,7 +730,16 @@ mod tests {
         c[3] += 0.1;
         let mut out = None;
         for t in 0..5 {
-            out = st.push(&me, RingFrame { cep: c, gate: 1.0, tag: t }).or(out);
+            out = st
+                .push(
+                    &me,
+                    RingFrame {
+                        cep: c,
+                        gate: 1.0,
+                        tag: t,
+                    },
+                )
+                .or(out);
         }
         let d = out.unwrap();
         assert_eq!(d.vowel, 3);

@@ -2,8 +2,9 @@
  * The profile contract, one definition for the browser (fitting page, profile client), the server
  * (signaling-server/profiles/) and the tests: the face JSON format and its validator, the upload
  * limits and the error codes of the profile API. Pure JS, no DOM, no Node built-ins.
- * @module web/fit/profile-format
+ * @module protocol/profile-format
  */
+import { normaliseName } from './wire.js';
 
 /** Format tag and version of a fitted face (GET /api/profiles/<id>/face). */
 export const FACE_FORMAT = 'cyberspace.profile-face';
@@ -181,20 +182,18 @@ export function validateCustom(field, value, limits = DEFAULT_PROFILE_LIMITS) {
 }
 
 /**
- * Validates a display name.
+ * Validates a display name: the one rule of the room (protocol/wire.js `normaliseName`: trimmed,
+ * NFC, 1..maxNameChars characters, no C0 or C1 control characters).
  * @param {unknown} name
  * @param {typeof DEFAULT_PROFILE_LIMITS} [limits]
- * @returns {string} trimmed
+ * @returns {string} trimmed and NFC-normalised
  * @throws {ProfileError} ERR_NAME
  */
 export function validateName(name, limits = DEFAULT_PROFILE_LIMITS) {
   if (typeof name !== 'string') throw new ProfileError('ERR_NAME', 'name must be a string');
-  const t = name.trim();
-  // eslint-disable-next-line no-control-regex
-  if (t.length < 1 || [...t].length > limits.maxNameChars || /[\u0000-\u001f\u007f]/.test(t)) {
-    throw new ProfileError('ERR_NAME', JSON.stringify(name));
-  }
-  return t;
+  const n = normaliseName(name, limits.maxNameChars);
+  if (n === null) throw new ProfileError('ERR_NAME', JSON.stringify(name));
+  return n;
 }
 
 /**

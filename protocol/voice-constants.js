@@ -2,7 +2,7 @@
  * Constants of the voice core, shared by the AudioWorklet, the main thread, the CLI and the tests.
  * The Rust core defines the same values in wasm-dsp/voice/src/consts.rs and exports them through
  * `voice_constant(id)`; test/voice/constants.test.js checks that the two agree.
- * @module web/audio/voice-constants
+ * @module protocol/voice-constants
  */
 
 /** Analysis sample rate, Hz. */
