@@ -54,7 +54,7 @@ export const FINETUNE_STEPS_DEFAULT = 5;
 /** Key-shape names in index order. */
 export const VOWELS = Object.freeze(['a', 'i', 'u', 'e', 'o', 'closed']);
 /** The enrolment vowels in prompt order. */
-export const ENROL_VOWELS = Object.freeze(['a', 'i', 'u', 'e', 'o']);
+export const ENROL_VOWELS = Object.freeze(VOWELS.slice(0, 5));
 /** Record field offsets. */
 export const REC = Object.freeze({ RMS: 0, GATE: 1, VOWEL: 2, LEVEL_DB: 3, MOUTH: 4, CEPSTRUM: 4 + 13 });
 /** The ids accepted by `voice_constant`, in order, with the JS value each must equal. */

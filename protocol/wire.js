@@ -9,6 +9,7 @@
  * Works unchanged in Node (Buffer is a Uint8Array) and in the browser.
  * @module protocol/wire
  */
+import { VOWELS } from './voice-constants.js';
 
 /**
  * Protocol version carried in byte 0 of every frame. 2: JOIN ends with profileProof, WELCOME with
@@ -642,7 +643,7 @@ export const MOUTH_VALUES = 13;
 /** MOUTH payload size: capture sample (u32), 13 values (u8), vowel (u8), level (u8). */
 export const MOUTH_BYTES = 4 + MOUTH_VALUES + 2;
 /** Key shapes in wire order (the vowel byte indexes it). */
-export const VOWELS = Object.freeze(['a', 'i', 'u', 'e', 'o', 'closed']);
+export { VOWELS };
 /** Capture timestamps count samples at this rate on the sender's audio clock (u32, wraps after 74 h). */
 export const CAPTURE_CLOCK_HZ = 16000;
 /** Largest Opus packet carried in one AUDIO message. */

@@ -8,7 +8,7 @@
  */
 
 /** Seeded PRNG (mulberry32), shared with the app. */
-export { seededRandom as mulberry32 } from '../../web/world/seeded-random.js';
+export { seededRandom as mulberry32 } from '../../protocol/seeded-random.js';
 
 /**
  * Synthesises one sustained vowel.

@@ -19,7 +19,7 @@ import { createHash } from 'node:crypto';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseWav } from '../../tools/lipsync/wav.js';
-import { seededRandom } from '../../web/world/seeded-random.js';
+import { seededRandom } from '../../protocol/seeded-random.js';
 
 const REPO = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 /** Private MBROLA state: apt lists and .debs, extracted files, synthesis cache (all git-ignored). */

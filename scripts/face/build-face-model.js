@@ -15,7 +15,7 @@ import { eyeball, dentalArch, tongue, mouthCavity } from './face-parts.js';
 import { EXPRESSION_MARKERS, MOUTH_MARKERS, mouthRules } from './markers.js';
 import { MOUTH_PARAMETERS, buildMouthJson } from './mouth-params.js';
 import { formatJson } from './json-format.js';
-import { RINGS, ringAt, closeLips } from '../../web/render/face/face-topology.js';
+import { RINGS, ringAt, closeLips } from '../../protocol/face-topology.js';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 /** Version of the face-model.json format this script writes. */

@@ -12,6 +12,7 @@
  *  /o/ rounded and open (~10 mm jaw drop), corners in, moderate protrusion.
  * @module scripts/face/mouth-params
  */
+import { VOWELS } from '../../protocol/voice-constants.js';
 
 /** @type {{name:string, vertex:number|number[], axis:'x'|'y'|'z', description:string}[]} */
 export const MOUTH_PARAMETERS = [
@@ -42,7 +43,7 @@ const OFFSETS_MM = {
 };
 
 /** Key shape names in file order. */
-export const KEY_SHAPES = ['a', 'i', 'u', 'e', 'o', 'closed'];
+export const KEY_SHAPES = VOWELS;
 
 const AXIS = { x: 0, y: 1, z: 2 };
 

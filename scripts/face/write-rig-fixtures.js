@@ -9,7 +9,7 @@
 import { readFileSync, writeFileSync, existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
-import { buildRigBlob, mouthChannels, auChannels } from '../../web/render/face/rig-blob.js';
+import { buildRigBlob, mouthChannels, auChannels } from '../../protocol/rig-blob.js';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const model = JSON.parse(readFileSync(join(ROOT, 'static/models/face-model.json'), 'utf8'));

@@ -3,7 +3,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { computeFaceFields } from '../../web/render/face/face-fields.js';
-import { buildRigBlob, RIG_HEADER_BYTES } from '../../web/render/face/rig-blob.js';
+import { buildRigBlob, RIG_HEADER_BYTES } from '../../protocol/rig-blob.js';
 
 import { model, au, mouth, wasm, fields, loadModelFile as load } from './standard-face.js';
 

@@ -16,7 +16,7 @@ import { connect } from 'nats';
 import { clientFor } from '../helpers/wire-client.js';
 import { startNats } from '../helpers/nats.js';
 import { waitUntil } from '../helpers/wait.js';
-import { seededRandom as rng } from '../../web/world/seeded-random.js';
+import { seededRandom as rng } from '../../protocol/seeded-random.js';
 
 const ITERATIONS = Number(process.env.FUZZ_ITERATIONS ?? 400);
 const TIME_BUDGET_MS = 25000;

@@ -8,7 +8,7 @@ import { K, PARAMS, SM_CLASSES, SpeakerDecoder, analyse, decodeFrames, enrol, fe
 import { segmentEnrolment } from '../../tools/lipsync/speaker-enrol.js';
 import { createCore, loadKeyShapes } from '../../tools/lipsync/analysis.js';
 import { parseWav } from '../../tools/lipsync/wav.js';
-import { seededRandom } from '../../web/world/seeded-random.js';
+import { seededRandom } from '../../protocol/seeded-random.js';
 
 const SPEAKER_VXW = path.join(ROOT, 'static/models/voice/speaker.vxw');
 

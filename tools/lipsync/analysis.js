@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import path from 'node:path';
 import { VoiceCore } from '../../web/audio/voice-core.js';
-import { ENROLLED_MEAN_WEIGHT, SPEAKER_HOP, VOWELS, isSpeakerModel } from '../../protocol/voice-constants.js';
+import { ENROLLED_MEAN_WEIGHT, HOP_DEFAULT, MOUTH_LEN, SPEAKER_HOP, VOWELS, isSpeakerModel } from '../../protocol/voice-constants.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 /** Default paths, relative to the repository root. */
@@ -47,7 +47,7 @@ export function loadKeyShapes(mouthPath = DEFAULTS.mouth) {
   const m = JSON.parse(readFileSync(mouthPath, 'utf8'));
   return VOWELS.map((v) => {
     const k = m.keyShapes?.[v];
-    if (!Array.isArray(k) || k.length !== 13) throw new Error(`${mouthPath}: keyShapes.${v} must be 13 numbers`);
+    if (!Array.isArray(k) || k.length !== MOUTH_LEN) throw new Error(`${mouthPath}: keyShapes.${v} must be ${MOUTH_LEN} numbers`);
     return k;
   });
 }
@@ -94,7 +94,7 @@ export const MODELS = Object.freeze(['speaker', 'paper']);
  * @param {boolean} [o.onset=true] onset frames of the paper's network (see VoiceCore.setOnset)
  * @returns {VoiceCore}
  */
-export function createCore(sampleRateHz, { model = 'speaker', hop = 512, weights, wasmPath, onset = true } = {}) {
+export function createCore(sampleRateHz, { model = 'speaker', hop = HOP_DEFAULT, weights, wasmPath, onset = true } = {}) {
   if (!MODELS.includes(model)) throw new Error(`unknown model "${model}" (expected ${MODELS.join(' or ')})`);
   const bytes = weights ?? readFileSync(model === 'paper' ? DEFAULTS.weights : DEFAULTS.speaker);
   const v2 = isSpeakerModel(bytes);
@@ -140,7 +140,7 @@ export function enrollFromWav(wav, { finetuneSteps = 0, weights, model } = {}) {
  * @param {'speaker'|'paper'} [o.model='speaker'] without a profile: which shipped weights
  * @returns {import('../../web/audio/voice-core.js').VoiceFrame[]}
  */
-export function analyzeWav(wav, { profile, hop = 512, meanRate, onset = true, onKeys, model } = {}) {
+export function analyzeWav(wav, { profile, hop = HOP_DEFAULT, meanRate, onset = true, onKeys, model } = {}) {
   const core = createCore(wav.sampleRateHz, { hop, weights: profile, onset, model });
   try {
     onKeys?.(core.keys());

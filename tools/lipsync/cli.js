@@ -12,7 +12,7 @@
 import { readFileSync } from 'node:fs';
 import { parseWav } from './wav.js';
 import { analyzeWav, enrollFromWav, loadKeyShapes, DEFAULTS, MODELS } from './analysis.js';
-import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
+import { ENROL_VOWELS, HOP_DEFAULT, SPEAKER_HOP } from '../../protocol/voice-constants.js';
 
 const USAGE = `usage: lipsync analyze [--model speaker|paper] [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
        lipsync enroll [--model speaker|paper] [--finetune N] ENROLL.wav
@@ -24,7 +24,7 @@ class UsageError extends Error {}
 function parseArgs(argv) {
   const [command, ...rest] = argv;
   if (command !== 'analyze' && command !== 'enroll') throw new UsageError(command ? `unknown command "${command}"` : 'no command');
-  const opts = { command, model: 'speaker', finetune: 0, hop: 512, onset: true, files: [], paperOnly: [] };
+  const opts = { command, model: 'speaker', finetune: 0, hop: HOP_DEFAULT, onset: true, files: [], paperOnly: [] };
   for (let i = 0; i < rest.length; i++) {
     const a = rest[i];
     const value = () => {
@@ -41,7 +41,7 @@ function parseArgs(argv) {
   }
   if (opts.files.length !== 1) throw new UsageError(`expected one WAV file, got ${opts.files.length}`);
   if (!Number.isInteger(opts.finetune) || opts.finetune < 0) throw new UsageError('--finetune must be a non-negative integer');
-  if (opts.hop !== 512 && opts.hop !== 256) throw new UsageError('--hop must be 512 or 256');
+  if (opts.hop !== HOP_DEFAULT && opts.hop !== SPEAKER_HOP) throw new UsageError('--hop must be 512 or 256');
   if (!MODELS.includes(opts.model)) throw new UsageError(`--model must be ${MODELS.join(' or ')}, got "${opts.model}"`);
   if (opts.model !== 'paper' && opts.paperOnly.length) throw new UsageError(`${opts.paperOnly[0]} applies to --model paper only`);
   return opts;

@@ -18,7 +18,8 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { seededRandom } from '../../web/world/seeded-random.js';
+import { seededRandom } from '../../protocol/seeded-random.js';
+import { ENROL_VOWELS, SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const DEFAULT_DIR = path.join(ROOT, 'var/voice-train/diphone');
@@ -63,11 +64,11 @@ export const ENROL_DIR = path.join(ROOT, 'var/voice-train/enrol');
  * (tools/lipsync/speaker-model.js).
  */
 export const ENROL_SETS = Object.freeze(
-  DIPHONE_VOICES.map((v) => Object.freeze({ ...v, list: Object.freeze(['a', 'i', 'u', 'e', 'o']), stretch: 5 })),
+  DIPHONE_VOICES.map((v) => Object.freeze({ ...v, list: ENROL_VOWELS, stretch: 5 })),
 );
 
 const CONSONANTS = ['p', 'b', 'm', 't', 'd', 'n', 'k', 'g', 'l', 'r', 's', 'v'];
-const VOWELS = ['a', 'i', 'u', 'e', 'o'];
+const VOWELS = ENROL_VOWELS;
 
 /** Class of a Festival phone name: one of our vowels, silence, a lip closure, or another consonant. */
 export function phoneClass(phone) {
@@ -164,7 +165,7 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
     const dir = path.join(out, v.dir ?? v.voice);
     const stamp = path.join(dir, 'stamp.json');
     if (existsSync(stamp) && readFileSync(stamp, 'utf8') === key) {
-      const seconds = readdirSync(dir).filter((f) => f.endsWith('.f32')).reduce((a, f) => a + readFileSync(path.join(dir, f)).length / 4 / 16000, 0);
+      const seconds = readdirSync(dir).filter((f) => f.endsWith('.f32')).reduce((a, f) => a + readFileSync(path.join(dir, f)).length / 4 / SAMPLE_RATE_HZ, 0);
       manifest.voices.push({ ...v, words: list.length, seconds });
       continue;
     }
@@ -200,13 +201,13 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
       const id = String(i).padStart(3, '0');
       const wav = path.join(dir, `${id}.wav`);
       const raw = path.join(dir, `${id}.f32`);
-      const s = spawnSync('sox', ['-D', wav, '-t', 'raw', '-e', 'floating-point', '-b', '32', '-c', '1', '-r', '16000', raw]);
+      const s = spawnSync('sox', ['-D', wav, '-t', 'raw', '-e', 'floating-point', '-b', '32', '-c', '1', '-r', String(SAMPLE_RATE_HZ), raw]);
       if (s.status !== 0) throw new Error(`sox could not convert ${wav}: ${s.stderr}`);
       const segs = parseSegs(readFileSync(path.join(dir, `${id}.segs`), 'utf8'));
       writeFileSync(path.join(dir, `${id}.lab`), segs.map((g) => `${g.start.toFixed(4)} ${g.end.toFixed(4)} ${g.cls} ${g.phone}`).join('\n') + '\n');
       rmSync(wav);
       rmSync(path.join(dir, `${id}.segs`));
-      seconds += readFileSync(raw).length / 4 / 16000;
+      seconds += readFileSync(raw).length / 4 / SAMPLE_RATE_HZ;
     });
     writeFileSync(stamp, key);
     manifest.voices.push({ ...v, words: list.length, seconds });

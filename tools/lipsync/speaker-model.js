@@ -19,16 +19,16 @@ import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { Scatter, cholesky, inverseSpd } from './linalg.js';
 import { createCore } from './analysis.js';
-import { CEPSTRUM_LEN as D, SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
+import { CEPSTRUM_LEN as D, ENROL_VOWELS, FRAME_LEN, LPC_ORDER, SAMPLE_RATE_HZ, SPEAKER_HOP, VOWELS } from '../../protocol/voice-constants.js';
 
 /** Classes of the model, in output order: our five vowels, lip closure (m b p), other consonants, silence. */
-export const SM_CLASSES = Object.freeze(['a', 'i', 'u', 'e', 'o', 'lab', 'cons', 'sil']);
+export const SM_CLASSES = Object.freeze([...ENROL_VOWELS, 'lab', 'cons', 'sil']);
 /** Class count. */
 export const K = SM_CLASSES.length;
 /** Frames of context: the centre frame and two on each side. */
 export const CONTEXT = 5;
 /** Hop of the speaker model at 16 kHz (16 ms). */
-export const SM_HOP = 256;
+export const SM_HOP = SPEAKER_HOP;
 const HALF = (CONTEXT - 1) / 2;
 const X = CONTEXT * D;
 /**
@@ -58,7 +58,6 @@ const CONS = 6;
 const SIL = 7;
 /** Linear cepstra (extended from the LPC model) behind the mel-warped cepstrum. */
 export const MEL_TERMS = 64;
-const LPC_ORDER = 16;
 
 /**
  * The matrix (20 x MEL_TERMS, row-major) taking linear cepstra c1..c64 to the cepstra c~1..c~20
@@ -520,7 +519,7 @@ export class SpeakerDecoder {
     let best = 5;
     let bestP = p[LAB] + p[SIL];
     for (let k = 0; k < 5; k++) if (p[k] > bestP) { best = k; bestP = p[k]; }
-    const vowel = centre.gate < this.p.vowelGate ? 'closed' : ['a', 'i', 'u', 'e', 'o', 'closed'][best];
+    const vowel = centre.gate < this.p.vowelGate ? 'closed' : VOWELS[best];
     // The running mean takes voiced frames that are speech (not silence or lip closure).
     if (centre.gate >= 0.5 && p[SIL] + p[LAB] < 0.5 && this.p.meanRate > 0) {
       this.count++;
@@ -589,7 +588,7 @@ export function toBytes(model, keys) {
   const out = new Uint8Array(len);
   const dv = new DataView(out.buffer);
   out.set([0x56, 0x4f, 0x58, 0x57]);
-  [SPEAKER_VERSION, K, D, CONTEXT, SM_HOP, 16, 512, model.enrol ? 1 : 0].forEach((v, i) => dv.setUint16(4 + 2 * i, v, true));
+  [SPEAKER_VERSION, K, D, CONTEXT, SM_HOP, LPC_ORDER, FRAME_LEN, model.enrol ? 1 : 0].forEach((v, i) => dv.setUint16(4 + 2 * i, v, true));
   let p = 20;
   for (const f of floats) {
     if (f === null) {

@@ -9,7 +9,7 @@
  *
  * @module web/audio/voice-capture
  */
-import { FINETUNE_STEPS_DEFAULT, HOP_DEFAULT } from '../../protocol/voice-constants.js';
+import { FINETUNE_STEPS_DEFAULT, HOP_DEFAULT, SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 import { MSG, PROCESSOR_NAME } from './worklet-messages.js';
 
 /**
@@ -73,7 +73,7 @@ export class VoiceCapture extends EventTarget {
     }
     // A 16 kHz context lets the browser resample; the core then skips its own resampler
     // (2.6 us instead of 7.7 us per frame, bench/voice/speed.bench.js).
-    this.context ??= new AudioContext({ sampleRate: 16000 });
+    this.context ??= new AudioContext({ sampleRate: SAMPLE_RATE_HZ });
     const [module, weights] = await Promise.all([
       fetch(this.options.wasmUrl).then((r) => { if (!r.ok) throw new Error(`${this.options.wasmUrl}: HTTP ${r.status}`); return r.arrayBuffer(); }).then((b) => WebAssembly.compile(b)),
       fetch(this.options.weightsUrl).then((r) => { if (!r.ok) throw new Error(`${this.options.weightsUrl}: HTTP ${r.status}`); return r.arrayBuffer(); }),

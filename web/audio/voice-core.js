@@ -5,7 +5,7 @@
  * @module web/audio/voice-core
  */
 import {
-  CEPSTRUM_LEN, ENROL_RESULT_HEAD, ENROL_VOWELS, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, SPEAKER_HOP, SPEAKER_VERSION, VOWELS, isSpeakerModel,
+  CEPSTRUM_LEN, ENROL_RESULT_HEAD, ENROL_VOWELS, HOP_DEFAULT, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, SPEAKER_HOP, SPEAKER_VERSION, VOWELS, isSpeakerModel,
 } from '../../protocol/voice-constants.js';
 
 /** Error raised by the core, with its stable code (see docs/voice.md). */
@@ -60,7 +60,7 @@ export class VoiceCore {
    * @param {number} [options.hop=512] hop at 16 kHz: 512 (32 ms) or 256 (16 ms)
    * @returns {VoiceCore}
    */
-  static fromModule(module, { sampleRateHz = 16000, hop = 512 } = {}) {
+  static fromModule(module, { sampleRateHz = SAMPLE_RATE_HZ, hop = HOP_DEFAULT } = {}) {
     const instance = new WebAssembly.Instance(module, {});
     return new VoiceCore(instance, { sampleRateHz, hop });
   }
@@ -69,7 +69,7 @@ export class VoiceCore {
    * @param {WebAssembly.Instance} instance instance of voice.wasm
    * @param {{sampleRateHz:number, hop:number}} options
    */
-  constructor(instance, { sampleRateHz = 16000, hop = 512 } = {}) {
+  constructor(instance, { sampleRateHz = SAMPLE_RATE_HZ, hop = HOP_DEFAULT } = {}) {
     this.x = instance.exports;
     this.sampleRateHz = sampleRateHz;
     this.hop = hop;
@@ -232,7 +232,7 @@ export class VoiceCore {
         perVowel: ENROL_VOWELS.map((vowel, v) => ({ vowel, frames: r[7 + v], separation: r[2 + v], accuracy: r[12 + v] })),
       };
     }
-    const perVowel = ['a', 'i', 'u', 'e', 'o'].map((vowel, v) => ({
+    const perVowel = ENROL_VOWELS.map((vowel, v) => ({
       vowel, rmsMm: r[2 + v], frames: r[7 + v], accuracy: r[12 + v],
     }));
     return {

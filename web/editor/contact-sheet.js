@@ -13,9 +13,9 @@ import { loadStandardFace } from '../render/face/face-fields.js';
 import { createFaceAvatar } from '../render/face/face-avatar.js';
 import { createFaceTexture } from '../render/face/face-texture.js';
 import { createFaceStage } from '../render/face/face-preview.js';
+import { VOWELS } from '../../protocol/voice-constants.js';
 
 const EMOTIONS = ['anger', 'sadness', 'happiness', 'disgust', 'surprise', 'fear'];
-const VOWELS = ['a', 'i', 'u', 'e', 'o', 'closed'];
 const COLS = 4;
 /** Height of the label strip under each face, CSS pixels; compare() skips it. */
 const LABEL_STRIP_PX = 24;

@@ -15,9 +15,10 @@ import { envelope, mouthFromKeyShapes, blendWithSpeech, mouthOpenness, addAus, c
 import { balloonPose } from '../world/balloon-reaction.js';
 import { placeFaceOnBalloon } from '../render/face/balloon-face.js';
 import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, BINDABLE_KEYS } from './emotion-store.js';
+import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 
 const $ = (id) => document.getElementById(id);
-const VOWELS = ['a', 'i', 'u', 'e', 'o'];
+const VOWELS = ENROL_VOWELS;
 
 function slider({ name, title, min = 0, max = 1, step = 0.01, value = 0, onInput }) {
   const label = document.createElement('label');

@@ -12,9 +12,10 @@ import { createFaceAvatar, preferredDeform } from '../render/face/face-avatar.js
 import { createFaceStage } from '../render/face/face-preview.js';
 import { ExpressionTimeline, mouthFromKeyShapes } from '../render/face/expression.js';
 import { buildProfileFace, personalModel } from './personal-model.js';
+import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 
 /** Vowels the preview can play (mouth.json key shapes). */
-export const PREVIEW_VOWELS = ['a', 'i', 'u', 'e', 'o'];
+export const PREVIEW_VOWELS = ENROL_VOWELS;
 
 /** The 3D preview beside the editor. */
 export class FitPreview {

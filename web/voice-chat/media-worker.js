@@ -22,6 +22,7 @@ import {
 } from '../../protocol/wire.js';
 import { VoiceSender } from './voice-sender.js';
 import { quantiseMouth, quantiseLevel, vowelIndex } from './mouth-codec.js';
+import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 
 /** While quiet, a mouth frame goes out at most this often (keeps silent users under 4 kbit/s). */
 const QUIET_MOUTH_INTERVAL_MS = 500;
@@ -85,7 +86,7 @@ class Speaker {
         this.inFlight = [];
       },
     });
-    this.decoder.configure({ codec: 'opus', sampleRate: 16000, numberOfChannels: 1 });
+    this.decoder.configure({ codec: 'opus', sampleRate: SAMPLE_RATE_HZ, numberOfChannels: 1 });
   }
 
   onAudio(captureSample, opus) {

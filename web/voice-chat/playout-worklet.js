@@ -9,8 +9,9 @@
  * @module web/voice-chat/playout-worklet
  */
 import { PlayoutClock } from './playout-clock.js';
+import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 
-const CAPTURE_HZ = 16000;
+const CAPTURE_HZ = SAMPLE_RATE_HZ;
 /** Longest hole concealed, in capture samples (60 ms). */
 const CONCEAL_MAX = 960;
 /** Packets older than this behind the play position are dropped (capture samples, 2 s). */

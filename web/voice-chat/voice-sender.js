@@ -1,9 +1,10 @@
 import { CAPTURE_CLOCK_HZ } from '../../protocol/wire.js';
+import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 
 /** Opus settings (PLATFORM: 24 kbit/s speech is ~61 bytes per 20 ms packet). */
 export const OPUS_CONFIG = Object.freeze({
   codec: 'opus',
-  sampleRate: 16000,
+  sampleRate: SAMPLE_RATE_HZ,
   numberOfChannels: 1,
   bitrate: 24000,
   // No encoder DTX: Chromium stamps output packets by counting them, so frames it suppresses would

@@ -2,6 +2,7 @@ import { MsgType, decodeMouth } from '../../protocol/wire.js';
 import { MSG } from '../audio/worklet-messages.js';
 import { SpeakerStream } from './speaker-stream.js';
 import { distanceGain } from './spatial.js';
+import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 /** Height of a speaker's mouth above its avatar's feet, metres (balloon face). */
 const MOUTH_HEIGHT_M = 1.25;
 const EAR_HEIGHT_M = 1.55;
@@ -42,7 +43,7 @@ export class VoiceSession extends EventTarget {
     // Playback at the voice's own rate (16 kHz): the playout worklets write decoded samples as they
     // are, and the browser resamples once, for the device.
     try {
-      this.playback = new AudioContext({ latencyHint: 'interactive', sampleRate: 16000 });
+      this.playback = new AudioContext({ latencyHint: 'interactive', sampleRate: SAMPLE_RATE_HZ });
     } catch {
       this.playback = new AudioContext({ latencyHint: 'interactive' });
     }

@@ -1,4 +1,4 @@
-//! The rig blob: the one binary input of the wasm module, built by `web/render/face/rig-blob.js`.
+//! The rig blob: the one binary input of the wasm module, built by `protocol/rig-blob.js`.
 //!
 //! Little-endian, 4-byte aligned, version 1:
 //!

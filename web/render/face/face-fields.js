@@ -4,7 +4,7 @@
  * createFaceAvatar as morph targets. No three.js here.
  * @module web/render/face/face-fields
  */
-import { buildRigBlob, mouthChannels, auChannels } from './rig-blob.js';
+import { buildRigBlob, mouthChannels, auChannels } from '../../../protocol/rig-blob.js';
 
 /**
  * @typedef {object} FaceFields

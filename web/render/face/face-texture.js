@@ -5,7 +5,7 @@
  * OffscreenCanvas).
  * @module web/render/face/face-texture
  */
-import { seededRandom } from '../../world/seeded-random.js';
+import { seededRandom } from '../../../protocol/seeded-random.js';
 
 /** Styles this module paints. */
 export const FACE_TEXTURE_STYLES = ['neutral', 'cartoon', 'cartoon-blue', 'cartoon-clown'];

@@ -6,7 +6,7 @@
  * Plain data, no three.js.
  * @module web/render/face/personal-model
  */
-import { RINGS, closeLips } from './face-topology.js';
+import { RINGS, closeLips } from '../../../protocol/face-topology.js';
 
 const SKIN = 468;
 

@@ -1,7 +1,7 @@
 /**
  * Builds the binary rig blob read by the `face` wasm module (layout: wasm-dsp/face/src/blob.rs and
  * docs/face-model.md). Plain data in, ArrayBuffer out: no three.js, usable in Node and the browser.
- * @module web/render/face/rig-blob
+ * @module protocol/rig-blob
  */
 
 /** `FRIG` as a little-endian u32. */

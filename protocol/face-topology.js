@@ -2,7 +2,7 @@
  * MediaPipe face-mesh topology used by the face rules (lip, eye and brow rings) and the lip-closing
  * rule that makes the rest pose a closed mouth. Shared by the build script (standard face) and the
  * browser (personal models fitted to a photo). Plain data, no three.js.
- * @module web/render/face/face-topology
+ * @module protocol/face-topology
  */
 
 /** MediaPipe vertex rings used by the rules (lips, eyes, brows), subject's right = _R. */
