@@ -107,3 +107,10 @@ test('nothing outside web/ imports web/ but the CLI, which drives the browser\'s
   }
   assert.deepEqual(found, []);
 });
+
+test('thread messages and processor names come from protocol/thread-messages.js, not string literals', () => {
+  const re = /postMessage\(\{\s*type:\s*['"`]|case\s+['"`][A-Za-z:-]+['"`]\s*:|registerProcessor\(\s*['"`]|AudioWorkletNode\([^,]+,\s*['"`]/;
+  assert.match("postMessage({ type: 'init' })", re);
+  assert.match("registerProcessor('pcm-tap', P)", re);
+  assert.deepEqual(hits(CODE.filter((f) => /^web\/(audio|voice-chat)\//.test(rel(f))), re), []);
+});

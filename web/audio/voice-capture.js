@@ -10,7 +10,7 @@
  * @module web/audio/voice-capture
  */
 import { FINETUNE_STEPS_DEFAULT, HOP_DEFAULT, SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
-import { MSG, PROCESSOR_NAME } from './worklet-messages.js';
+import { MSG, PROCESSOR_NAME } from '../../protocol/thread-messages.js';
 
 /**
  * @typedef {object} VoiceFrameEvent detail of the `frame` event

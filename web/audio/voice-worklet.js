@@ -9,7 +9,7 @@
  */
 import { VoiceCore } from './voice-core.js';
 import { ENROLLED_MEAN_WEIGHT, HOP_DEFAULT } from '../../protocol/voice-constants.js';
-import { MSG, PROCESSOR_NAME, errorMessage } from './worklet-messages.js';
+import { MSG, PROCESSOR_NAME, errorMessage } from '../../protocol/thread-messages.js';
 
 class VoiceProcessor extends AudioWorkletProcessor {
   constructor(options) {

@@ -23,6 +23,7 @@ import {
 import { VoiceSender } from './voice-sender.js';
 import { quantiseMouth, quantiseLevel, vowelIndex } from './mouth-codec.js';
 import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
+import { MEDIA_FROM_WORKER, MEDIA_TO_WORKER } from '../../protocol/thread-messages.js';
 
 /** While quiet, a mouth frame goes out at most this often (keeps silent users under 4 kbit/s). */
 const QUIET_MOUTH_INTERVAL_MS = 500;
@@ -135,7 +136,7 @@ function speaker(id) {
   if (!s) {
     s = new Speaker(id);
     speakers.set(id, s);
-    postMessage({ type: 'speaker', id });
+    postMessage({ type: MEDIA_FROM_WORKER.SPEAKER, id });
   }
   return s;
 }
@@ -146,7 +147,7 @@ function onMedia(type, id, payload) {
     const { captureSample, opus } = decodeAudio(payload);
     speaker(id).onAudio(captureSample, opus.slice());
   } else if (type === MsgType.MOUTH) {
-    postMessage({ type: 'mouth', id, payload });
+    postMessage({ type: MEDIA_FROM_WORKER.MOUTH, id, payload });
   }
 }
 
@@ -172,7 +173,7 @@ function connect() {
         // The token just used is spent; a re-attach after a lost media connection uses this one.
         media.token = decodeMediaReady(payload).nextMediaToken;
         media.attached = true;
-        postMessage({ type: 'status', attached: true });
+        postMessage({ type: MEDIA_FROM_WORKER.STATUS, attached: true });
       } else if (type === MsgType.AUDIO || type === MsgType.MOUTH) {
         const { senderId, payload: p } = decodeRelayed(payload);
         onMedia(type, senderId, p);
@@ -187,7 +188,7 @@ function connect() {
     const was = media.attached;
     media.attached = false;
     media.ws = null;
-    if (was) postMessage({ type: 'status', attached: false });
+    if (was) postMessage({ type: MEDIA_FROM_WORKER.STATUS, attached: false });
     // A token the server no longer knows waits for the next WELCOME's ('connect'); anything else
     // may be a moment's loss: try again.
     if (ev.code !== ErrorCode.ERR_MEDIA_TOKEN.status) media.reconnectTimer = setTimeout(connect, RECONNECT_MS);
@@ -200,7 +201,7 @@ function send(messages) {
     media.ws.send(encodeFrame(messages));
     sent.frames++;
   } else {
-    postMessage({ type: 'send', messages });
+    postMessage({ type: MEDIA_FROM_WORKER.SEND, messages });
     sent.viaMain++;
   }
 }
@@ -241,51 +242,51 @@ function onFrame(f) {
 setInterval(() => {
   const perSpeaker = {};
   for (const [id, s] of speakers) perSpeaker[id] = s.stats;
-  postMessage({ type: 'stats', sender: sender ? { ...sender.stats } : null, sent: { ...sent }, speakers: perSpeaker, attached: media.attached });
+  postMessage({ type: MEDIA_FROM_WORKER.STATS, sender: sender ? { ...sender.stats } : null, sent: { ...sent }, speakers: perSpeaker, attached: media.attached });
 }, 250);
 
 onmessage = async (ev) => {
   const m = ev.data;
   switch (m.type) {
-    case 'init':
+    case MEDIA_TO_WORKER.INIT:
       rest = m.rest;
       break;
-    case 'connect':
+    case MEDIA_TO_WORKER.CONNECT:
       media.url = m.url;
       media.token = m.token;
       connect();
       break;
-    case 'capture':
+    case MEDIA_TO_WORKER.CAPTURE:
       try {
         sender = new VoiceSender({ onPacket: senderOnPacket });
         sender.setTransmitting(transmitting);
         await sender.start();
         m.pcmPort.onmessage = (e) => sender.push(e.data);
         m.framePort.onmessage = (e) => onFrame(e.data);
-        postMessage({ type: 'captureStarted' });
+        postMessage({ type: MEDIA_FROM_WORKER.CAPTURE_STARTED });
       } catch (err) {
         sender = null;
-        postMessage({ type: 'captureStarted', error: err.message });
+        postMessage({ type: MEDIA_FROM_WORKER.CAPTURE_STARTED, error: err.message });
       }
       break;
-    case 'transmitting':
+    case MEDIA_TO_WORKER.TRANSMITTING:
       transmitting = m.on;
       sender?.setTransmitting(m.on);
       break;
-    case 'speakerPort':
+    case MEDIA_TO_WORKER.SPEAKER_PORT:
       speaker(m.id).setPort(m.port);
       break;
-    case 'dropSpeaker':
+    case MEDIA_TO_WORKER.DROP_SPEAKER:
       speakers.get(m.id)?.close();
       speakers.delete(m.id);
       break;
-    case 'media':
+    case MEDIA_TO_WORKER.MEDIA:
       onMedia(m.msgType, m.id, m.payload);
       break;
-    case 'trace':
-      postMessage({ type: 'trace', trace: { sent: ordered(trace.sent), received: ordered(trace.received), decoded: ordered(trace.decoded) } });
+    case MEDIA_TO_WORKER.TRACE:
+      postMessage({ type: MEDIA_FROM_WORKER.TRACE, trace: { sent: ordered(trace.sent), received: ordered(trace.received), decoded: ordered(trace.decoded) } });
       break;
-    case 'stop':
+    case MEDIA_TO_WORKER.STOP:
       clearTimeout(media.reconnectTimer);
       media.url = '';
       media.ws?.close();

@@ -4,6 +4,7 @@
  * audio and mouth share one capture timeline. The chunks go to the MessagePort posted to it as
  * `{port}` (the media worker's), straight from the audio thread; until then to its own port.
  */
+import { PCM_TAP_PROCESSOR } from '../../protocol/thread-messages.js';
 const CHUNK_SECONDS = 0.02;
 
 class PcmTapProcessor extends AudioWorkletProcessor {
@@ -33,4 +34,4 @@ class PcmTapProcessor extends AudioWorkletProcessor {
   }
 }
 
-registerProcessor('pcm-tap', PcmTapProcessor);
+registerProcessor(PCM_TAP_PROCESSOR, PcmTapProcessor);

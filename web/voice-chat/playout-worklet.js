@@ -10,6 +10,7 @@
  */
 import { PlayoutClock } from './playout-clock.js';
 import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
+import { PLAYOUT_PROCESSOR } from '../../protocol/thread-messages.js';
 
 const CAPTURE_HZ = SAMPLE_RATE_HZ;
 /** Longest hole concealed, in capture samples (60 ms). */
@@ -124,4 +125,4 @@ class PlayoutProcessor extends AudioWorkletProcessor {
   }
 }
 
-registerProcessor('voice-playout', PlayoutProcessor);
+registerProcessor(PLAYOUT_PROCESSOR, PlayoutProcessor);

@@ -1,6 +1,7 @@
 import { CAPTURE_CLOCK_HZ, VOWELS } from '../../protocol/wire.js';
 import { PlayoutClock } from './playout-clock.js';
 import { dequantiseMouth, dequantiseLevel, nearestVowel } from './mouth-codec.js';
+import { PLAYOUT_PROCESSOR } from '../../protocol/thread-messages.js';
 
 /** A mouth frame older than this (capture time) with nothing newer means the speaker went quiet. */
 const MOUTH_HOLD_S = 0.15;
@@ -24,7 +25,7 @@ export class SpeakerStream {
     this.mouthModel = mouthModel;
     /** Drives the mouth when no audio arrives (a speaker beyond hearing, still in view). */
     this.mouthClock = new PlayoutClock();
-    this.node = new AudioWorkletNode(context, 'voice-playout', { numberOfInputs: 0, numberOfOutputs: 1, outputChannelCount: [1] });
+    this.node = new AudioWorkletNode(context, PLAYOUT_PROCESSOR, { numberOfInputs: 0, numberOfOutputs: 1, outputChannelCount: [1] });
     /** The playout worklet's latest report: offsetS, bufferDelayS, transit spread, counters. */
     this.playout = { offsetS: NaN, bufferDelayS: NaN, received: 0, late: 0, concealed: 0 };
     this.node.port.onmessage = (ev) => this.playoutOnReport(ev.data);

@@ -1,8 +1,9 @@
 import { MsgType, decodeMouth } from '../../protocol/wire.js';
-import { MSG } from '../audio/worklet-messages.js';
+import { MSG } from '../../protocol/thread-messages.js';
 import { SpeakerStream } from './speaker-stream.js';
 import { distanceGain } from './spatial.js';
 import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
+import { MEDIA_FROM_WORKER, MEDIA_TO_WORKER, PCM_TAP_PROCESSOR } from '../../protocol/thread-messages.js';
 /** Height of a speaker's mouth above its avatar's feet, metres (balloon face). */
 const MOUTH_HEIGHT_M = 1.25;
 const EAR_HEIGHT_M = 1.55;
@@ -73,38 +74,38 @@ export class VoiceSession extends EventTarget {
     this.worker = new Worker(new URL('./media-worker.js', import.meta.url), { type: 'module' });
     this.worker.onmessage = (ev) => this.workerOnMessage(ev.data);
     this.worker.onerror = (ev) => console.error(`media worker: ${ev.message}`);
-    this.worker.postMessage({ type: 'init', rest: mouthModel.rest });
+    this.worker.postMessage({ type: MEDIA_TO_WORKER.INIT, rest: mouthModel.rest });
     // The media token of the latest WELCOME (single use: the worker gets the next ones from MEDIA_READY).
-    const attach = () => this.worker.postMessage({ type: 'connect', url: new URL(conn.url, location.href).href, token: conn.mediaToken });
+    const attach = () => this.worker.postMessage({ type: MEDIA_TO_WORKER.CONNECT, url: new URL(conn.url, location.href).href, token: conn.mediaToken });
     if (conn.mediaToken) attach();
     conn.on('welcome', attach);
     // Media on the main connection (before the media connection attached, or without one).
-    conn.on('audio', ({ id, payload }) => { if (this.isPeer(id)) this.worker.postMessage({ type: 'media', msgType: MsgType.AUDIO, id, payload }); });
+    conn.on('audio', ({ id, payload }) => { if (this.isPeer(id)) this.worker.postMessage({ type: MEDIA_TO_WORKER.MEDIA, msgType: MsgType.AUDIO, id, payload }); });
     conn.on('mouth', ({ id, payload }) => this.onMouth(id, payload));
     conn.on('peerLeft', (id) => this.removeSpeaker(id));
   }
 
   workerOnMessage(m) {
     switch (m.type) {
-      case 'speaker':
+      case MEDIA_FROM_WORKER.SPEAKER:
         if (this.isPeer(m.id)) {
           this.speaker(m.id).then((s) => {
             const port = s.createPlayoutPort();
-            this.worker.postMessage({ type: 'speakerPort', id: m.id, port }, [port]);
+            this.worker.postMessage({ type: MEDIA_TO_WORKER.SPEAKER_PORT, id: m.id, port }, [port]);
           }).catch((err) => console.error(`playout: ${err.message}`));
         }
-        else this.worker.postMessage({ type: 'dropSpeaker', id: m.id });
+        else this.worker.postMessage({ type: MEDIA_TO_WORKER.DROP_SPEAKER, id: m.id });
         break;
-      case 'mouth':
+      case MEDIA_FROM_WORKER.MOUTH:
         this.onMouth(m.id, m.payload);
         break;
-      case 'send':
+      case MEDIA_FROM_WORKER.SEND:
         this.conn.sendMessages(m.messages);
         break;
-      case 'status':
+      case MEDIA_FROM_WORKER.STATUS:
         this.mediaAttached = m.attached;
         break;
-      case 'stats':
+      case MEDIA_FROM_WORKER.STATS:
         this.mediaAttached = m.attached;
         this.sent = m.sent;
         if (m.sender && this.sender) this.sender.stats = m.sender;
@@ -113,10 +114,10 @@ export class VoiceSession extends EventTarget {
           if (s) s.decoderStats = st;
         }
         break;
-      case 'trace':
+      case MEDIA_FROM_WORKER.TRACE:
         this.traceResolve?.(m.trace);
         break;
-      case 'captureStarted':
+      case MEDIA_FROM_WORKER.CAPTURE_STARTED:
         this.captureStarted?.(m.error);
         break;
       default:
@@ -132,7 +133,7 @@ export class VoiceSession extends EventTarget {
   trace() {
     return new Promise((resolve) => {
       this.traceResolve = resolve;
-      this.worker.postMessage({ type: 'trace' });
+      this.worker.postMessage({ type: MEDIA_TO_WORKER.TRACE });
     });
   }
 
@@ -171,7 +172,7 @@ export class VoiceSession extends EventTarget {
   async startSending() {
     const ctx = this.capture.context;
     await ctx.audioWorklet.addModule(new URL('./pcm-tap-worklet.js', import.meta.url));
-    this.tap = new AudioWorkletNode(ctx, 'pcm-tap', { numberOfInputs: 1, numberOfOutputs: 0, channelCount: 1, channelCountMode: 'explicit' });
+    this.tap = new AudioWorkletNode(ctx, PCM_TAP_PROCESSOR, { numberOfInputs: 1, numberOfOutputs: 0, channelCount: 1, channelCountMode: 'explicit' });
     const pcm = new MessageChannel();
     const frames = new MessageChannel();
     this.tap.port.postMessage({ port: pcm.port1 }, [pcm.port1]);
@@ -179,7 +180,7 @@ export class VoiceSession extends EventTarget {
     const started = new Promise((resolve, reject) => {
       this.captureStarted = (error) => (error ? reject(new Error(error)) : resolve());
     });
-    this.worker.postMessage({ type: 'capture', pcmPort: pcm.port2, framePort: frames.port2 }, [pcm.port2, frames.port2]);
+    this.worker.postMessage({ type: MEDIA_TO_WORKER.CAPTURE, pcmPort: pcm.port2, framePort: frames.port2 }, [pcm.port2, frames.port2]);
     await started;
     this.capture.source.connect(this.tap);
     this.sender = { stats: { packets: 0, bytes: 0 } };
@@ -209,7 +210,7 @@ export class VoiceSession extends EventTarget {
   }
 
   updateTransmitting() {
-    this.worker.postMessage({ type: 'transmitting', on: this.transmitting });
+    this.worker.postMessage({ type: MEDIA_TO_WORKER.TRANSMITTING, on: this.transmitting });
     this.dispatchEvent(new Event('change'));
   }
 
@@ -243,7 +244,7 @@ export class VoiceSession extends EventTarget {
   removeSpeaker(id) {
     this.speakers.get(id)?.close();
     this.speakers.delete(id);
-    this.worker.postMessage({ type: 'dropSpeaker', id });
+    this.worker.postMessage({ type: MEDIA_TO_WORKER.DROP_SPEAKER, id });
   }
 
   /** Playback-context time reaching the listener's ears now. */
