@@ -2,7 +2,7 @@
 // emotions, Fly Mode and leaving. Screenshots of every step go to e2e/artifacts/.
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { launchUser, screenshot, waitForState } from './helpers/browser.js';
+import { launchUser, screenshot, waitForState, framesDrawn } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
 
 const VIEWPORT = { width: 800, height: 500 };
@@ -62,8 +62,17 @@ test('three users meet, move, emote, fly and leave', { timeout: 240000 }, async 
   assert.equal(await A.page.evaluate(() => window.cyberspace.state().self.emotion), 'anger');
   await A.page.click('#mode-fly');
   await waitForState(A.page, () => window.cyberspace.state().mode === 'fly');
-  await A.page.waitForTimeout(2600); // let the slow swell (2.5 s onset) show in the screenshot
+  // Anger swells slowly (time constant 3 s, to 1.4x): each screenshot waits until it shows, over 1.2x.
+  const swollen = (who) => {
+    const r = window.cyberspace.debug.renderer();
+    const id = who === 'self' ? r.selfId : window.cyberspace.state().peers.find((p) => p.name === who)?.id;
+    return r.avatars.get(id)?.body.scale.x > 1.2;
+  };
+  await waitForState(A.page, swollen, { arg: 'self', what: "Alice's own balloon swollen with anger (scale over 1.2)" });
+  await framesDrawn(A.page);
   await screenshot(A.page, '03-alice-fly-mode-anger');
+  await waitForState(C.page, swollen, { arg: 'Alice', what: "Alice's balloon swollen with anger at Carol (scale over 1.2)" });
+  await framesDrawn(C.page);
   await screenshot(C.page, '04-carol-sees-alice-angry');
 
   // F7: neutral.

@@ -10,6 +10,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { launchUser, screenshot, waitForState } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
+import { waitUntil } from '../test/helpers/wait.js';
 
 const VIEWPORT = { width: 480, height: 300 };
 const VOWELS = ['a', 'i', 'u', 'e', 'o'];
@@ -149,8 +150,14 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   const far = await B.page.evaluate(() => window.cyberspace.state().peers.find((p) => p.name === 'Alice'));
   assert.ok(g0 > 0 && far.gain < g0, `gain fell from ${g0} to ${far.gain}`);
   assert.equal(far.gain, 0);
+  // The relay itself has B beyond A's hearing radius (it learnt so while B walked the last 5 m).
+  const seat = (name) => [...server.sessions].find((s) => s.room && s.name === name);
+  const apart = () => Math.hypot(seat('Alice').position[0] - seat('Bob').position[0], seat('Alice').position[2] - seat('Bob').position[2]);
+  await waitUntil(() => apart() > server.limits.hearingRadiusM, { timeoutMs: 5000, what: `the server placing B beyond the hearing radius (${server.limits.hearingRadiusM} m)` });
   const before = far.audioStats.packets;
-  await new Promise((r) => setTimeout(r, 2000));
+  // A talks on: 100 more packets (2 s) that would reach B if the radius let them through.
+  const sentBefore = await A.page.evaluate(() => window.cyberspace.state().audio.sender.packets);
+  await waitForState(A.page, (n) => window.cyberspace.state().audio.sender.packets >= n, { arg: sentBefore + 100, timeoutMs: 20000, what: 'A sending 100 more audio packets' });
   const later = await B.page.evaluate(() => window.cyberspace.state().peers.find((p) => p.name === 'Alice'));
   assert.equal(later.audioStats.packets, before, 'no audio packets from beyond the hearing radius');
   assert.equal(later.audible, false);

@@ -7,7 +7,7 @@ import { mkdtempSync, rmSync, readFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { launchUser, screenshot, waitForState } from '../helpers/browser.js';
+import { launchUser, screenshot, waitForState, framesDrawn } from '../helpers/browser.js';
 import { startTestServer } from '../helpers/server.js';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
@@ -137,7 +137,7 @@ test('auto-fit the astronaut, drag a lip vertex, save, reload: the fit is restor
       assert.equal(seen.error, null, JSON.stringify(seen.error));
       assert.deepEqual(seen.avatar, { kind: 'photo' });
       assert.deepEqual(seen.texture, { width: saved.texture.width, height: saved.texture.height });
-      await peer.page.waitForTimeout(300); // let a few frames render before the screenshot (no state to wait on)
+      await framesDrawn(peer.page, 3); // the loaded face drawn by the view's animation loop before the screenshot
       await screenshot(peer.page, 'fit-04-peer-sees-face');
       assert.deepEqual(peer.consoleErrors, []);
     } finally {

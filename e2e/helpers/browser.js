@@ -59,10 +59,35 @@ export async function screenshot(page, name) {
 }
 
 /**
- * Polls `fn` in the page until it returns a truthy value (a wait on a condition, never a sleep).
+ * Polls `predicateSource` in the page until it returns a truthy value (a wait on a condition, never
+ * a sleep); after `timeoutMs` it fails naming `what`.
+ * @param {import('playwright-core').Page} page
+ * @param {Function|string} predicateSource run in the page, with `arg`
+ * @param {{timeoutMs?: number, arg?: any, what?: string}} [o] what: the condition in words
+ *   (default: the predicate's source)
  * @returns {Promise<any>} the truthy value
  */
-export async function waitForState(page, predicateSource, { timeoutMs = 15000, arg } = {}) {
-  const handle = await page.waitForFunction(predicateSource, arg, { timeout: timeoutMs, polling: 50 });
-  return handle.jsonValue();
+export async function waitForState(page, predicateSource, { timeoutMs = 15000, arg, what } = {}) {
+  try {
+    const handle = await page.waitForFunction(predicateSource, arg, { timeout: timeoutMs, polling: 50 });
+    return await handle.jsonValue();
+  } catch (err) {
+    if (err?.name !== 'TimeoutError') throw err;
+    const condition = what ?? String(predicateSource).replace(/\s+/g, ' ').slice(0, 200);
+    throw new Error(`timed out after ${timeoutMs} ms waiting for ${condition}`, { cause: err });
+  }
+}
+
+/**
+ * Resolves once the page has run `n` more animation frames: what the page drew in its own frame
+ * callback after a change is then on screen (for a screenshot of a state just reached).
+ * @param {import('playwright-core').Page} page
+ * @param {number} [n=2]
+ */
+export async function framesDrawn(page, n = 2) {
+  await page.evaluate((count) => new Promise((resolve) => {
+    let left = count;
+    const step = () => (--left <= 0 ? resolve() : requestAnimationFrame(step));
+    requestAnimationFrame(step);
+  }), n);
 }
