@@ -13,9 +13,10 @@ import { VOWELS } from './voice-constants.js';
 
 /**
  * Protocol version carried in byte 0 of every frame. 2: JOIN ends with profileProof, WELCOME with
- * mediaToken, MEDIA_READY with the next media token (issue 16 items 7 and 12).
+ * mediaToken, MEDIA_READY with the next media token (issue 16 items 7 and 12). 3: WELCOME carries
+ * the hearing radius after maxUsersPerRoom (issue 17 §2).
  */
-export const PROTOCOL_VERSION = 2;
+export const PROTOCOL_VERSION = 3;
 
 /** Bytes before the first message: the version byte. */
 export const FRAME_HEADER_BYTES = 1;
@@ -65,8 +66,16 @@ export const EMOTIONS = Object.freeze(['neutral', 'anger', 'sadness', 'happiness
 export const EmotionId = Object.freeze(Object.fromEntries(EMOTIONS.map((name, i) => [name, i])));
 
 /**
- * Default limits. The server enforces them before buffering; the welcome message tells the client
- * the values in force. Every option is documented in docs/protocol.md.
+ * Default hearing radius, metres: AUDIO only from speakers this close (the server's interest
+ * management), and the distance at which a client's volume reaches 0 (web/voice-chat/spatial.js).
+ * The server sends the radius in force in WELCOME; this value is the default of both ends.
+ */
+export const HEARING_RADIUS_M = 25;
+
+/**
+ * Default limits. The server enforces them before buffering; WELCOME tells the client the ones it
+ * needs (bundleIntervalMs, maxUsersPerRoom, hearingRadiusM). Every option is documented in
+ * docs/protocol.md.
  */
 export const DEFAULT_LIMITS = Object.freeze({
   /** Largest client frame in bytes (checked by ws from the frame header, before buffering). */
@@ -106,8 +115,8 @@ export const DEFAULT_LIMITS = Object.freeze({
   worldExtent: 10000,
   /** Interest management: full-rate state and mouth from avatars within this distance, metres. */
   nearRadiusM: 15,
-  /** Audio only from speakers within this distance. */
-  hearingRadiusM: 25,
+  /** Audio only from speakers within this distance, metres (sent in WELCOME). */
+  hearingRadiusM: HEARING_RADIUS_M,
   /** Reduced-rate state (at most every farStateIntervalMs) and mouth up to this distance. */
   viewRangeM: 60,
   farStateIntervalMs: 200,
@@ -522,32 +531,43 @@ export function decodeJoin(p) {
 
 /**
  * WELCOME payload: your id (u32), server time (f64 ms), bundle interval (u16 ms),
- * max users per room (u16), user count (u16), then that many user records (you included),
- * then the resume token (str8) that re-claims this seat after a lost connection, and the media
- * token (str8) that attaches one media connection (MEDIA_ATTACH; single use, from this address).
- * @param {{selfId:number, serverTimeMs:number, bundleIntervalMs:number, maxUsersPerRoom:number, users:UserRecord[], resumeToken?:string, mediaToken?:string}} m
+ * max users per room (u16), hearing radius (f32 m), user count (u16), then that many user records
+ * (you included), then the resume token (str8) that re-claims this seat after a lost connection,
+ * and the media token (str8) that attaches one media connection (MEDIA_ATTACH; single use, from
+ * this address).
+ * @param {{selfId:number, serverTimeMs:number, bundleIntervalMs:number, maxUsersPerRoom:number, hearingRadiusM?:number, users:UserRecord[], resumeToken?:string, mediaToken?:string}} m
+ *   hearingRadiusM defaults to HEARING_RADIUS_M
+ * @throws {RangeError} a hearing radius that is not a finite number > 0
  */
 export function encodeWelcome(m) {
+  const hearingRadiusM = m.hearingRadiusM ?? HEARING_RADIUS_M;
+  if (!(Number.isFinite(hearingRadiusM) && hearingRadiusM > 0)) throw new RangeError(`hearing radius ${hearingRadiusM} m is not a finite number > 0`);
   const w = new ByteWriter(64 + m.users.length * 48);
-  w.u32(m.selfId).f64(m.serverTimeMs).u16(m.bundleIntervalMs).u16(m.maxUsersPerRoom).u16(m.users.length);
+  w.u32(m.selfId).f64(m.serverTimeMs).u16(m.bundleIntervalMs).u16(m.maxUsersPerRoom).f32(hearingRadiusM).u16(m.users.length);
   for (const u of m.users) writeUser(w, u);
   w.str8(m.resumeToken ?? '').str8(m.mediaToken ?? '');
   return w.finish();
 }
-/** @param {Uint8Array} p */
+/**
+ * @param {Uint8Array} p
+ * @throws {ProtocolError} ERR_BAD_PAYLOAD (layout), ERR_BAD_VALUE (a hearing radius that is not a
+ *   finite number > 0)
+ */
 export function decodeWelcome(p) {
   const r = new ByteReader(p);
   const selfId = r.u32('self id');
   const serverTimeMs = r.f64('server time');
   const bundleIntervalMs = r.u16('bundle interval');
   const maxUsersPerRoom = r.u16('max users');
+  const hearingRadiusM = r.f32('hearing radius');
+  if (!(Number.isFinite(hearingRadiusM) && hearingRadiusM > 0)) throw new ProtocolError('ERR_BAD_VALUE', `hearing radius ${hearingRadiusM} m`);
   const n = r.u16('user count');
   const users = [];
   for (let i = 0; i < n; i++) users.push(readUser(r));
   const resumeToken = r.str8('resume token');
   const mediaToken = r.str8('media token');
   r.end('WELCOME');
-  return { selfId, serverTimeMs, bundleIntervalMs, maxUsersPerRoom, users, resumeToken, mediaToken };
+  return { selfId, serverTimeMs, bundleIntervalMs, maxUsersPerRoom, hearingRadiusM, users, resumeToken, mediaToken };
 }
 
 /** MEDIA_ATTACH payload: a media token from WELCOME or MEDIA_READY (str8). @param {string} token */

@@ -348,6 +348,7 @@ export class ClientSession {
       serverTimeMs: Date.now(),
       bundleIntervalMs: this.limits.bundleIntervalMs,
       maxUsersPerRoom: this.limits.maxUsersPerRoom,
+      hearingRadiusM: this.limits.hearingRadiusM,
       users: room.users(),
       resumeToken: this.resumeToken,
       mediaToken,

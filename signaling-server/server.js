@@ -63,6 +63,8 @@ export async function createServer({
   now = () => performance.now(),
 } = {}) {
   const lim = Object.freeze({ ...DEFAULT_LIMITS, ...limits });
+  // Sent in every WELCOME and the size of the cluster's audio grid cells: refuse a bad one at start, not at each join.
+  if (!(Number.isFinite(lim.hearingRadiusM) && lim.hearingRadiusM > 0)) throw new RangeError(`limits.hearingRadiusM must be a finite number of metres > 0, got ${lim.hearingRadiusM}`);
   const rooms = new RoomRegistry(lim.nearRadiusM);
   const stats = { refusedUpgrades: {}, refusedSockets: 0, pingsSent: 0, pingTimeouts: 0, closedForOutgoingBudget: 0, connections: 0, framesOut: 0, messagesOut: 0, messagesIn: 0, droppedStream: 0, filteredByInterest: 0, audioDroppedByTest: 0, errors: {} };
   const sessions = new Set();

@@ -4,7 +4,8 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
-import { standardSet, loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, emotionForKey, EMOTION_STORE_KEY } from '../../web/editor/emotion-store.js';
+import { standardSet, loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, emotionForKey } from '../../web/editor/emotion-store.js';
+import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const load = (f) => JSON.parse(readFileSync(join(ROOT, 'static/models', f), 'utf8'));
@@ -49,7 +50,7 @@ test('invalid input is refused with the rule; corrupt storage falls back with a 
   assert.throws(() => defineEmotion(set, 'x', { key: null, aus: { AU12: 1.5 }, balloon: {} }, au), /AU12 intensity must be within 0..1, got 1.5/);
   assert.throws(() => defineEmotion(set, 'x', { key: null, aus: { AU99: 1 }, balloon: {} }, au), /unknown action unit "AU99"/);
   const s = memory();
-  s.setItem(EMOTION_STORE_KEY, '{"version":7}');
+  s.setItem(STORAGE_KEYS.EMOTIONS, '{"version":7}');
   const r = loadEmotionSet(s, emotionsJson, au);
   assert.equal(r.warning, 'saved emotions ignored: not a version 1 emotion set');
   assert.ok(r.set.emotions.anger);

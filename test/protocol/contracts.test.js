@@ -114,3 +114,10 @@ test('thread messages and processor names come from protocol/thread-messages.js,
   assert.match("registerProcessor('pcm-tap', P)", re);
   assert.deepEqual(hits(CODE.filter((f) => /^web\/(audio|voice-chat)\//.test(rel(f))), re), []);
 });
+
+test('Web Storage keys come from protocol/storage-keys.js, not string literals', () => {
+  const re = /\.(getItem|setItem|removeItem)\(\s*['"`]|Storage\s*\[\s*['"`]/;
+  for (const bad of ["localStorage.getItem('cyberspace.name')", 'sessionStorage.setItem(`cyberspace.passcode.${room}`, p)', "storage.removeItem('voice.profile.v1')", "localStorage['cyberspace.name']"]) assert.match(bad, re, bad);
+  for (const ok of ['localStorage.getItem(STORAGE_KEYS.NAME)', 'sessionStorage.getItem(passcodeKey(room))']) assert.doesNotMatch(ok, re, ok);
+  assert.deepEqual(hits(CODE.filter((f) => rel(f).startsWith('web/')), re), [], 'import STORAGE_KEYS (or passcodeKey) from protocol/storage-keys.js');
+});

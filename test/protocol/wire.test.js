@@ -1,7 +1,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  MsgType, PROTOCOL_VERSION, ProtocolError, ErrorCode, ErrorCodeByStatus,
+  MsgType, PROTOCOL_VERSION, ProtocolError, ErrorCode, ErrorCodeByStatus, DEFAULT_LIMITS, HEARING_RADIUS_M,
   encodeFrame, decodeFrame, encodeMessage, encodeJoin, decodeJoin, encodeWelcome, decodeWelcome,
   encodeState, decodeState, encodeExpression, decodeExpression, encodeRelayed, decodeRelayed,
   encodeError, decodeError, encodePeerLeft, decodePeerLeft, normaliseName, isValidRoomName,
@@ -38,6 +38,29 @@ test('WELCOME carries every user with name, position, heading and emotion', () =
   assert.equal(w.users[1].name, 'Ben 🎈');
   assert.deepEqual(w.users[0].position, [1.5, 0, -2.25]);
   assert.equal(w.users[0].expression.emotion, 3);
+  assert.equal(w.hearingRadiusM, HEARING_RADIUS_M, 'a WELCOME encoded without a radius carries the default');
+});
+
+test('WELCOME carries the hearing radius (f32 metres after maxUsersPerRoom), range-checked', () => {
+  assert.equal(HEARING_RADIUS_M, 25);
+  assert.equal(DEFAULT_LIMITS.hearingRadiusM, HEARING_RADIUS_M, 'the server default is the one constant');
+  const m = { selfId: 1, serverTimeMs: 0, bundleIntervalMs: 20, maxUsersPerRoom: 256, hearingRadiusM: 12.5, users: [], resumeToken: 'r', mediaToken: 'm' };
+  const p = encodeWelcome(m);
+  // selfId 4 + serverTime 8 + bundle 2 + max users 2 + radius 4 + count 2 + two str8 of 1 byte (2 each)
+  assert.equal(p.length, 4 + 8 + 2 + 2 + 4 + 2 + 2 + 2);
+  const radiusAt = 4 + 8 + 2 + 2;
+  assert.equal(new DataView(p.buffer, p.byteOffset).getFloat32(radiusAt, true), 12.5);
+  const w = decodeWelcome(p);
+  assert.deepEqual(w, { selfId: 1, serverTimeMs: 0, bundleIntervalMs: 20, maxUsersPerRoom: 256, hearingRadiusM: 12.5, users: [], resumeToken: 'r', mediaToken: 'm' });
+  // f32 on the wire: a radius that is not a binary fraction comes back rounded to 24 bits.
+  assert.equal(decodeWelcome(encodeWelcome({ ...m, hearingRadiusM: 30.1 })).hearingRadiusM, Math.fround(30.1));
+  for (const bad of [0, -1, NaN, Infinity]) {
+    assert.throws(() => encodeWelcome({ ...m, hearingRadiusM: bad }), (e) => e instanceof RangeError && e.message === `hearing radius ${bad} m is not a finite number > 0`, String(bad));
+    const forged = Uint8Array.from(p);
+    new DataView(forged.buffer).setFloat32(radiusAt, bad, true);
+    assert.equal(code(() => decodeWelcome(forged)), 'ERR_BAD_VALUE', `a received radius of ${bad}`);
+  }
+  assert.equal(code(() => decodeWelcome(p.subarray(0, radiusAt + 2))), 'ERR_BAD_PAYLOAD', 'truncated inside the radius');
 });
 
 test('frames bundle several messages and split back exactly', () => {

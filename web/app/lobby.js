@@ -1,5 +1,6 @@
 import { normaliseName, isValidRoomName, DEFAULT_LIMITS } from '../../protocol/wire.js';
 import { mountProfilePicker } from '../fit/lobby-picker.js';
+import { STORAGE_KEYS, passcodeKey } from '../../protocol/storage-keys.js';
 
 // Returning users pick their saved profile (face, customisations); the room sends its id in JOIN.
 mountProfilePicker(document.getElementById('profile-picker')).catch((err) => console.warn(`profiles: ${err.message}`));
@@ -10,7 +11,7 @@ const roomInput = document.getElementById('room');
 const error = document.getElementById('join-error');
 
 const params = new URLSearchParams(location.search);
-nameInput.value = localStorage.getItem('cyberspace.name') ?? '';
+nameInput.value = localStorage.getItem(STORAGE_KEYS.NAME) ?? '';
 if (params.get('room')) roomInput.value = params.get('room');
 (nameInput.value ? roomInput : nameInput).focus();
 
@@ -22,9 +23,9 @@ form.addEventListener('submit', (ev) => {
   if (!isValidRoomName(room)) return showError('Room names use letters, digits, _ and - (up to 64).');
   const passcode = document.getElementById('passcode').value;
   if (passcode && DEFAULT_LIMITS.publicRooms.includes(room)) return showError(`The room "${room}" is always public: leave the passcode empty, or choose another room name for a private room.`);
-  localStorage.setItem('cyberspace.name', name);
-  if (passcode) sessionStorage.setItem(`cyberspace.passcode.${room}`, passcode);
-  else sessionStorage.removeItem(`cyberspace.passcode.${room}`);
+  localStorage.setItem(STORAGE_KEYS.NAME, name);
+  if (passcode) sessionStorage.setItem(passcodeKey(room), passcode);
+  else sessionStorage.removeItem(passcodeKey(room));
   location.href = `/r/${encodeURIComponent(room)}?name=${encodeURIComponent(name)}`;
 });
 

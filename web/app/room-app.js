@@ -13,6 +13,7 @@ import { chosenProfile, tokenFor } from '../fit/profile-client.js';
 import { profileJoinProof } from '../../protocol/profile-proof.js';
 import { loadEmotionSet, standardSet } from '../editor/emotion-store.js';
 import { EmotionId } from '../../protocol/wire.js';
+import { STORAGE_KEYS, passcodeKey } from '../../protocol/storage-keys.js';
 
 /** State is sent at this rate while moving (the issue asks 10-20 Hz). */
 const STATE_SEND_HZ = 15;
@@ -26,13 +27,13 @@ const IDLE_STATE_INTERVAL_MS = 1000;
 export async function startRoomApp() {
   const room = decodeURIComponent(location.pathname.split('/')[2] ?? '');
   const params = new URLSearchParams(location.search);
-  const name = normaliseName(params.get('name') ?? localStorage.getItem('cyberspace.name') ?? '');
+  const name = normaliseName(params.get('name') ?? localStorage.getItem(STORAGE_KEYS.NAME) ?? '');
   if (!isValidRoomName(room)) return showFatal(`"${room}" is not a valid room name: use letters, digits, _ and -.`);
   if (name === null) {
     location.replace(`/?room=${encodeURIComponent(room)}`);
     return;
   }
-  localStorage.setItem('cyberspace.name', name);
+  localStorage.setItem(STORAGE_KEYS.NAME, name);
   document.title = `${room} · Cyberspace`;
 
   const canvas = document.getElementById('view');
@@ -61,7 +62,7 @@ export async function startRoomApp() {
 
   const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
   // A private room's passcode comes from the lobby (kept for this tab only, never in the URL).
-  const passcode = sessionStorage.getItem(`cyberspace.passcode.${room}`) ?? '';
+  const passcode = sessionStorage.getItem(passcodeKey(room)) ?? '';
   const conn = new RoomConnection({
     url: wsUrl,
     alternates: await clusterRelays(),
@@ -143,6 +144,7 @@ export async function startRoomApp() {
   let voice = null;
   let voiceSetup = null;
   loadMouthModel().then((mouthModel) => {
+    renderer.setMouthModel(mouthModel);
     voice = new VoiceSession({ conn, mouthModel, isPeer: (id) => world.peers.has(id) });
     voiceSetup = createVoiceSetup({
       root: document.getElementById('hud'),

@@ -10,14 +10,14 @@
  * @module web/audio/enrolment-panel
  */
 import { ENROL_VOWELS, FINETUNE_STEPS_DEFAULT } from '../../protocol/voice-constants.js';
+import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 
 /** Voiced frames (32 ms each) collected per vowel before moving on: about 1 s. */
 export const FRAMES_PER_VOWEL = 30;
-const STORAGE_KEY = 'voice.profile.v1';
 const HINTS = { a: '"a" as in "father"', i: '"i" as in "machine"', u: '"u" as in "rule"', e: '"e" as in "met"', o: '"o" as in "more"' };
 
 /**
- * Keeps an enrolled profile in localStorage (base64).
+ * Keeps an enrolled profile in localStorage (STORAGE_KEYS.VOICE_PROFILE, base64).
  * @param {ArrayBuffer} profile
  * @param {{label:string}} result
  * @param {Storage} [storage=localStorage]
@@ -26,7 +26,7 @@ export function saveProfile(profile, result, storage = globalThis.localStorage) 
   const bytes = new Uint8Array(profile);
   let s = '';
   for (const b of bytes) s += String.fromCharCode(b);
-  storage?.setItem(STORAGE_KEY, JSON.stringify({ label: result.label, savedAt: Date.now(), profile: btoa(s) }));
+  storage?.setItem(STORAGE_KEYS.VOICE_PROFILE, JSON.stringify({ label: result.label, savedAt: Date.now(), profile: btoa(s) }));
 }
 
 /**
@@ -35,7 +35,7 @@ export function saveProfile(profile, result, storage = globalThis.localStorage) 
  * @returns {{label:string, profile:ArrayBuffer}|null}
  */
 export function loadSavedProfile(storage = globalThis.localStorage) {
-  const raw = storage?.getItem(STORAGE_KEY);
+  const raw = storage?.getItem(STORAGE_KEYS.VOICE_PROFILE);
   if (!raw) return null;
   try {
     const o = JSON.parse(raw);
@@ -44,7 +44,7 @@ export function loadSavedProfile(storage = globalThis.localStorage) {
     for (let i = 0; i < s.length; i++) b[i] = s.charCodeAt(i);
     return { label: o.label, profile: b.buffer };
   } catch {
-    storage.removeItem(STORAGE_KEY);
+    storage.removeItem(STORAGE_KEYS.VOICE_PROFILE);
     return null;
   }
 }

@@ -16,6 +16,7 @@ import { balloonPose } from '../world/balloon-reaction.js';
 import { placeFaceOnBalloon } from '../render/face/balloon-face.js';
 import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, BINDABLE_KEYS } from './emotion-store.js';
 import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
+import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 
 const $ = (id) => document.getElementById(id);
 const VOWELS = ENROL_VOWELS;
@@ -60,7 +61,7 @@ async function main() {
   balloon.position.set(0, -0.2, -0.07);
   rig.add(balloon);
   // Your own face when this browser has a profile (the fitting tool, /fit/), else the standard one.
-  const profileId = localStorage.getItem('cyberspace.profileId');
+  const profileId = localStorage.getItem(STORAGE_KEYS.PROFILE_ID);
   let own = null;
   if (profileId) {
     try {

@@ -1,13 +1,13 @@
 /**
  * The user's emotion set: the six standard emotions (static/models/emotions.json), possibly
  * redefined, plus custom ones, each with AU weights, a key binding and balloon reaction parameters.
- * Stored in localStorage; plain data so the room client can read it and send custom AU weights on
- * the wire. No DOM beyond the `storage` object passed in.
+ * Stored in localStorage under STORAGE_KEYS.EMOTIONS (protocol/storage-keys.js); plain data so the
+ * room client can read it and send custom AU weights on the wire. No DOM beyond the `storage`
+ * object passed in.
  * @module web/editor/emotion-store
  */
+import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 
-/** localStorage key of the saved set. */
-export const EMOTION_STORE_KEY = 'cyberspace.emotions.v1';
 /** Keys an emotion can be bound to. */
 export const BINDABLE_KEYS = ['F1', 'F2', 'F3', 'F4', 'F5', 'F6', 'F7', 'F8', 'F9', 'F10', 'F11', 'F12'];
 /** The standard six, in function-key order of the paper's client. */
@@ -58,7 +58,7 @@ export function validateEmotion(name, def, auJson) {
  * @returns {{set: EmotionSet, warning: string|null}}
  */
 export function loadEmotionSet(storage, emotionsJson, auJson) {
-  const raw = storage.getItem(EMOTION_STORE_KEY);
+  const raw = storage.getItem(STORAGE_KEYS.EMOTIONS);
   if (raw === null) return { set: standardSet(emotionsJson), warning: null };
   try {
     const set = JSON.parse(raw);
@@ -76,7 +76,7 @@ export function loadEmotionSet(storage, emotionsJson, auJson) {
  * @param {EmotionSet} set
  */
 export function saveEmotionSet(storage, set) {
-  storage.setItem(EMOTION_STORE_KEY, JSON.stringify(set));
+  storage.setItem(STORAGE_KEYS.EMOTIONS, JSON.stringify(set));
 }
 
 /**

@@ -6,7 +6,7 @@
  * another browser; each is left out (with a note) if it would break the profile's limits.
  * @module web/fit/customisations
  */
-import { EMOTION_STORE_KEY } from '../editor/emotion-store.js';
+import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 import { loadSavedProfile } from '../audio/enrolment-panel.js';
 import { validateCustom, DEFAULT_PROFILE_LIMITS } from '../../protocol/profile-format.js';
 
@@ -28,7 +28,7 @@ export function collectCustomisations(storage = localStorage, limits = DEFAULT_P
     }
   };
   try {
-    const set = JSON.parse(storage.getItem(EMOTION_STORE_KEY) ?? 'null');
+    const set = JSON.parse(storage.getItem(STORAGE_KEYS.EMOTIONS) ?? 'null');
     if (set && typeof set === 'object') take('expressions', set, `${Object.keys(set.emotions ?? {}).length} emotions`);
   } catch {
     notes.push('the saved emotion set is unreadable and was not saved');

@@ -14,6 +14,7 @@ import { photoFromFile, acceptDrops, startCamera, encodeTexture, blobToBase64, P
 import { createProfile, updateProfile, loadProfileFace, tokenFor, chooseProfile, chosenProfile } from './profile-client.js';
 import { validateFace } from '../../protocol/profile-format.js';
 import { collectCustomisations } from './customisations.js';
+import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 
 const $ = (id) => document.getElementById(id);
 const HIT_RADIUS_PX = 12; // screen pixels around a vertex that grab it
@@ -210,7 +211,7 @@ async function main() {
   });
 
   // -- save / load
-  $('name').value = localStorage.getItem('cyberspace.name') ?? '';
+  $('name').value = localStorage.getItem(STORAGE_KEYS.NAME) ?? '';
   async function save() {
     const name = $('name').value.trim() || 'Me';
     const kind = $('avatar-kind').value;
@@ -239,7 +240,7 @@ async function main() {
       const res = own ? await updateProfile(st.profileId, body) : await createProfile(body);
       st.profileId = res.id;
       chooseProfile(res.id);
-      localStorage.setItem('cyberspace.name', name);
+      localStorage.setItem(STORAGE_KEYS.NAME, name);
       history.replaceState(null, '', `?profile=${res.id}`);
       st.saved = true;
       st.savedMs = performance.now() - t0;

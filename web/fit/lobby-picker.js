@@ -1,11 +1,12 @@
 /**
  * Profile picker for the lobby: the profiles this browser owns (it holds their tokens), each with
- * its face thumbnail, plus "no profile"; choosing one stores its id under 'cyberspace.profileId'
- * (PROFILE_ID_KEY), which the room page sends in JOIN. Links to the fitting tool to make or edit
- * one. Mount it with `mountProfilePicker(document.getElementById('profile-picker'))`.
+ * its face thumbnail, plus "no profile"; choosing one stores its id under STORAGE_KEYS.PROFILE_ID
+ * (protocol/storage-keys.js), which the room page sends in JOIN. Links to the fitting tool to make
+ * or edit one. Mount it with `mountProfilePicker(document.getElementById('profile-picker'))`.
  * @module web/fit/lobby-picker
  */
-import { getProfile, chooseProfile, chosenProfile, PROFILE_TOKENS_KEY } from './profile-client.js';
+import { getProfile, chooseProfile, chosenProfile } from './profile-client.js';
+import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 
 /**
  * Renders the picker into `host` (replacing its content).
@@ -17,7 +18,7 @@ import { getProfile, chooseProfile, chosenProfile, PROFILE_TOKENS_KEY } from './
  */
 export async function mountProfilePicker(host, { onChange = () => {}, storage = localStorage } = {}) {
   let owned = {};
-  try { owned = JSON.parse(storage.getItem(PROFILE_TOKENS_KEY) ?? '{}') ?? {}; } catch { owned = {}; }
+  try { owned = JSON.parse(storage.getItem(STORAGE_KEYS.PROFILE_TOKENS) ?? '{}') ?? {}; } catch { owned = {}; }
   const profiles = [];
   for (const id of Object.keys(owned)) {
     try {

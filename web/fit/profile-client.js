@@ -6,12 +6,9 @@
  * @module web/fit/profile-client
  */
 import { validateFace, PROFILE_ERRORS } from '../../protocol/profile-format.js';
+import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 import { personalModel } from './personal-model.js';
 
-/** localStorage key of the profile chosen for joining rooms (read by the room page). */
-export const PROFILE_ID_KEY = 'cyberspace.profileId';
-/** localStorage key of `{[profileId]: token}` for the profiles this browser owns. */
-export const PROFILE_TOKENS_KEY = 'cyberspace.profileTokens';
 const API = '/api/profiles';
 
 /** An error answered by the profile API (`code` as in PROFILE_ERRORS, or ERR_NETWORK). */
@@ -44,7 +41,7 @@ async function call(url, init = {}) {
 
 function tokens(storage = localStorage) {
   try {
-    const t = JSON.parse(storage.getItem(PROFILE_TOKENS_KEY) ?? '{}');
+    const t = JSON.parse(storage.getItem(STORAGE_KEYS.PROFILE_TOKENS) ?? '{}');
     return t && typeof t === 'object' ? t : {};
   } catch {
     return {};
@@ -67,8 +64,8 @@ export function tokenFor(id, storage = localStorage) {
  * @param {Storage} [storage=localStorage]
  */
 export function chooseProfile(id, storage = localStorage) {
-  if (id) storage.setItem(PROFILE_ID_KEY, id);
-  else storage.removeItem(PROFILE_ID_KEY);
+  if (id) storage.setItem(STORAGE_KEYS.PROFILE_ID, id);
+  else storage.removeItem(STORAGE_KEYS.PROFILE_ID);
 }
 
 /**
@@ -76,7 +73,7 @@ export function chooseProfile(id, storage = localStorage) {
  * @returns {string|null} the chosen profile id
  */
 export function chosenProfile(storage = localStorage) {
-  return storage.getItem(PROFILE_ID_KEY) || null;
+  return storage.getItem(STORAGE_KEYS.PROFILE_ID) || null;
 }
 
 const jsonInit = (method, body, token, headers = {}) => ({
@@ -95,7 +92,7 @@ const jsonInit = (method, body, token, headers = {}) => ({
  */
 export async function createProfile(body, storage = localStorage) {
   const created = await (await call(API, jsonInit('POST', body))).json();
-  storage.setItem(PROFILE_TOKENS_KEY, JSON.stringify({ ...tokens(storage), [created.id]: created.token }));
+  storage.setItem(STORAGE_KEYS.PROFILE_TOKENS, JSON.stringify({ ...tokens(storage), [created.id]: created.token }));
   return created;
 }
 
@@ -121,7 +118,7 @@ export async function deleteProfile(id, storage = localStorage) {
   await call(`${API}/${id}`, { method: 'DELETE', headers: { Authorization: `Bearer ${tokenFor(id, storage)}` } });
   const t = tokens(storage);
   delete t[id];
-  storage.setItem(PROFILE_TOKENS_KEY, JSON.stringify(t));
+  storage.setItem(STORAGE_KEYS.PROFILE_TOKENS, JSON.stringify(t));
   if (chosenProfile(storage) === id) chooseProfile(null, storage);
 }
 

@@ -1,5 +1,5 @@
 import {
-  MsgType, ErrorCodeByStatus, EmotionId,
+  MsgType, ErrorCodeByStatus, EmotionId, HEARING_RADIUS_M,
   decodeFrame, decodeWelcome, decodePeerJoined, decodePeerLeft, decodeRelayed, decodeState,
   decodeExpression, decodeError, decodePong,
   encodeFrame, encodeMessage, encodeJoin, encodeState, encodeExpression, encodePing,
@@ -15,7 +15,7 @@ const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_
  * what the others do. Reconnects with exponential back-off and re-joins with the last state, so a
  * lost connection costs nothing but the gap.
  *
- * Events (listen with `on(name, fn)`): 'welcome' {selfId, users}, 'peerJoined' user,
+ * Events (listen with `on(name, fn)`): 'welcome' {selfId, users, hearingRadiusM, ...}, 'peerJoined' user,
  * 'peerLeft' id, 'state' {id, position, heading}, 'expression' {id, emotion, intensity, aus},
  * 'mouth' {id, payload}, 'audio' {id, payload}, 'status' {connected, reconnectInMs, error},
  * 'error' {code, message}.
@@ -45,6 +45,8 @@ export class RoomConnection {
     this.resumeToken = '';
     /** Attaches one media connection (the voice worker's); from WELCOME, single use. */
     this.mediaToken = '';
+    /** The server's hearing radius, metres: from WELCOME, the protocol's default until then. */
+    this.hearingRadiusM = HEARING_RADIUS_M;
     this.urls = [url, ...alternates.filter((u) => u !== url)];
     this.urlIndex = 0;
     this.url = url;
@@ -118,6 +120,7 @@ export class RoomConnection {
         this.selfId = w.selfId;
         this.resumeToken = w.resumeToken;
         this.mediaToken = w.mediaToken;
+        this.hearingRadiusM = w.hearingRadiusM;
         this.welcomed = true;
         this.connected = true;
         this.attempt = 0;

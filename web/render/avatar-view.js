@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import { defaultFaceTexture } from './default-face.js';
 import { AvatarFace } from './face/avatar-face.js';
+import { mouthOpeningMm, mouthWidthMm } from '../../protocol/mouth-layout.js';
 
 /** Cartoon styles handed out by user id to avatars without a photo (web/render/face/face-texture.js). */
 const FACE_STYLES = ['neutral', 'cartoon', 'cartoon-blue', 'cartoon-clown'];
@@ -31,12 +32,6 @@ const knotAndStringGeometry = mergeGeometries([
 // The open mouth over the default face: a dark ellipse scaled by the 13 mouth parameters.
 const mouthGeometry = new THREE.CircleGeometry(0.07, 24);
 const mouthMaterial = new THREE.MeshBasicMaterial({ color: 0x3a0d12 });
-/** mouth.json indices used by the default face. */
-const UPPER_INNER_Y = 2;
-const LOWER_INNER_Y = 3;
-const CORNER_R_X = 6;
-const CORNER_L_X = 8;
-const REST_WIDTH_MM = 49.1;
 const speakingMaterial = new THREE.SpriteMaterial({ color: 0x3ddc84, depthWrite: false });
 const shadowGeometry = new THREE.CircleGeometry(0.6, 24).rotateX(-Math.PI / 2);
 let shadowMaterial = null;
@@ -54,6 +49,20 @@ function getShadowMaterial() {
   g.fillRect(0, 0, 64, 64);
   shadowMaterial = new THREE.MeshBasicMaterial({ map: new THREE.CanvasTexture(canvas), transparent: true, depthWrite: false });
   return shadowMaterial;
+}
+
+/**
+ * The painted face's open mouth for a mouth frame: a dark ellipse, as wide relative to the circle
+ * as the mouth is relative to its rest width, and as tall as the lips are apart (12 mm = the
+ * circle). Hidden below 0.6 mm of opening, and without rest values (no mouth model loaded).
+ * @param {ArrayLike<number>|null|undefined} mouth the 13 mouth values (mm), protocol/mouth-layout.js order
+ * @param {ArrayLike<number>|null} rest the mouth model's rest values (static/models/mouth.json)
+ * @returns {{visible:boolean, scaleX:number, scaleY:number}}
+ */
+export function paintedMouth(mouth, rest) {
+  if (!mouth || !rest) return { visible: false, scaleX: 1, scaleY: 1 };
+  const openMm = mouthOpeningMm(mouth);
+  return { visible: openMm > 0.6, scaleX: mouthWidthMm(mouth) / mouthWidthMm(rest), scaleY: Math.min(1.6, openMm / 12) };
 }
 
 /** A pleasant body colour from a user id. @param {number} id */
@@ -97,6 +106,8 @@ export class AvatarView {
     this.mouth.rotation.set(0.36, Math.PI, 0);
     this.mouth.visible = false;
     this.body.add(this.mouth);
+    /** Rest values of the mouth model, which the painted mouth is scaled against (setMouthRest). */
+    this.mouthRest = null;
 
     this.body.add(new THREE.Mesh(knotAndStringGeometry, this.balloonMaterial));
 
@@ -135,10 +146,9 @@ export class AvatarView {
       this.shown = this.faceModel.update(nowS, { mouth });
       this.mouth.visible = false;
     } else if (mouth) {
-      const openMm = mouth[UPPER_INNER_Y] - mouth[LOWER_INNER_Y];
-      const widthMm = mouth[CORNER_L_X] - mouth[CORNER_R_X];
-      this.mouth.visible = openMm > 0.6;
-      this.mouth.scale.set(widthMm / REST_WIDTH_MM, Math.min(1.6, openMm / 12), 1);
+      const m = paintedMouth(mouth, this.mouthRest);
+      this.mouth.visible = m.visible;
+      this.mouth.scale.set(m.scaleX, m.scaleY, 1);
     } else {
       this.mouth.visible = false;
     }
@@ -161,6 +171,15 @@ export class AvatarView {
       this.faceMaterial.map = defaultFaceTexture(emotion);
       this.faceMaterial.needsUpdate = true;
     }
+  }
+
+  /**
+   * The mouth model's rest values, the reference of the painted face's mouth (until the face model
+   * replaces it). Without them the painted face shows no open mouth.
+   * @param {ArrayLike<number>|null} rest static/models/mouth.json `parameters[i].rest`
+   */
+  setMouthRest(rest) {
+    this.mouthRest = rest;
   }
 
   /**

@@ -51,6 +51,8 @@ export class SceneRenderer {
     this.avatars = new Map();
     /** Profile faces by avatar id (loadProfileFaceParts results). */
     this.profileFaces = new Map();
+    /** Rest values of the mouth model (setMouthModel), null until it has loaded. */
+    this.mouthRest = null;
     this.selfId = 0;
     this.mode = ViewMode.WALK;
     /** Fly Mode orbit around your avatar: yaw and pitch in radians, distance in metres. */
@@ -144,6 +146,16 @@ export class SceneRenderer {
   }
 
   /**
+   * The mouth model (static/models/mouth.json, as web/voice-chat/voice-session.js loadMouthModel
+   * gives it): its rest values scale the painted faces' mouths, now and from now on.
+   * @param {{rest:number[]}} mouthModel
+   */
+  setMouthModel(mouthModel) {
+    this.mouthRest = mouthModel.rest;
+    for (const view of this.avatars.values()) view.setMouthRest(this.mouthRest);
+  }
+
+  /**
    * Gives an avatar its user's own face (photo or chosen cartoon) from their profile.
    * @param {number} id
    * @param {object} parts from web/fit/profile-avatar.js loadProfileFaceParts
@@ -176,6 +188,7 @@ export class SceneRenderer {
   addAvatar(id, name, isSelf) {
     this.removeAvatar(id);
     const view = new AvatarView({ id, name, isSelf });
+    view.setMouthRest(this.mouthRest);
     if (this.faceModel) view.attachFace(this.faceModel, this.renderer, this.profileFaces.get(id));
     this.avatars.set(id, view);
     this.scene.add(view.root);

@@ -1,4 +1,4 @@
-import { MsgType, decodeMouth } from '../../protocol/wire.js';
+import { MsgType, decodeMouth, HEARING_RADIUS_M } from '../../protocol/wire.js';
 import { MSG } from '../../protocol/thread-messages.js';
 import { SpeakerStream } from './speaker-stream.js';
 import { distanceGain } from './spatial.js';
@@ -31,16 +31,14 @@ export class VoiceSession extends EventTarget {
    * @param {object} opts
    * @param {import('../net/room-connection.js').RoomConnection} opts.conn
    * @param {{rest:number[], keyShapes:object}} opts.mouthModel
-   * @param {number} [opts.hearingRadiusM=25] must match the server's limit
    * @param {(id:number) => boolean} [opts.isPeer] whether an id is someone in the room now: media
    *   that arrives after its sender left is dropped instead of opening a new stream
    */
-  constructor({ conn, mouthModel, hearingRadiusM = 25, isPeer = () => true }) {
+  constructor({ conn, mouthModel, isPeer = () => true }) {
     super();
     this.conn = conn;
     this.isPeer = isPeer;
     this.mouthModel = mouthModel;
-    this.hearingRadiusM = hearingRadiusM;
     // Playback at the voice's own rate (16 kHz): the playout worklets write decoded samples as they
     // are, and the browser resamples once, for the device.
     try {
@@ -83,6 +81,11 @@ export class VoiceSession extends EventTarget {
     conn.on('audio', ({ id, payload }) => { if (this.isPeer(id)) this.worker.postMessage({ type: MEDIA_TO_WORKER.MEDIA, msgType: MsgType.AUDIO, id, payload }); });
     conn.on('mouth', ({ id, payload }) => this.onMouth(id, payload));
     conn.on('peerLeft', (id) => this.removeSpeaker(id));
+  }
+
+  /** The hearing radius in force, metres: the server's, from its WELCOME (see RoomConnection). */
+  get hearingRadiusM() {
+    return this.conn.hearingRadiusM ?? HEARING_RADIUS_M;
   }
 
   workerOnMessage(m) {

@@ -3,6 +3,8 @@ import assert from 'node:assert/strict';
 import WebSocket from 'ws';
 import { createServer } from '../../../signaling-server/server.js';
 import { RoomConnection } from '../../../web/net/room-connection.js';
+import { distanceGain } from '../../../web/voice-chat/spatial.js';
+import { HEARING_RADIUS_M } from '../../../protocol/wire.js';
 
 const until = (pred, ms = 5000) => new Promise((resolve, reject) => {
   const t0 = Date.now();
@@ -46,4 +48,29 @@ test('the browser connection joins, relays, and re-joins with its last state aft
   a.close();
   b.close();
   await server.close();
+});
+
+test('the hearing radius comes from the server\'s WELCOME, the protocol default until then', async () => {
+  const server = await createServer({ port: 0, host: '127.0.0.1', log: () => {}, limits: { hearingRadiusM: 12.5 } });
+  const st = { position: [0, 0, 0], heading: 0, expression: { emotion: 'neutral', intensity: 1 } };
+  const c = new RoomConnection({ url: `ws://127.0.0.1:${server.port}/ws`, room: 'radius', name: 'R', currentState: () => st, WebSocketImpl: WebSocket });
+  assert.equal(c.hearingRadiusM, HEARING_RADIUS_M, 'before any WELCOME');
+  let welcome = null;
+  c.on('welcome', (w) => { welcome = w; });
+  c.connect();
+  await until(() => welcome);
+  assert.equal(welcome.hearingRadiusM, 12.5);
+  assert.equal(c.hearingRadiusM, 12.5);
+  // What the voice session fades by (VoiceSession.hearingRadiusM reads the connection's).
+  assert.equal(distanceGain(12.5, { hearingRadiusM: c.hearingRadiusM }), 0);
+  assert.ok(distanceGain(5, { hearingRadiusM: c.hearingRadiusM }) > 0);
+  c.close();
+  await server.close();
+});
+
+test('a server refuses a hearing radius it could not send in WELCOME', async () => {
+  for (const bad of [0, -5, NaN, Infinity]) {
+    await assert.rejects(createServer({ port: 0, host: '127.0.0.1', log: () => {}, limits: { hearingRadiusM: bad } }),
+      { name: 'RangeError', message: `limits.hearingRadiusM must be a finite number of metres > 0, got ${bad}` });
+  }
 });

@@ -1,0 +1,28 @@
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { ROOT } from '../../voice/helpers.js';
+import { paintedMouth } from '../../../web/render/avatar-view.js';
+import { MOUTH_INDEX } from '../../../protocol/mouth-layout.js';
+
+const mouthJson = JSON.parse(readFileSync(path.join(ROOT, 'static/models/mouth.json'), 'utf8'));
+const rest = mouthJson.parameters.map((p) => p.rest);
+
+test('the painted mouth is scaled against the loaded mouth model\'s rest, by parameter name', () => {
+  assert.deepEqual(paintedMouth(rest, rest), { visible: false, scaleX: 1, scaleY: 0 }, 'closed at rest, rest width');
+  const a = mouthJson.keyShapes.a;
+  const open = a[MOUTH_INDEX.upper_inner_y] - a[MOUTH_INDEX.lower_inner_y];
+  const width = a[MOUTH_INDEX.corner_l_x] - a[MOUTH_INDEX.corner_r_x];
+  const m = paintedMouth(a, rest);
+  assert.equal(m.visible, true);
+  assert.ok(Math.abs(m.scaleX - width / 49.12) < 1e-12, `${m.scaleX}`);
+  assert.equal(m.scaleY, Math.min(1.6, open / 12));
+  // Another face's rest (a wider mouth) makes the same frame look narrower.
+  const wide = rest.slice();
+  wide[MOUTH_INDEX.corner_r_x] -= 5;
+  wide[MOUTH_INDEX.corner_l_x] += 5;
+  assert.ok(Math.abs(paintedMouth(a, wide).scaleX - width / 59.12) < 1e-12);
+  assert.deepEqual(paintedMouth(a, null), { visible: false, scaleX: 1, scaleY: 1 }, 'no mouth model yet: no painted mouth');
+  assert.equal(paintedMouth(null, rest).visible, false);
+});
