@@ -56,7 +56,7 @@ export const VOWELS = Object.freeze(['a', 'i', 'u', 'e', 'o', 'closed']);
 /** The enrolment vowels in prompt order. */
 export const ENROL_VOWELS = Object.freeze(VOWELS.slice(0, 5));
 /** Record field offsets. */
-export const REC = Object.freeze({ RMS: 0, GATE: 1, VOWEL: 2, LEVEL_DB: 3, MOUTH: 4, CEPSTRUM: 4 + 13 });
+export const REC = Object.freeze({ RMS: 0, GATE: 1, VOWEL: 2, LEVEL_DB: 3, MOUTH: 4, CEPSTRUM: 4 + MOUTH_LEN });
 /** The ids accepted by `voice_constant`, in order, with the JS value each must equal. */
 export const CONSTANT_IDS = Object.freeze([
   SAMPLE_RATE_HZ, FRAME_LEN, HOP_DEFAULT, LPC_ORDER, CEPSTRUM_LEN, HIDDEN_LEN, MOUTH_LEN,

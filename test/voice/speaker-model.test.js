@@ -141,8 +141,12 @@ function readModel(bytes) {
   const names = Object.keys(PARAMS);
   assert.equal(names.length, 16);
   const params = Object.fromEntries(names.map((n, i) => [n, scalars[i]]));
-  const m = { label, params, priorMean: take(20), speechOffset: take(20), w: take(800), b: take(8), bias: take(8), chol: take(400), shift: take(100), siMeans: take(100), otherMeans: take(60), enrol: null };
-  assert.equal(p + 4, bytes.length, 'an un-enrolled model file');
+  const m = { label, params, priorMean: take(20), speechOffset: take(20), w: take(800), b: take(8), bias: take(8), chol: take(400), shift: take(100), siMeans: take(100), otherMeans: take(60), mapQ: null, vowelMeans: null, enrol: null };
+  const flags = dv.getUint16(18, true);
+  assert.equal(flags, 2, 'an un-enrolled model file with the adaptation section');
+  m.mapQ = take(100 * 20);
+  m.vowelMeans = take(5 * 100);
+  assert.equal(p + 4, bytes.length);
   // Round trip: the same bytes again.
   assert.deepEqual(toBytes(m, loadKeyShapes()), bytes);
   return m;

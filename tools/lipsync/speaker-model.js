@@ -47,7 +47,7 @@ export const PARAMS = Object.freeze({
   minSeparation: 1, // smallest separation of two enrolment vowels, pooled standard deviations
   enrolFrames: 5, // frames around the centre whose enrolment log-likelihoods are averaged (1, 3, 5)
   melAlpha: 0.42, // the features: 0 = LPC cepstrum, else its mel-warped cepstrum (all-pass coefficient)
-  reserved11: 0,
+  mapLambda: 0.4, // how far the enrolment moves the classifier's vowel means (0 = not at all, 1 = onto the enrolment)
   reserved12: 0,
   reserved13: 0,
   reserved14: 0,
@@ -60,14 +60,15 @@ const SIL = 7;
 export const MEL_TERMS = 64;
 
 /**
- * The matrix (20 x MEL_TERMS, row-major) taking linear cepstra c1..c64 to the cepstra c~1..c~20
- * of the same log spectrum on a frequency axis warped by the first-order all-pass of coefficient
- * `alpha` (Oppenheim and Johnson 1972; 0.42 at 16 kHz is close to the mel scale). Mirrors
- * wasm-dsp/voice/src/frontend.rs `mel_warp_matrix`.
+ * The matrix taking linear cepstra c1..c64 to the cepstra c~1..c~20 of the same log spectrum on a
+ * frequency axis warped by the first-order all-pass of coefficient `alpha` (Oppenheim and Johnson
+ * 1972; 0.42 at 16 kHz is close to the mel scale), in f64, rounded to f32; stored by input term
+ * (`w[u * 20 + j]` takes c_{u+1} to c~_{j+1}). Mirrors wasm-dsp/voice/src/frontend.rs
+ * `mel_warp_matrix`.
  * @param {number} alpha
  */
 export function melWarpMatrix(alpha) {
-  const w = new Float64Array(D * MEL_TERMS);
+  const w = new Float32Array(D * MEL_TERMS);
   const b = 1 - alpha * alpha;
   for (let u = 0; u < MEL_TERMS; u++) {
     let d = new Float64Array(D + 1);
@@ -78,17 +79,17 @@ export function melWarpMatrix(alpha) {
       d[1] = b * g[0] + alpha * g[1];
       for (let j = 2; j <= D; j++) d[j] = g[j - 1] + alpha * (g[j] - d[j - 1]);
     }
-    for (let j = 0; j < D; j++) w[j * MEL_TERMS + u] = d[j + 1];
+    for (let j = 0; j < D; j++) w[u * D + j] = d[j + 1];
   }
   return w;
 }
 
 /**
- * The mel-warped cepstrum of a frame from its LPC cepstrum c1..c20 (the predictor recovered from
- * c1..c16, the cepstrum extended to c64, warped by `w`); f64 in the order of the Rust core's
- * `mel_cepstrum`, rounded to f32 as it.
+ * The mel-warped cepstrum of a frame from its LPC cepstrum c1..c20: the predictor recovered from
+ * c1..c16 and the cepstrum extended to c64 in f64, then warped by `w` in f32, one input term at a
+ * time (f32 multiply, then f32 add): the operations of the Rust core's `mel_cepstrum`.
  * @param {ArrayLike<number>} cep
- * @param {Float64Array} w from {@link melWarpMatrix}
+ * @param {Float32Array} w from {@link melWarpMatrix}
  */
 export function melCepstrum(cep, w) {
   const c = new Float64Array(MEL_TERMS + 1);
@@ -105,10 +106,9 @@ export function melCepstrum(cep, w) {
     c[n] = -s / n;
   }
   const out = new Float32Array(D);
-  for (let j = 0; j < D; j++) {
-    let s = 0;
-    for (let u = 0; u < MEL_TERMS; u++) s += w[j * MEL_TERMS + u] * c[u + 1];
-    out[j] = s;
+  for (let u = 0; u < MEL_TERMS; u++) {
+    const cu = Math.fround(c[u + 1]);
+    for (let j = 0; j < D; j++) out[j] += Math.fround(w[u * D + j] * cu);
   }
   return out;
 }
@@ -345,6 +345,18 @@ export function train(speakers, { noise = null, shrinkSi = 0.05, shrinkEnrol = 0
     }
     b[k] = -0.5 * q;
   }
+  // The adaptation section: Q = the precision's column blocks summed (X x D), so that moving a
+  // vowel's mean by d in every context frame moves its weights by Q d; and the vowels' full means.
+  const mapQ = new Float32Array(X * D);
+  for (let i = 0; i < X; i++) {
+    for (let j = 0; j < D; j++) {
+      let q = 0;
+      for (let c = 0; c < CONTEXT; c++) q += prec[i * X + c * D + j];
+      mapQ[i * D + j] = q;
+    }
+  }
+  const vowelMeans = new Float32Array(5 * X);
+  for (let k = 0; k < 5; k++) vowelMeans.set(means[k], k * X);
   // U with precision = U^T U (U = L^T of its Cholesky factor): ||U d||^2 is the Mahalanobis form.
   const l = cholesky(inverseSpd(shrink(enrolWithin.map((v) => v / nEnrol), D, shrinkEnrol), D), D);
   const chol = new Float32Array(D * D);
@@ -366,6 +378,8 @@ export function train(speakers, { noise = null, shrinkSi = 0.05, shrinkEnrol = 0
     chol,
     shift,
     otherMeans,
+    mapQ,
+    vowelMeans,
     bias: Float32Array.from(bias),
     params: { ...PARAMS, ...params },
     enrol: null,
@@ -384,6 +398,8 @@ export function train(speakers, { noise = null, shrinkSi = 0.05, shrinkEnrol = 0
  * @property {Float32Array} shift 5 x D sustained -> in-word shift per vowel
  * @property {Float32Array} otherMeans (K-5) x D centre-frame means of lab, cons, sil (speech-mean relative)
  * @property {Float32Array} siMeans 5 x D the classifier's centre-frame vowel means (speech-mean relative)
+ * @property {Float32Array|null} mapQ X x D the precision's column blocks summed (adaptation section)
+ * @property {Float32Array|null} vowelMeans 5 x X the classifier's vowel means, all context frames
  * @property {typeof PARAMS} params run-time parameters
  * @property {Float32Array} bias K per-class log-score biases
  * @property {{means: Float32Array, mean: Float32Array, frames: number}|null} enrol
@@ -408,6 +424,40 @@ export function enrol(model, vowelFrames) {
     for (let i = 0; i < D; i++) { means[v * D + i] = m[i]; mean[i] += m[i] / 5; }
   });
   return { ...model, enrol: { means, mean, frames } };
+}
+
+/**
+ * The classifier with its vowel means moved towards the enrolment: mu_k' = mu_k + lambda D_k, D_k
+ * the enrolment vowel (shifted, speaker-mean relative) minus the classifier's centre mean, in
+ * every context frame. With P the precision and Q its column blocks summed: w_k' = w_k + lambda Q d,
+ * b_k' = b_k - lambda mu_k . Q d - lambda^2 / 2 d . R d, R the row blocks of Q summed (D x D).
+ * f64, rounded to f32; the order of wasm-dsp/voice/src/speaker.rs `adapt_classifier`.
+ * @param {SpeakerModel} model
+ * @param {ArrayLike<number>[]} rel five D-vectors, the enrolment vowels relative to the speaker mean
+ * @param {number} lambda
+ * @returns {{w: Float32Array, b: Float32Array}}
+ */
+export function adaptClassifier(model, rel, lambda) {
+  const w = Float32Array.from(model.w);
+  const b = Float32Array.from(model.b);
+  const lam = Math.fround(lambda);
+  for (let k = 0; k < 5; k++) {
+    const d = new Float64Array(D);
+    for (let j = 0; j < D; j++) d[j] = rel[k][j] - model.siMeans[k * D + j];
+    const qd = new Float64Array(X);
+    for (let i = 0; i < X; i++) {
+      let s = 0;
+      for (let j = 0; j < D; j++) s += model.mapQ[i * D + j] * d[j];
+      qd[i] = s;
+    }
+    let muQd = 0;
+    for (let i = 0; i < X; i++) muQd += model.vowelMeans[k * X + i] * qd[i];
+    let dRd = 0;
+    for (let c = 0; c < CONTEXT; c++) for (let j = 0; j < D; j++) dRd += d[j] * qd[c * D + j];
+    for (let i = 0; i < X; i++) w[k * X + i] = model.w[k * X + i] + lam * qd[i];
+    b[k] = model.b[k] - lam * muQd - 0.5 * lam * lam * dRd;
+  }
+  return { w, b };
 }
 
 /** ||U d||^2 for upper-triangular U. */
@@ -452,6 +502,9 @@ export class SpeakerDecoder {
     this.rel = [0, 1, 2, 3, 4].map((v) => Float64Array.from({ length: D }, (_, i) => (model.enrol
       ? model.enrol.means[v * D + i] + model.shift[v * D + i] - this.mean[i]
       : model.siMeans[v * D + i])));
+    const adapted = model.enrol && P.mapLambda > 0 && model.mapQ ? adaptClassifier(model, this.rel, P.mapLambda) : null;
+    this.w = adapted ? adapted.w : model.w;
+    this.b = adapted ? adapted.b : model.b;
   }
 
   /**
@@ -463,8 +516,8 @@ export class SpeakerDecoder {
     const x = stack(this.ring, HALF, this.mean, this.x);
     const s = new Float64Array(K);
     for (let k = 0; k < K; k++) {
-      let v = m.b[k];
-      for (let i = 0; i < X; i++) v += m.w[k * X + i] * x[i];
+      let v = this.b[k];
+      for (let i = 0; i < X; i++) v += this.w[k * X + i] * x[i];
       s[k] = this.p.alpha * v + m.bias[k];
     }
     if (this.beta > 0) {
@@ -582,13 +635,14 @@ export function toBytes(model, keys) {
     ...PARAM_ORDER.map((k) => model.params[k]),
     ...model.priorMean, ...model.speechOffset, ...model.w, ...model.b, ...model.bias, ...model.chol,
     ...model.shift, ...model.siMeans, ...model.otherMeans,
+    ...(model.mapQ ? [...model.mapQ, ...model.vowelMeans] : []),
     ...(model.enrol ? [...model.enrol.means, ...model.enrol.mean, model.enrol.frames] : []),
   ];
   const len = 20 + 16 + 4 * (floats.length - 1) + 4;
   const out = new Uint8Array(len);
   const dv = new DataView(out.buffer);
   out.set([0x56, 0x4f, 0x58, 0x57]);
-  [SPEAKER_VERSION, K, D, CONTEXT, SM_HOP, LPC_ORDER, FRAME_LEN, model.enrol ? 1 : 0].forEach((v, i) => dv.setUint16(4 + 2 * i, v, true));
+  [SPEAKER_VERSION, K, D, CONTEXT, SM_HOP, LPC_ORDER, FRAME_LEN, (model.enrol ? 1 : 0) | (model.mapQ ? 2 : 0)].forEach((v, i) => dv.setUint16(4 + 2 * i, v, true));
   let p = 20;
   for (const f of floats) {
     if (f === null) {

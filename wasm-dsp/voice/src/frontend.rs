@@ -166,12 +166,13 @@ impl FrontEnd {
 /// Linear cepstra (c1..c64, extended from the LPC model) behind the mel-warped cepstrum.
 pub const MEL_TERMS: usize = 64;
 
-/// The matrix (20 x [`MEL_TERMS`], row-major) taking linear cepstra c1..c64 to the cepstra
-/// c~1..c~20 of the same log spectrum on a frequency axis warped by the first-order all-pass of
-/// coefficient `alpha` (0.42 at 16 kHz is close to the mel scale): the recursion of Oppenheim
-/// and Johnson (1972), applied to each unit vector. The gain c0 only reaches c~0 and is left out.
-pub fn mel_warp_matrix(alpha: f64) -> alloc::vec::Vec<f64> {
-    let mut w = alloc::vec![0.0f64; CEPSTRUM_LEN * MEL_TERMS];
+/// The matrix taking linear cepstra c1..c64 to the cepstra c~1..c~20 of the same log spectrum on
+/// a frequency axis warped by the first-order all-pass of coefficient `alpha` (0.42 at 16 kHz is
+/// close to the mel scale): the recursion of Oppenheim and Johnson (1972), applied to each unit
+/// vector in f64, rounded to f32. Stored by input term: `w[u * 20 + j]` takes c_{u+1} to c~_{j+1}.
+/// The gain c0 only reaches c~0 and is left out.
+pub fn mel_warp_matrix(alpha: f64) -> alloc::vec::Vec<f32> {
+    let mut w = alloc::vec![0.0f32; CEPSTRUM_LEN * MEL_TERMS];
     let b = 1.0 - alpha * alpha;
     for u in 0..MEL_TERMS {
         let mut d = [0.0f64; CEPSTRUM_LEN + 1];
@@ -185,17 +186,18 @@ pub fn mel_warp_matrix(alpha: f64) -> alloc::vec::Vec<f64> {
             }
         }
         for j in 0..CEPSTRUM_LEN {
-            w[j * MEL_TERMS + u] = d[j + 1];
+            w[u * CEPSTRUM_LEN + j] = d[j + 1] as f32;
         }
     }
     w
 }
 
 /// The mel-warped cepstrum of a frame from its LPC cepstrum c1..c20: the predictor a1..a16 is
-/// recovered from c1..c16, the cepstrum extended to c64 by the same recursion as
-/// [`lpc_cepstrum`], then warped by `w` from [`mel_warp_matrix`]. In f64, in the order of
-/// `tools/lipsync/speaker-model.js` `melCepstrum`, so both give the same f32 values.
-pub fn mel_cepstrum(cep: &[f32; CEPSTRUM_LEN], w: &[f64]) -> [f32; CEPSTRUM_LEN] {
+/// recovered from c1..c16 and the cepstrum extended to c64 by the recursion of
+/// [`lpc_cepstrum`] (f64), then warped by `w` from [`mel_warp_matrix`] in f32, one input term
+/// at a time (four outputs per vector, multiply then add). `tools/lipsync/speaker-model.js`
+/// `melCepstrum` does the same operations in the same order, so both give the same values.
+pub fn mel_cepstrum(cep: &[f32; CEPSTRUM_LEN], w: &[f32]) -> [f32; CEPSTRUM_LEN] {
     let mut c = [0.0f64; MEL_TERMS + 1];
     let mut a = [0.0f64; LPC_ORDER + 1];
     for n in 1..=CEPSTRUM_LEN {
@@ -215,14 +217,17 @@ pub fn mel_cepstrum(cep: &[f32; CEPSTRUM_LEN], w: &[f64]) -> [f32; CEPSTRUM_LEN]
         }
         c[n] = -s / n as f64;
     }
-    let mut out = [0.0f32; CEPSTRUM_LEN];
-    for j in 0..CEPSTRUM_LEN {
-        let row = &w[j * MEL_TERMS..(j + 1) * MEL_TERMS];
-        let mut s = 0.0f64;
-        for u in 0..MEL_TERMS {
-            s += row[u] * c[u + 1];
+    let w = &w[..MEL_TERMS * CEPSTRUM_LEN];
+    let mut acc = [F32x4::zero(); CEPSTRUM_LEN / 4];
+    for u in 0..MEL_TERMS {
+        let cu = F32x4::splat(c[u + 1] as f32);
+        for (v, a) in acc.iter_mut().enumerate() {
+            *a = a.mul_add(F32x4::load(w, u * CEPSTRUM_LEN + 4 * v), cu);
         }
-        out[j] = s as f32;
+    }
+    let mut out = [0.0f32; CEPSTRUM_LEN];
+    for (v, a) in acc.iter().enumerate() {
+        a.store(&mut out, 4 * v);
     }
     out
 }

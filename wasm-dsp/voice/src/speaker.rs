@@ -66,9 +66,11 @@ pub const S_MIN_SEPARATION: usize = 8;
 /// averaged.
 pub const S_ENROL_FRAMES: usize = 9;
 /// All-pass coefficient of the model's features: 0 = the LPC cepstrum itself, otherwise its
-/// mel-warped cepstrum ([`crate::frontend::mel_cepstrum`]); at most 0.9 in size. Indices
-/// 11..=15 are reserved (zero).
+/// mel-warped cepstrum ([`crate::frontend::mel_cepstrum`]); at most 0.9 in size.
 pub const S_MEL_ALPHA: usize = 10;
+/// How far an enrolment moves the classifier's vowel means towards the speaker's (0..=1; used
+/// when the file has the adaptation section, flag bit 1). Indices 12..=15 are reserved (zero).
+pub const S_MAP_LAMBDA: usize = 11;
 /// Header bytes.
 pub const HEADER_LEN: usize = 20;
 /// Floats after the header of an un-enrolled file.
@@ -76,6 +78,12 @@ pub const BODY_FLOATS: usize =
     KEY_COUNT * MOUTH_LEN + SCALARS + 2 * D + CLASSES * X + 2 * CLASSES + D * D + 2 * 5 * D + 3 * D;
 /// Floats of the enrolment section.
 pub const ENROL_FLOATS: usize = 5 * D + D + 1;
+/// Floats of the adaptation section (flag bit 1): Q (X x D) and the vowels' full means (5 x X).
+pub const ADAPT_FLOATS: usize = X * D + 5 * X;
+/// Header flag: enrolled.
+pub const FLAG_ENROLLED: u16 = 1;
+/// Header flag: the adaptation section is present.
+pub const FLAG_ADAPT: u16 = 2;
 /// Share of a vowel's enrolment frames that must lie nearest to its own mean.
 pub const MIN_ENROL_SELF: f32 = 0.5;
 
@@ -120,16 +128,30 @@ pub struct SpeakerModel {
     /// The enrolment, if any (means of the model's features).
     pub enrol: Option<SpeakerEnrol>,
     /// Mel-warp matrix for [`S_MEL_ALPHA`] (empty: the features are the LPC cepstrum).
-    pub mel: Vec<f64>,
+    pub mel: Vec<f32>,
+    /// Adaptation section: the precision's column blocks summed, X x D row-major (empty: none).
+    pub map_q: Vec<f32>,
+    /// Adaptation section: the classifier's vowel means over all context frames, 5 x X.
+    pub vowel_means: Vec<f32>,
 }
 
 fn u16_at(d: &[u8], p: usize) -> u16 {
     u16::from_le_bytes([d[p], d[p + 1]])
 }
 
-/// Byte length of a file, enrolled or not.
-pub fn file_len(enrolled: bool) -> usize {
-    HEADER_LEN + 16 + 4 * (BODY_FLOATS + if enrolled { ENROL_FLOATS } else { 0 }) + 4
+/// Byte length of a file with the given flags ([`FLAG_ENROLLED`], [`FLAG_ADAPT`]).
+pub fn file_len(flags: u16) -> usize {
+    let enrol = if flags & FLAG_ENROLLED != 0 {
+        ENROL_FLOATS
+    } else {
+        0
+    };
+    let adapt = if flags & FLAG_ADAPT != 0 {
+        ADAPT_FLOATS
+    } else {
+        0
+    };
+    HEADER_LEN + 16 + 4 * (BODY_FLOATS + adapt + enrol) + 4
 }
 
 impl SpeakerModel {
@@ -142,8 +164,9 @@ impl SpeakerModel {
                 VoiceError::SpeakerShape.with_detail(want[i] as u32, u16_at(d, 6 + 2 * i) as u32)
             );
         }
-        let enrolled = u16_at(d, 18) & 1 == 1;
-        check_length_and_crc(d, file_len(enrolled))?;
+        let flags = u16_at(d, 18) & (FLAG_ENROLLED | FLAG_ADAPT);
+        let enrolled = flags & FLAG_ENROLLED != 0;
+        check_length_and_crc(d, file_len(flags))?;
         let mut m = SpeakerModel {
             keys: [[0.0; MOUTH_LEN]; KEY_COUNT],
             label: [0; 16],
@@ -159,6 +182,8 @@ impl SpeakerModel {
             other_means: [[0.0; D]; 3],
             enrol: None,
             mel: Vec::new(),
+            map_q: Vec::new(),
+            vowel_means: Vec::new(),
         };
         let mut r = Reader { d, p: HEADER_LEN };
         r.read_into(m.keys.as_flattened_mut())?;
@@ -183,6 +208,12 @@ impl SpeakerModel {
         r.read_into(m.shift.as_flattened_mut())?;
         r.read_into(m.si_means.as_flattened_mut())?;
         r.read_into(m.other_means.as_flattened_mut())?;
+        if flags & FLAG_ADAPT != 0 {
+            m.map_q = vec![0.0; X * D];
+            m.vowel_means = vec![0.0; 5 * X];
+            r.read_into(&mut m.map_q)?;
+            r.read_into(&mut m.vowel_means)?;
+        }
         if enrolled {
             let mut e = SpeakerEnrol {
                 means: [[0.0; D]; 5],
@@ -201,10 +232,15 @@ impl SpeakerModel {
 
     /// Serialises the model (inverse of [`SpeakerModel::parse`]).
     pub fn to_bytes(&self) -> Vec<u8> {
-        let len = file_len(self.enrol.is_some());
+        let flags = if self.enrol.is_some() {
+            FLAG_ENROLLED
+        } else {
+            0
+        } | if self.map_q.is_empty() { 0 } else { FLAG_ADAPT };
+        let len = file_len(flags);
         let mut out = Vec::with_capacity(len);
         out.extend_from_slice(&MAGIC);
-        let flags = self.enrol.is_some() as usize;
+        let flags = flags as usize;
         for v in [
             VERSION as usize,
             CLASSES,
@@ -232,6 +268,8 @@ impl SpeakerModel {
         tail.extend_from_slice(self.shift.as_flattened());
         tail.extend_from_slice(self.si_means.as_flattened());
         tail.extend_from_slice(self.other_means.as_flattened());
+        tail.extend_from_slice(&self.map_q);
+        tail.extend_from_slice(&self.vowel_means);
         if let Some(e) = &self.enrol {
             tail.extend_from_slice(e.means.as_flattened());
             tail.extend_from_slice(&e.mean);
@@ -252,6 +290,46 @@ impl SpeakerModel {
         } else {
             crate::frontend::mel_cepstrum(cep, &self.mel)
         }
+    }
+
+    /// The classifier with its vowel means moved `lambda` of the way to the enrolment vowels `rel`
+    /// (speaker-mean relative, shifted): with D_k = rel_k - si_means_k in every context frame,
+    /// `w_k' = w_k + lambda Q d`, `b_k' = b_k - lambda mu_k . Q d - lambda^2 / 2 d . R d` (R the row
+    /// blocks of Q summed). f64, rounded to f32, in the order of `speaker-model.js`
+    /// `adaptClassifier`. Returns (w, b).
+    pub fn adapt_classifier(&self, rel: &[[f32; D]; 5], lambda: f32) -> (Vec<f32>, [f32; CLASSES]) {
+        let mut w = self.w.clone();
+        let mut b = self.b;
+        let lam = lambda as f64;
+        for k in 0..5 {
+            let mut d = [0.0f64; D];
+            for j in 0..D {
+                d[j] = rel[k][j] as f64 - self.si_means[k][j] as f64;
+            }
+            let mut qd = [0.0f64; X];
+            for i in 0..X {
+                let mut s = 0.0f64;
+                for j in 0..D {
+                    s += self.map_q[i * D + j] as f64 * d[j];
+                }
+                qd[i] = s;
+            }
+            let mut mu_qd = 0.0f64;
+            for i in 0..X {
+                mu_qd += self.vowel_means[k * X + i] as f64 * qd[i];
+            }
+            let mut d_rd = 0.0f64;
+            for c in 0..CONTEXT {
+                for j in 0..D {
+                    d_rd += d[j] * qd[c * D + j];
+                }
+            }
+            for i in 0..X {
+                w[k * X + i] = (self.w[k * X + i] as f64 + lam * qd[i]) as f32;
+            }
+            b[k] = (self.b[k] as f64 - lam * mu_qd - 0.5 * lam * lam * d_rd) as f32;
+        }
+        (w, b)
     }
 
     /// `U x` for a D-vector.
@@ -311,6 +389,9 @@ pub struct SpeakerState {
     /// The vowels' Gaussian means relative to the speaker mean, whitened (U rel).
     urel: [[f32; D]; 5],
     uother: [[f32; D]; 3],
+    /// The classifier in use: the model's, or adapted to the enrolment.
+    w: Vec<f32>,
+    b: [f32; CLASSES],
     beta: f32,
     mouth: [f32; MOUTH_LEN],
     started: bool,
@@ -343,6 +424,12 @@ impl SpeakerState {
         for k in 0..3 {
             uother[k] = m.whiten(&m.other_means[k]);
         }
+        let lambda = m.scalars[S_MAP_LAMBDA];
+        let (w, b) = if m.enrol.is_some() && lambda > 0.0 && !m.map_q.is_empty() {
+            m.adapt_classifier(&rel, lambda)
+        } else {
+            (m.w.clone(), m.b)
+        };
         SpeakerState {
             ring: [RingFrame {
                 cep: [0.0; D],
@@ -357,6 +444,8 @@ impl SpeakerState {
             smoothing: m.scalars[S_SMOOTHING],
             urel,
             uother,
+            w,
+            b,
             beta,
             mouth: m.keys[KEY_CLOSED],
             started: false,
@@ -387,8 +476,8 @@ impl SpeakerState {
         let alpha = m.scalars[S_ALPHA];
         let mut s = [0.0f32; CLASSES];
         for k in 0..CLASSES {
-            let w = &m.w[k * X..(k + 1) * X];
-            let mut v = m.b[k];
+            let w = &self.w[k * X..(k + 1) * X];
+            let mut v = self.b[k];
             for i in 0..X {
                 v += w[i] * x[i];
             }
@@ -655,6 +744,8 @@ mod tests {
             other_means: [[0.0; D]; 3],
             enrol: None,
             mel: Vec::new(),
+            map_q: Vec::new(),
+            vowel_means: Vec::new(),
         };
         m.keys[0][12] = -10.0;
         if enrolled {
@@ -677,7 +768,7 @@ mod tests {
         for enrolled in [false, true] {
             let m = sample(enrolled);
             let d = m.to_bytes();
-            assert_eq!(d.len(), file_len(enrolled));
+            assert_eq!(d.len(), file_len(enrolled as u16));
             assert_eq!(SpeakerModel::parse(&d).unwrap(), m);
             for n in 0..d.len() {
                 assert!(SpeakerModel::parse(&d[..n]).is_err(), "length {n}");
@@ -702,6 +793,51 @@ mod tests {
             Err(VoiceError::SpeakerShape)
         );
         assert_eq!(crate::error::last_detail(), (900, 1500));
+    }
+
+    #[test]
+    fn adapted_classifier_is_the_gaussian_classifier_of_the_moved_means() {
+        // With precision P = I: w_k = mu_k, b_k = -|mu_k|^2 / 2, Q[i][j] = 1 where i % D == j.
+        let mut m = sample(false);
+        m.vowel_means = (0..5 * X)
+            .map(|i| ((i * 7) % 11) as f32 * 0.1 - 0.5)
+            .collect();
+        for k in 0..5 {
+            let mu = &m.vowel_means[k * X..(k + 1) * X];
+            m.w[k * X..(k + 1) * X].copy_from_slice(mu);
+            m.b[k] = -0.5 * mu.iter().map(|v| v * v).sum::<f32>();
+            for j in 0..D {
+                m.si_means[k][j] = mu[2 * D + j];
+            }
+        }
+        m.map_q = (0..X * D)
+            .map(|n| if (n / D) % D == n % D { 1.0 } else { 0.0 })
+            .collect();
+        let rel: [[f32; D]; 5] =
+            core::array::from_fn(|k| core::array::from_fn(|j| (k as f32 - j as f32) * 0.05));
+        let (w, b) = m.adapt_classifier(&rel, 0.4);
+        for k in 0..5 {
+            let moved: Vec<f32> = (0..X)
+                .map(|i| m.vowel_means[k * X + i] + 0.4 * (rel[k][i % D] - m.si_means[k][i % D]))
+                .collect();
+            for i in 0..X {
+                assert!((w[k * X + i] - moved[i]).abs() < 1e-5, "w[{k}][{i}]");
+            }
+            let want = -0.5 * moved.iter().map(|v| v * v).sum::<f32>();
+            assert!((b[k] - want).abs() < 1e-4, "b[{k}]: {} vs {want}", b[k]);
+        }
+        // Classes other than the vowels keep theirs; lambda 0 changes nothing.
+        assert_eq!(&w[5 * X..], &m.w[5 * X..]);
+        assert_eq!(m.adapt_classifier(&rel, 0.0), (m.w.clone(), m.b));
+        // The section survives a round trip, enrolled or not, and sets flag bit 1.
+        for enrolled in [false, true] {
+            let mut mm = m.clone();
+            mm.enrol = sample(true).enrol.filter(|_| enrolled);
+            let d = mm.to_bytes();
+            assert_eq!(d.len(), file_len(FLAG_ADAPT | enrolled as u16));
+            assert_eq!(d[18] & 2, 2);
+            assert_eq!(SpeakerModel::parse(&d).unwrap(), mm);
+        }
     }
 
     #[test]
