@@ -153,3 +153,16 @@ test('usage errors exit 2', () => {
     assert.match(r.stderr, /usage: lipsync analyze/);
   }
 });
+
+test('a value Number() would have misread (as 0 or 512), or one that is the next flag, is refused naming the flag', () => {
+  for (const [args, message] of [
+    [['analyze', '--model', 'paper', '--finetune', '', 'x.wav'], '--finetune needs a value'],
+    [['enroll', '--model', 'paper', '--finetune', ' 5', 'x.wav'], '--finetune must be a non-negative integer, got " 5"'],
+    [['analyze', '--model', 'paper', '--hop', '0x200', 'x.wav'], '--hop must be a positive integer, got "0x200"'],
+    [['analyze', '--enroll', '--model', 'paper', 'x.wav'], '--enroll needs a value'],
+  ]) {
+    const r = run(...args);
+    assert.equal(r.status, 2, args.join(' '));
+    assert.ok(r.stderr.startsWith(`lipsync: ${message}\nusage: lipsync analyze`), r.stderr);
+  }
+});

@@ -1,9 +1,11 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, statSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { CHILD_PITCH_SETS, DIPHONE_VOICES, buildCorpus, parseSegs, phoneClass, wordList } from '../../tools/lipsync/diphone-corpus.js';
+import { fileURLToPath } from 'node:url';
+import { CHILD_PITCH_SETS, DEFAULT_DIR, DIPHONE_VOICES, buildCorpus, parseCorpusArgs, parseSegs, phoneClass, wordList } from '../../tools/lipsync/diphone-corpus.js';
 
 test('phone classes: our vowels (Italian stressed and open ones too), pauses, lip closures, other consonants', () => {
   for (const [p, c] of [['a1', 'a'], ['a:', 'a'], ['E1', 'e'], ['O', 'o'], ['u', 'u'], ['i1', 'i'], ['#', 'sil'], ['pau', 'sil'], ['m', 'lab'], ['b', 'lab'], ['p', 'lab'], ['k', 'cons'], ['d~', 'cons'], ['y', 'cons']]) {
@@ -92,5 +94,26 @@ test('a set at a child\'s pitch: the same voice and words, each vowel near the p
     assert.ok(low < 300, `own pitch ${low} Hz`);
   } finally {
     rmSync(dir, { recursive: true, force: true });
+  }
+});
+
+test('the command line: defaults, and bad counts or unknown flags refused with status 2 before Festival runs', () => {
+  assert.deepEqual(parseCorpusArgs([]), { out: DEFAULT_DIR, words: 300, seed: 1, quiet: false });
+  assert.deepEqual(parseCorpusArgs(['--words', '12', '--seed', '0', '--out', 'rel', '--quiet']), { out: path.resolve('rel'), words: 12, seed: 0, quiet: true });
+  const script = path.join(path.dirname(fileURLToPath(import.meta.url)), '../../tools/lipsync/diphone-corpus.js');
+  const cases = [
+    [['--words', 'abc'], '--words must be a positive integer, got "abc"'],
+    [['--words', '0'], '--words must be a positive integer, got "0"'],
+    [['--seed', '-1'], '--seed must be a non-negative integer, got "-1"'],
+    [['--seed', '1.5'], '--seed must be a non-negative integer, got "1.5"'],
+    [['--words'], '--words needs a value'],
+    [['--out', '--quiet'], '--out needs a value'],
+    [['--word', '5'], 'unknown option --word'],
+  ];
+  for (const [args, message] of cases) {
+    // PATH emptied: a command line that reached buildCorpus would fail on Festival instead.
+    const r = spawnSync(process.execPath, [script, ...args], { encoding: 'utf8', env: { ...process.env, PATH: '' } });
+    assert.equal(r.status, 2, args.join(' '));
+    assert.equal(r.stderr, `diphone-corpus: ${message}\nusage: node tools/lipsync/diphone-corpus.js [--out DIR] [--words N] [--seed S] [--quiet]\n`);
   }
 });

@@ -13,13 +13,12 @@ import { readFileSync } from 'node:fs';
 import { parseWav } from './wav.js';
 import { analyzeWav, enrollFromWav, loadKeyShapes, DEFAULTS, MODELS } from './analysis.js';
 import { ENROL_VOWELS, HOP_DEFAULT, SPEAKER_HOP } from '../../protocol/voice-constants.js';
+import { EXIT_USAGE, UsageError, flagValue, parseInteger } from './cli-args.js';
 
 const USAGE = `usage: lipsync analyze [--model speaker|paper] [--enroll ENROLL.wav] [--finetune N] [--hop 512|256] [--no-onset] INPUT.wav
        lipsync enroll [--model speaker|paper] [--finetune N] ENROLL.wav
   --model speaker (default): the speaker model, a frame every 16 ms, decided 32 ms later;
   --model paper: the paper's 20-20-13 network (--finetune, --hop and --no-onset apply to it only)`;
-
-class UsageError extends Error {}
 
 function parseArgs(argv) {
   const [command, ...rest] = argv;
@@ -27,14 +26,11 @@ function parseArgs(argv) {
   const opts = { command, model: 'speaker', finetune: 0, hop: HOP_DEFAULT, onset: true, files: [], paperOnly: [] };
   for (let i = 0; i < rest.length; i++) {
     const a = rest[i];
-    const value = () => {
-      if (i + 1 >= rest.length) throw new UsageError(`${a} needs a value`);
-      return rest[++i];
-    };
+    const value = () => flagValue(rest, i++);
     if (a === '--enroll' && command === 'analyze') opts.enroll = value();
     else if (a === '--model') opts.model = value();
-    else if (a === '--finetune') { opts.finetune = Number(value()); opts.paperOnly.push(a); }
-    else if (a === '--hop' && command === 'analyze') { opts.hop = Number(value()); opts.paperOnly.push(a); }
+    else if (a === '--finetune') { opts.finetune = parseInteger(a, value(), 0); opts.paperOnly.push(a); }
+    else if (a === '--hop' && command === 'analyze') { opts.hop = parseInteger(a, value(), 1); opts.paperOnly.push(a); }
     else if (a === '--no-onset' && command === 'analyze') { opts.onset = false; opts.paperOnly.push(a); }
     else if (a.startsWith('--')) throw new UsageError(`unknown option ${a}`);
     else opts.files.push(a);
@@ -77,7 +73,7 @@ export function main(argv, io = process) {
   } catch (e) {
     if (!(e instanceof UsageError)) throw e;
     io.stderr.write(`lipsync: ${e.message}\n${USAGE}\n`);
-    return 2;
+    return EXIT_USAGE;
   }
   try {
     if (opts.command === 'enroll') {

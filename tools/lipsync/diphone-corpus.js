@@ -11,7 +11,8 @@
  * (one line per phone: `start end class phone`, seconds; class a|i|u|e|o|sil|lab|cons), and
  * DIR/manifest.json.
  * Deterministic: the word list comes from --seed; Festival and sox are deterministic.
- * Usage: node tools/lipsync/diphone-corpus.js [--out DIR] [--words N] [--seed S] [--quiet]
+ * Usage: node tools/lipsync/diphone-corpus.js [--out DIR] [--words N] [--seed S] [--quiet]; any other
+ * argument, or a count that is not a whole number (N >= 1, S >= 0), is refused with exit status 2.
  * @module tools/lipsync/diphone-corpus
  */
 import { spawnSync } from 'node:child_process';
@@ -19,6 +20,7 @@ import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { seededRandom } from '../../protocol/seeded-random.js';
+import { EXIT_USAGE, UsageError, parseFlags } from './cli-args.js';
 import { ENROL_VOWELS, SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -221,9 +223,29 @@ export function buildCorpus({ out = DEFAULT_DIR, words = 300, seed = 1, quiet = 
   return { dir: out, voices: manifest.voices };
 }
 
+/**
+ * Reads the command line of `diphone-corpus.js` into {@link buildCorpus} options.
+ * @param {string[]} argv arguments after the script name
+ * @returns {{out: string, words: number, seed: number, quiet: boolean}}
+ * @throws {UsageError} for an unknown or repeated flag, a missing value, or a count that is not a
+ *   whole number in range
+ */
+export function parseCorpusArgs(argv) {
+  const f = parseFlags(argv, { '--out': { value: 'string' }, '--words': { value: 'integer', min: 1 }, '--seed': { value: 'integer', min: 0 }, '--quiet': {} });
+  return { out: path.resolve(f['--out'] ?? DEFAULT_DIR), words: f['--words'] ?? 300, seed: f['--seed'] ?? 1, quiet: f['--quiet'] === true };
+}
+
 if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
-  const args = process.argv.slice(2);
-  const opt = (name, d) => (args.includes(name) ? args[args.indexOf(name) + 1] : d);
-  const res = buildCorpus({ out: path.resolve(opt('--out', DEFAULT_DIR)), words: Number(opt('--words', 300)), seed: Number(opt('--seed', 1)), quiet: args.includes('--quiet') });
-  for (const v of res.voices) process.stderr.write(`[diphone] ${v.dir ?? v.voice}: ${v.words} words, ${v.seconds.toFixed(1)} s\n`);
+  let opts;
+  try {
+    opts = parseCorpusArgs(process.argv.slice(2));
+  } catch (e) {
+    if (!(e instanceof UsageError)) throw e;
+    process.stderr.write(`diphone-corpus: ${e.message}\nusage: node tools/lipsync/diphone-corpus.js [--out DIR] [--words N] [--seed S] [--quiet]\n`);
+    process.exitCode = EXIT_USAGE;
+  }
+  if (opts) {
+    const res = buildCorpus(opts);
+    for (const v of res.voices) process.stderr.write(`[diphone] ${v.dir ?? v.voice}: ${v.words} words, ${v.seconds.toFixed(1)} s\n`);
+  }
 }

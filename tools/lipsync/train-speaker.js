@@ -5,7 +5,8 @@
  * Festival diphone voices' words and sustained-vowel enrolments (tools/lipsync/diphone-corpus.js),
  * reads each voice at the frequency warps of {@link TRAINING} (a shorter or longer vocal tract),
  * and trains tools/lipsync/speaker-model.js. Deterministic: the same corpus gives the same bytes.
- * Usage: node tools/lipsync/train-speaker.js [--out FILE.vxw] [--quiet]
+ * Usage: node tools/lipsync/train-speaker.js [--out FILE.vxw] [--quiet]; any other argument, or
+ * `--out` without a `.vxw` file, is refused with exit status 2 before anything is trained.
  * @module tools/lipsync/train-speaker
  */
 import { writeFileSync } from 'node:fs';
@@ -13,6 +14,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { DEFAULT_DIR, DIPHONE_VOICES, ENROL_DIR, ENROL_SETS, buildCorpus } from './diphone-corpus.js';
 import { loadKeyShapes } from './analysis.js';
+import { EXIT_USAGE, UsageError, parseFlags } from './cli-args.js';
 import { loadSpeaker, noiseWords, toBytes, train } from './speaker-model.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -52,12 +54,34 @@ export function trainSpeakerModel({ quiet = false } = {}) {
   return { model, speakers: speakers.length, frames };
 }
 
-if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
-  const args = process.argv.slice(2);
-  const out = path.resolve(args.includes('--out') ? args[args.indexOf('--out') + 1] : path.join(ROOT, 'static/models/voice/speaker.vxw'));
+/**
+ * Reads the command line of `train-speaker.js`.
+ * @param {string[]} argv arguments after the script name
+ * @returns {{out: string, quiet: boolean}} `out` resolved
+ * @throws {UsageError} for an unknown or repeated flag, a missing value, or an `--out` that is not
+ *   a `.vxw` file (its manifest is written next to it with `.json` in place of `.vxw`)
+ */
+export function parseTrainSpeakerArgs(argv) {
+  const flags = parseFlags(argv, { '--out': { value: 'string' }, '--quiet': {} });
+  const out = flags['--out'] ?? path.join(ROOT, 'static/models/voice/speaker.vxw');
+  if (!out.endsWith('.vxw')) throw new UsageError(`--out must name a .vxw file (the manifest goes next to it as .json), got "${out}"`);
+  return { out: path.resolve(out), quiet: flags['--quiet'] === true };
+}
+
+/** Runs the command line (arguments after the script name); returns the exit status. */
+function main(argv) {
+  let opts;
+  try {
+    opts = parseTrainSpeakerArgs(argv);
+  } catch (e) {
+    if (!(e instanceof UsageError)) throw e;
+    process.stderr.write(`train:speaker: ${e.message}\nusage: node tools/lipsync/train-speaker.js [--out FILE.vxw] [--quiet]\n`);
+    return EXIT_USAGE;
+  }
+  const { out } = opts;
   try {
     const t0 = Date.now();
-    const { model, speakers, frames } = trainSpeakerModel({ quiet: args.includes('--quiet') });
+    const { model, speakers, frames } = trainSpeakerModel({ quiet: opts.quiet });
     const bytes = toBytes(model, loadKeyShapes());
     writeFileSync(out, bytes);
     writeFileSync(out.replace(/\.vxw$/, '.json'), JSON.stringify({
@@ -73,8 +97,13 @@ if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.a
       params: model.params,
     }, null, 1) + '\n');
     process.stderr.write(`[train:speaker] wrote ${path.relative(ROOT, out)} (${bytes.length} bytes) in ${((Date.now() - t0) / 1000).toFixed(0)} s\n`);
+    return 0;
   } catch (e) {
     process.stderr.write(`train:speaker: ${e.message}\n`);
-    process.exitCode = 1;
+    return 1;
   }
+}
+
+if (process.argv[1] && fileURLToPath(import.meta.url) === path.resolve(process.argv[1])) {
+  process.exitCode = main(process.argv.slice(2));
 }

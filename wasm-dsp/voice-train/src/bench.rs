@@ -1,27 +1,34 @@
 //! `voice-bench`: native speed of the analysis per 32 ms frame (resample + LPC + cepstrum +
 //! network), on the same synthetic input as `bench/voice/speed.bench.js` uses for the wasm build.
 //!
-//! Usage: `voice-bench WEIGHTS.vxw RATE SECONDS [REPS]` — best of REPS (default 5) runs; prints
-//! one JSON line.
+//! Usage: `voice-bench [WEIGHTS.vxw [RATE [SECONDS [REPS]]]]` (defaults voices.vxw, 48000 Hz,
+//! 20 s, 5) — best of REPS runs; prints one JSON line. A value that does not parse or is out of
+//! range is refused with exit status 2 (`voice_train::cli::parse_bench_args`).
 
 use std::time::Instant;
 use voice::analyzer::Analyzer;
 use voice::weights::Bank;
+use voice_train::cli::{parse_bench_args, BenchArgs, BENCH_USAGE};
 
 fn main() {
-    let a: Vec<String> = std::env::args().collect();
-    let weights = std::fs::read(
-        a.get(1)
-            .map(|s| s.as_str())
-            .unwrap_or("static/models/voice/voices.vxw"),
-    )
-    .expect("weights");
-    let rate: u32 = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(48_000);
-    let seconds: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(20.0);
-    let reps: usize = a.get(4).and_then(|s| s.parse().ok()).unwrap_or(5).max(1);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let BenchArgs {
+        weights,
+        rate_hz: rate,
+        seconds,
+        reps,
+    } = parse_bench_args(&args).unwrap_or_else(|e| {
+        eprintln!("voice-bench: {e}\n{BENCH_USAGE}");
+        std::process::exit(2);
+    });
+    let weights = std::fs::read(&weights).unwrap_or_else(|e| {
+        eprintln!("voice-bench: {weights}: {e}");
+        std::process::exit(1);
+    });
     // Version 2 (offset 4) is the speaker model: frames every 16 ms, each decided two frames later.
     let speaker = weights.get(4..6) == Some(&voice::speaker::VERSION.to_le_bytes()[..]);
-    let model = speaker.then(|| voice::speaker::SpeakerModel::parse(&weights).expect("valid speaker model"));
+    let model = speaker
+        .then(|| voice::speaker::SpeakerModel::parse(&weights).expect("valid speaker model"));
     let bank = (!speaker).then(|| Bank::parse(&weights).expect("valid weights"));
     let x = bench_signal(rate, seconds);
     let mut best = f64::INFINITY;

@@ -141,9 +141,16 @@ pub struct Sample {
     pub x: [f32; CEPSTRUM_LEN],
     /// Mouth target, mm.
     pub target: [f32; MOUTH_LEN],
-    /// 0..=4 for a steady vowel, 5 for silence/noise, 6 for transitions.
+    /// 0..=4 for a steady vowel (its key index), [`LABEL_CLOSED`] for silence/noise,
+    /// [`LABEL_TRANSITION`] for transitions.
     pub label: u8,
 }
+
+/// [`Sample::label`] of a silence or noise frame: the closed key shape's index.
+pub const LABEL_CLOSED: u8 = KEY_CLOSED as u8;
+/// [`Sample::label`] of a frame between two targets (glides, consonants, onsets): no key shape
+/// (the first index after them), so it counts in neither accuracy.
+pub const LABEL_TRANSITION: u8 = KEY_COUNT as u8;
 
 /// A synthetic recording session of one speaker.
 pub struct Session {
@@ -299,7 +306,7 @@ pub fn session_with(
     targets.push(Key {
         t: 0.0,
         mouth: closed,
-        label: 5,
+        label: LABEL_CLOSED,
     });
     let mut prev: Option<(usize, [f64; 3])> = None;
     for &v in &order {
@@ -313,7 +320,7 @@ pub fn session_with(
                 targets.push(Key {
                     t,
                     mouth: closed,
-                    label: 5,
+                    label: LABEL_CLOSED,
                 });
                 t += 0.04;
             }
@@ -325,14 +332,14 @@ pub fn session_with(
                     targets.push(Key {
                         t: t + 0.03,
                         mouth: closed,
-                        label: 6,
+                        label: LABEL_TRANSITION,
                     });
                     t += rng.range(0.12, 0.35);
                     track.push(silent(t, fm, f0));
                     targets.push(Key {
                         t,
                         mouth: closed,
-                        label: 5,
+                        label: LABEL_CLOSED,
                     });
                     t += 0.04;
                 } else if kind == 1 {
@@ -344,14 +351,14 @@ pub fn session_with(
                     targets.push(Key {
                         t,
                         mouth: closed,
-                        label: 6,
+                        label: LABEL_TRANSITION,
                     });
                     t += rng.range(0.03, 0.09);
                     track.push(control(t, c, &upper, f0, murmur, 0.3, bwj));
                     targets.push(Key {
                         t,
                         mouth: closed,
-                        label: 6,
+                        label: LABEL_TRANSITION,
                     });
                     t += 0.05;
                 } else if kind == 2 {
@@ -364,14 +371,14 @@ pub fn session_with(
                     targets.push(Key {
                         t,
                         mouth: half,
-                        label: 6,
+                        label: LABEL_TRANSITION,
                     });
                     t += rng.range(0.03, 0.08);
                     track.push(control(t, c, &upper, f0, 0.1, 0.2, bwj));
                     targets.push(Key {
                         t,
                         mouth: half,
-                        label: 6,
+                        label: LABEL_TRANSITION,
                     });
                     t += 0.05;
                 } else {
@@ -408,14 +415,14 @@ pub fn session_with(
     targets.push(Key {
         t: t + 0.04,
         mouth: closed,
-        label: 5,
+        label: LABEL_CLOSED,
     });
     t += rng.range(0.3, 0.8);
     track.push(silent(t, pfm, f0_base));
     targets.push(Key {
         t,
         mouth: closed,
-        label: 5,
+        label: LABEL_CLOSED,
     });
 
     let audio = synthesize(&track, &src, rng);
@@ -482,7 +489,11 @@ fn target_at(keys: &[Key], t: f64) -> ([f32; MOUTH_LEN], u8) {
         Some(i) => {
             let (a, b) = (&keys[i - 1], &keys[i]);
             let w = ((t - a.t) / (b.t - a.t).max(1e-9)) as f32;
-            let label = if a.label == b.label { a.label } else { 6 };
+            let label = if a.label == b.label {
+                a.label
+            } else {
+                LABEL_TRANSITION
+            };
             (mix(&a.mouth, &b.mouth, w), label)
         }
         None => (keys[keys.len() - 1].mouth, keys[keys.len() - 1].label),
@@ -499,7 +510,11 @@ fn frames(audio: &[f32], keys: &[Key]) -> Session {
         let (m, l) = target_at(keys, centre);
         let (_, l0) = target_at(keys, centre - 0.016);
         let (_, l1) = target_at(keys, centre + 0.016);
-        let label = if l == l0 && l == l1 { l } else { 6 };
+        let label = if l == l0 && l == l1 {
+            l
+        } else {
+            LABEL_TRANSITION
+        };
         raw.push((f.cepstrum, m, label));
         k += 1;
     });
@@ -551,7 +566,7 @@ pub fn noise_samples(
         out.push(Sample {
             x: core::array::from_fn(|i| f.cepstrum[i] - mean[i]),
             target: keys[KEY_CLOSED],
-            label: 5,
+            label: LABEL_CLOSED,
         })
     });
     out

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use crate::corpus::{finish, mix, Key, Session, Variation};
+use crate::corpus::{finish, mix, Key, Session, Variation, LABEL_CLOSED, LABEL_TRANSITION};
 use crate::rng::Pcg;
 use crate::synth::FS;
 use voice::consts::{KEY_CLOSED, KEY_COUNT, MOUTH_LEN};
@@ -164,7 +164,7 @@ pub fn session(
     let mut targets = vec![Key {
         t: 0.0,
         mouth: closed,
-        label: 5,
+        label: LABEL_CLOSED,
     }];
     let mut seen = [false; 5];
     let mut count = 0;
@@ -207,7 +207,7 @@ pub fn session(
                         targets.push(Key {
                             t,
                             mouth: closed,
-                            label: 6,
+                            label: LABEL_TRANSITION,
                         });
                     }
                 }
@@ -224,7 +224,7 @@ pub fn session(
                     targets.push(Key {
                         t: t0 + c,
                         mouth: mix(&between, &closed, 0.5),
-                        label: 6,
+                        label: LABEL_TRANSITION,
                     });
                 }
                 Class::Silence => {}
@@ -234,14 +234,14 @@ pub fn session(
         targets.push(Key {
             t: end + 0.02,
             mouth: closed,
-            label: 5,
+            label: LABEL_CLOSED,
         });
         let pause = rng.range(0.1, 0.5);
         audio.extend(std::iter::repeat_n(0.0, (pause * FS) as usize));
         targets.push(Key {
             t: end + pause - 0.02,
             mouth: closed,
-            label: 5,
+            label: LABEL_CLOSED,
         });
         count += 1;
     }

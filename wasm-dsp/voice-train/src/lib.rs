@@ -6,6 +6,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod augment;
+pub mod cli;
 pub mod corpus;
 pub mod diphone;
 pub mod rng;

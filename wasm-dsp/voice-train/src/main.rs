@@ -4,111 +4,37 @@
 //!         [--epochs N] [--sessions N] [--formant-scale F] [--tilt A] [--hf P]
 //!         [--closed-keep P] [--noise-seconds S] [--murmur-noise]
 //!         [--diphone DIR] [--diphone-sessions N] [--speaker-mix R] [--diphone-sets]
-//!         [--data CSV] [--mouth mouth.json] [--out FILE.vxw] [--quiet]`
+//!         [--data CSV] [--mouth mouth.json] [--out FILE.vxw] [--quiet] [--check-args]`
 //! (the training-data options are described at `corpus::Variation` and `train::Config`; their
-//! defaults build the shipped weights, and docs/voice.md records what the others gave).
+//! defaults build the shipped weights, and docs/voice.md records what the others gave). A flag
+//! that is unknown, repeated or lacks its value, or a value that does not parse or is out of
+//! range, is refused with exit status 2 (`voice_train::cli`); `--check-args` only checks.
 
 use std::process::ExitCode;
 
+use voice_train::cli::{parse_train_args, TrainArgs, TRAIN_USAGE};
 use voice_train::corpus::{parse_keys, parse_speakers, DUTCH};
 use voice_train::diphone::load;
 use voice_train::train::{run_with, Config};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let mut cfg = Config::full();
-    let mut data = "static/models/voice/polsvannierop73.csv".to_string();
-    let mut mouth = "static/models/mouth.json".to_string();
-    let mut out = "static/models/voice/voices.vxw".to_string();
-    let mut diphone_dir: Option<String> = None;
-    let mut i = 0;
-    let val = |i: usize| args.get(i + 1).cloned().unwrap_or_default();
-    while i < args.len() {
-        match args[i].as_str() {
-            "--tiny" => {
-                let p = cfg.progress;
-                cfg = Config {
-                    progress: p,
-                    ..Config::tiny()
-                };
-            }
-            "--quiet" => cfg.progress = false,
-            "--seed" => {
-                cfg.seed = val(i).parse().unwrap_or(1);
-                i += 1;
-            }
-            "--speakers" => {
-                cfg.speakers = val(i).parse().ok();
-                i += 1;
-            }
-            "--holdout" => {
-                cfg.holdout = val(i).parse().unwrap_or(0);
-                i += 1;
-            }
-            "--threads" => {
-                cfg.threads = val(i).parse().unwrap_or(2);
-                i += 1;
-            }
-            "--epochs" => {
-                cfg.generic_epochs = val(i).parse().unwrap_or(cfg.generic_epochs);
-                i += 1;
-            }
-            "--sessions" => {
-                cfg.sessions = val(i).parse().unwrap_or(cfg.sessions);
-                i += 1;
-            }
-            "--formant-scale" => {
-                cfg.variation.formant_scale = val(i).parse().unwrap_or(cfg.variation.formant_scale);
-                i += 1;
-            }
-            "--tilt" => {
-                cfg.variation.tilt = val(i).parse().unwrap_or(cfg.variation.tilt);
-                i += 1;
-            }
-            "--closed-keep" => {
-                cfg.closed_keep = val(i).parse().unwrap_or(cfg.closed_keep);
-                i += 1;
-            }
-            "--noise-seconds" => {
-                cfg.noise_seconds = val(i).parse().unwrap_or(cfg.noise_seconds);
-                i += 1;
-            }
-            "--murmur-noise" => cfg.murmur_noise = true,
-            "--diphone" => {
-                diphone_dir = Some(val(i));
-                i += 1;
-            }
-            "--diphone-sessions" => {
-                cfg.diphone_sessions = val(i).parse().unwrap_or(cfg.diphone_sessions);
-                i += 1;
-            }
-            "--diphone-sets" => cfg.diphone_sets = true,
-            "--speaker-mix" => {
-                cfg.speaker_mix = val(i).parse().unwrap_or(cfg.speaker_mix);
-                i += 1;
-            }
-            "--hf" => {
-                cfg.variation.hf = val(i).parse().unwrap_or(cfg.variation.hf);
-                i += 1;
-            }
-            "--data" => {
-                data = val(i);
-                i += 1;
-            }
-            "--mouth" => {
-                mouth = val(i);
-                i += 1;
-            }
-            "--out" => {
-                out = val(i);
-                i += 1;
-            }
-            other => {
-                eprintln!("voice-train: unknown argument {other}");
-                return ExitCode::from(2);
-            }
+    let TrainArgs {
+        cfg,
+        data,
+        mouth,
+        out,
+        diphone_dir,
+        check_only,
+    } = match parse_train_args(&args) {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("voice-train: {e}\n{TRAIN_USAGE}");
+            return ExitCode::from(2);
         }
-        i += 1;
+    };
+    if check_only {
+        return ExitCode::SUCCESS;
     }
     let read = |p: &str| std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"));
     let result = (|| -> Result<(), String> {

@@ -3,10 +3,11 @@
 //! (Unit tests rather than integration tests: integration tests would make cargo build the
 //! binaries with `panic = "abort"` next to the unwinding test harness, which cannot link.)
 
-use crate::corpus::{parse_keys, parse_speakers, session, DUTCH};
+use crate::corpus::{parse_keys, parse_speakers, session, DUTCH, LABEL_CLOSED};
 use crate::rng::Pcg;
 use crate::synth::{synthesize, Control, Source};
 use crate::train::{run, Config};
+use voice::adapt::Enrolment;
 use voice::analyzer::Analyzer;
 use voice::weights::Bank;
 
@@ -119,7 +120,7 @@ fn session_frames_cover_all_vowels_and_silence() {
     let keys = parse_keys(MOUTH).unwrap();
     let mut rng = Pcg::new(3, 3);
     let s = session(&speakers[0], &keys, 8, &mut rng);
-    for label in 0..6u8 {
+    for label in 0..=LABEL_CLOSED {
         assert!(
             s.samples.iter().any(|x| x.label == label),
             "label {label} missing"
@@ -171,14 +172,15 @@ fn enrolment_picks_the_matching_speaker() {
     let audio = enrol_audio(&speakers[1].formants, 120.0);
     let mut an = Analyzer::new(16_000, 512).unwrap();
     an.load(o.bank.clone());
-    an.enrol.begin(-2).unwrap();
+    let mut enrol = Enrolment::default();
+    enrol.begin(-2).unwrap();
     let mut frames = vec![];
     for chunk in audio.chunks(4096) {
-        an.push(chunk, &mut frames).unwrap();
+        an.push_observed(chunk, &mut frames, &mut enrol).unwrap();
     }
-    an.enrol.begin(-1).unwrap();
-    let best = voice::adapt::finish(&mut an, 20).unwrap();
-    let r = &an.enrol.result;
+    enrol.begin(-1).unwrap();
+    let best = enrol.finish(&mut an, 20).unwrap();
+    let r = &enrol.result;
     assert_eq!(r[0] as usize, best);
     for v in 0..5 {
         assert!(r[7 + v] >= 4.0, "vowel {v}: {} frames", r[7 + v]);
@@ -254,7 +256,10 @@ fn every_diphone_warp_rate_is_accepted_and_scales_formants() {
         let mut out = Vec::new();
         rs.process(&tone, &mut out);
         let x = &out[1000..17_000];
-        let crossings = x.windows(2).filter(|w| (w[0] < 0.0) != (w[1] < 0.0)).count();
+        let crossings = x
+            .windows(2)
+            .filter(|w| (w[0] < 0.0) != (w[1] < 0.0))
+            .count();
         let f = crossings as f64 / 2.0;
         let want = 1000.0 * rate as f64 / 16_000.0;
         assert!((f - want).abs() < 3.0, "{rate}: {f} Hz, want {want}");
@@ -281,7 +286,7 @@ fn diphone_voices_load_make_sessions_and_train() {
         crate::corpus::VARIATION_DEFAULT,
         &mut Pcg::new(1, 1),
     );
-    for label in 0..6u8 {
+    for label in 0..=LABEL_CLOSED {
         assert!(
             s.samples.iter().any(|x| x.label == label),
             "label {label} missing"

@@ -5,10 +5,10 @@ use std::io::Write;
 use std::time::Instant;
 
 use crate::augment::{Noise, AMBIENT, COLOURS};
-use crate::corpus::{self, Sample, Speaker};
+use crate::corpus::{self, Sample, Speaker, LABEL_CLOSED};
 use crate::diphone::{self, Voice};
 use crate::rng::Pcg;
-use voice::consts::{CEPSTRUM_LEN, KEY_COUNT, MOUTH_LEN};
+use voice::consts::{CEPSTRUM_LEN, KEY_CLOSED, KEY_COUNT, MOUTH_LEN};
 use voice::mlp::{Adam, Grad, Net};
 use voice::weights::Bank;
 
@@ -36,7 +36,7 @@ pub struct Config {
     /// Per-session variation of the synthesis.
     pub variation: corpus::Variation,
     /// Share of a session's silent frames (before, between and after its vowels; target
-    /// closed, label 5) kept (1 = all).
+    /// closed, [`corpus::LABEL_CLOSED`]) kept (1 = all).
     pub closed_keep: f64,
     /// Seconds of ambient noise alone (target closed) per session.
     pub noise_seconds: f64,
@@ -167,7 +167,7 @@ fn sessions_data(
         ));
         let mut speech = s.samples;
         if cfg.closed_keep < 1.0 {
-            speech.retain(|x| x.label != 5 || keep.chance(cfg.closed_keep));
+            speech.retain(|x| x.label != LABEL_CLOSED || keep.chance(cfg.closed_keep));
         }
         samples.extend(speech);
         means.push(s.mean);
@@ -308,13 +308,14 @@ pub fn voice_label(name: &str) -> String {
 pub fn accuracy(net: &Net, data: &[&Sample], keys: &[[f32; MOUTH_LEN]; KEY_COUNT]) -> (f64, f64) {
     let (mut ok, mut n, mut cok, mut cn) = (0usize, 0usize, 0usize, 0usize);
     for s in data {
-        if s.label > 5 {
+        // Transitions have no key shape to be right about.
+        if s.label > LABEL_CLOSED {
             continue;
         }
         let k = voice::analyzer::nearest_key(&net.mouth(&s.x), keys);
-        if s.label == 5 {
+        if s.label == LABEL_CLOSED {
             cn += 1;
-            cok += (k == 5) as usize;
+            cok += (k == KEY_CLOSED) as usize;
         } else {
             n += 1;
             ok += (k == s.label as usize) as usize;

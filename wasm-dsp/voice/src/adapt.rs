@@ -2,8 +2,13 @@
 //! run on those frames (each normalised by the user's own cepstral mean) and the set whose outputs
 //! come closest to the five key shapes wins. Optionally the winner is fine-tuned on the enrolment
 //! frames for a few Adam steps.
+//!
+//! Adaptation drives the analyzer from outside, through its public interface: an [`Enrolment`]
+//! is the [`FrameObserver`] given to [`Analyzer::push_observed`], and [`Enrolment::finish`]
+//! installs its result with [`Analyzer::set_active`] (or [`Analyzer::set_speaker_enrol`]). The
+//! analyzer does not depend on this module.
 
-use crate::analyzer::{nearest_key, Analyzer};
+use crate::analyzer::{nearest_key, Analyzer, FrameObserver};
 use crate::consts::{CEPSTRUM_LEN, KEY_COUNT, MOUTH_LEN};
 use crate::error::VoiceError;
 use crate::mathf::sqrtf;
@@ -35,7 +40,8 @@ struct Captured {
     label: u32,
 }
 
-/// Enrolment capture state and the last result.
+/// Enrolment capture state and the last result. Feed it the analyzer's frames by passing it to
+/// [`Analyzer::push_observed`]; it keeps those it is asked to capture (see [`Enrolment::begin`]).
 #[derive(Debug, Clone)]
 pub struct Enrolment {
     mode: Mode,
@@ -64,7 +70,8 @@ impl Default for Enrolment {
 }
 
 impl Enrolment {
-    /// Sets the frames per 32 ms (1 or 2) that the segment and trimming rules count in.
+    /// Sets the frames per 32 ms (1 or 2) that the segment and trimming rules count in: 2 once a
+    /// speaker model (16 ms frames) has been loaded into the analyzer this enrolment observes.
     pub fn set_scale(&mut self, scale: usize) {
         self.scale = scale.max(1);
     }
@@ -107,7 +114,7 @@ impl Enrolment {
         }
     }
 
-    /// Called by the analyzer for every frame.
+    /// Takes one analysed frame (number since reset, cepstrum, gate openness) if capturing.
     pub fn capture(&mut self, index: u64, cep: &[f32; CEPSTRUM_LEN], gate: f32) {
         if self.mode == Mode::Off || gate < CAPTURE_GATE || self.frames.len() >= MAX_ENROL_FRAMES {
             return;
@@ -190,7 +197,9 @@ impl Enrolment {
                 *c = (c.0 + 2 * k, c.1 - 4 * k);
             }
             if c.1 < MIN_ENROL_FRAMES * k {
-                return Err(VoiceError::EnrolFrames.with_detail((MIN_ENROL_FRAMES * k) as u32, v as u32));
+                return Err(
+                    VoiceError::EnrolFrames.with_detail((MIN_ENROL_FRAMES * k) as u32, v as u32)
+                );
             }
         }
         Ok(chosen)
@@ -274,96 +283,106 @@ fn mean_rms(mse: &[f32; 5]) -> f32 {
     sqrtf((mse[0] + mse[1] + mse[2] + mse[3] + mse[4]) / 5.0)
 }
 
-/// Ends enrolment with the speaker model: the five vowels' frames become the speaker's
-/// Gaussians (refused with `ERR_ENROL_CONFUSED` when two are not separable). `enrol.result`:
-/// [0] 0 (one model), [1] the smallest separation, [2..7] each vowel's separation from its
-/// nearest other (pooled standard deviations), [7..12] frames per vowel, [12..17] share of each
-/// vowel's frames nearest its own mean, [17] 0.
-pub fn finish_speaker(an: &mut Analyzer) -> Result<usize, VoiceError> {
-    let ranges = an.enrol.vowels()?;
-    let (model, _) = an.speaker().ok_or(VoiceError::NoWeights)?;
-    let mut cep: [Vec<Cep>; 5] = Default::default();
-    for v in 0..5 {
-        let (a, n) = ranges[v];
-        cep[v] = an.enrol.frames[a..a + n].iter().map(|c| c.cep).collect();
+impl FrameObserver for Enrolment {
+    #[inline]
+    fn observe(&mut self, index: u64, cepstrum: &[f32; CEPSTRUM_LEN], gate: f32) {
+        self.capture(index, cepstrum, gate);
     }
-    let refs: [&[Cep]; 5] = core::array::from_fn(|v| cep[v].as_slice());
-    let (e, stats) = crate::speaker::enrol(model, refs)?;
-    let mut result = alloc::vec![0.0f32; RESULT_HEAD];
-    result[1] = stats.iter().map(|s| s.0).fold(f32::INFINITY, f32::min);
-    for v in 0..5 {
-        result[2 + v] = stats[v].0;
-        result[7 + v] = ranges[v].1 as f32;
-        result[12 + v] = stats[v].1;
-    }
-    an.enrol.result = result;
-    an.set_speaker_enrol(Some(e));
-    Ok(0)
 }
 
-/// Ends enrolment: picks the best stored set for the captured vowels, sets the speaker mean to the
-/// enrolment mean, fine-tunes for `finetune_steps` full-batch Adam steps (0 = none), installs the
-/// result in the analyzer and fills `enrol.result`. Returns the chosen set index.
-pub fn finish(an: &mut Analyzer, finetune_steps: u32) -> Result<usize, VoiceError> {
-    let ranges = an.enrol.vowels()?;
-    let frames = &an.enrol.frames;
-    let bank = an.bank().ok_or(VoiceError::NoWeights)?;
-    let keys = bank.keys;
-    let mut mean = [0.0f32; CEPSTRUM_LEN];
-    let mut weight = 0.0f32;
-    for &(a, n) in &ranges {
-        let w = 1.0 / (5.0 * n as f32);
-        weight += n as f32;
-        for c in &frames[a..a + n] {
-            for i in 0..CEPSTRUM_LEN {
-                mean[i] += w * c.cep[i];
-            }
-        }
-    }
-    let mut result = Vec::with_capacity(RESULT_HEAD + bank.sets.len());
-    result.resize(RESULT_HEAD, 0.0);
-    let mut best = 0;
-    for (si, net) in bank.sets.iter().enumerate() {
-        let rms = mean_rms(&fit(net, frames, &ranges, &mean, &keys).0);
-        if si == 0 || rms < result[RESULT_HEAD + best] {
-            best = si;
-        }
-        result.push(rms);
-    }
-    let mut net = bank.sets[best].clone();
-    let (mse, acc) = fit(&net, frames, &ranges, &mean, &keys);
-    if finetune_steps > 0 {
-        let mut opt = Adam::new(2e-3, 0.0);
-        let mut targets = [[0.0f32; MOUTH_LEN]; 5];
+impl Enrolment {
+    /// Ends enrolment with the speaker model loaded in `an`: the five vowels' frames become the
+    /// speaker's Gaussians (refused with `ERR_ENROL_CONFUSED` when two are not separable).
+    /// `result`: [0] 0 (one model), [1] the smallest separation, [2..7] each vowel's separation
+    /// from its nearest other (pooled standard deviations), [7..12] frames per vowel, [12..17]
+    /// share of each vowel's frames nearest its own mean, [17] 0.
+    pub fn finish_speaker(&mut self, an: &mut Analyzer) -> Result<usize, VoiceError> {
+        let ranges = self.vowels()?;
+        let (model, _) = an.speaker().ok_or(VoiceError::NoWeights)?;
+        let mut cep: [Vec<Cep>; 5] = Default::default();
         for v in 0..5 {
-            targets[v] = net.target_raw(&keys[v]);
+            let (a, n) = ranges[v];
+            cep[v] = self.frames[a..a + n].iter().map(|c| c.cep).collect();
         }
-        for _ in 0..finetune_steps {
-            let mut g = Grad::zero();
-            for v in 0..5 {
-                let (a, n) = ranges[v];
-                vowel_grad(
-                    &net,
-                    &frames[a..a + n],
-                    &mean,
-                    &targets[v],
-                    1.0 / (5.0 * n as f32),
-                    &mut g,
-                );
+        let refs: [&[Cep]; 5] = core::array::from_fn(|v| cep[v].as_slice());
+        let (e, stats) = crate::speaker::enrol(model, refs)?;
+        let mut result = alloc::vec![0.0f32; RESULT_HEAD];
+        result[1] = stats.iter().map(|s| s.0).fold(f32::INFINITY, f32::min);
+        for v in 0..5 {
+            result[2 + v] = stats[v].0;
+            result[7 + v] = ranges[v].1 as f32;
+            result[12 + v] = stats[v].1;
+        }
+        self.result = result;
+        an.set_speaker_enrol(Some(e));
+        Ok(0)
+    }
+
+    /// Ends enrolment with the bank loaded in `an`: picks the best stored set for the captured
+    /// vowels, sets the speaker mean to the enrolment mean, fine-tunes for `finetune_steps`
+    /// full-batch Adam steps (0 = none), installs the result in the analyzer and fills `result`.
+    /// Returns the chosen set index.
+    pub fn finish(&mut self, an: &mut Analyzer, finetune_steps: u32) -> Result<usize, VoiceError> {
+        let ranges = self.vowels()?;
+        let frames = &self.frames;
+        let bank = an.bank().ok_or(VoiceError::NoWeights)?;
+        let keys = bank.keys;
+        let mut mean = [0.0f32; CEPSTRUM_LEN];
+        let mut weight = 0.0f32;
+        for &(a, n) in &ranges {
+            let w = 1.0 / (5.0 * n as f32);
+            weight += n as f32;
+            for c in &frames[a..a + n] {
+                for i in 0..CEPSTRUM_LEN {
+                    mean[i] += w * c.cep[i];
+                }
             }
-            opt.step(&mut net, &g);
         }
+        let mut result = Vec::with_capacity(RESULT_HEAD + bank.sets.len());
+        result.resize(RESULT_HEAD, 0.0);
+        let mut best = 0;
+        for (si, net) in bank.sets.iter().enumerate() {
+            let rms = mean_rms(&fit(net, frames, &ranges, &mean, &keys).0);
+            if si == 0 || rms < result[RESULT_HEAD + best] {
+                best = si;
+            }
+            result.push(rms);
+        }
+        let mut net = bank.sets[best].clone();
+        let (mse, acc) = fit(&net, frames, &ranges, &mean, &keys);
+        if finetune_steps > 0 {
+            let mut opt = Adam::new(2e-3, 0.0);
+            let mut targets = [[0.0f32; MOUTH_LEN]; 5];
+            for v in 0..5 {
+                targets[v] = net.target_raw(&keys[v]);
+            }
+            for _ in 0..finetune_steps {
+                let mut g = Grad::zero();
+                for v in 0..5 {
+                    let (a, n) = ranges[v];
+                    vowel_grad(
+                        &net,
+                        &frames[a..a + n],
+                        &mean,
+                        &targets[v],
+                        1.0 / (5.0 * n as f32),
+                        &mut g,
+                    );
+                }
+                opt.step(&mut net, &g);
+            }
+        }
+        let after = mean_rms(&fit(&net, frames, &ranges, &mean, &keys).0);
+        result[0] = best as f32;
+        result[1] = result[RESULT_HEAD + best];
+        for v in 0..5 {
+            result[2 + v] = sqrtf(mse[v]);
+            result[7 + v] = ranges[v].1 as f32;
+            result[12 + v] = acc[v];
+        }
+        result[17] = after;
+        self.result = result;
+        an.set_active(net, best, mean, weight);
+        Ok(best)
     }
-    let after = mean_rms(&fit(&net, frames, &ranges, &mean, &keys).0);
-    result[0] = best as f32;
-    result[1] = result[RESULT_HEAD + best];
-    for v in 0..5 {
-        result[2 + v] = sqrtf(mse[v]);
-        result[7 + v] = ranges[v].1 as f32;
-        result[12 + v] = acc[v];
-    }
-    result[17] = after;
-    an.enrol.result = result;
-    an.set_active(net, best, mean, weight);
-    Ok(best)
 }

@@ -1,7 +1,11 @@
 //! The whole per-frame pipeline: resample -> front end -> gate -> speaker normalisation ->
 //! network -> gate blend -> one-pole smoothing -> nearest key shape.
+//!
+//! The analyzer knows nothing of enrolment: it shows each scheduled frame to a
+//! [`FrameObserver`] passed to [`Analyzer::push_observed`], and speaker adaptation
+//! (`crate::adapt`) captures its frames that way and installs its result through the public
+//! setters ([`Analyzer::set_active`], [`Analyzer::set_speaker_enrol`]).
 
-use crate::adapt::Enrolment;
 use crate::consts::*;
 use crate::error::VoiceError;
 use crate::frontend::{Features, FrontEnd};
@@ -48,6 +52,20 @@ pub struct Frame {
     pub onset: bool,
 }
 
+/// Sees every frame the analyzer computes on its hop schedule (onset frames excepted), in order,
+/// as the frame enters the pipeline (before the speaker model's look-ahead): its number since
+/// creation or reset, its cepstrum and its gate openness. Enrolment capture is one
+/// (`adapt::Enrolment`); `()` ignores the frames.
+pub trait FrameObserver {
+    /// Called once per scheduled frame.
+    fn observe(&mut self, index: u64, cepstrum: &[f32; CEPSTRUM_LEN], gate: f32);
+}
+
+impl FrameObserver for () {
+    #[inline]
+    fn observe(&mut self, _index: u64, _cepstrum: &[f32; CEPSTRUM_LEN], _gate: f32) {}
+}
+
 /// Streaming voice-to-mouth analyzer.
 pub struct Analyzer {
     resampler: Resampler,
@@ -91,8 +109,6 @@ pub struct Analyzer {
     pub frame_info: Vec<f64>,
     /// Frames analysed since creation or reset.
     pub frames_total: u64,
-    /// Enrolment capture and results.
-    pub enrol: Enrolment,
 }
 
 impl Analyzer {
@@ -136,7 +152,6 @@ impl Analyzer {
             records: vec![0.0; MAX_FRAMES_PER_PUSH * RECORD_LEN],
             frame_info: vec![0.0; MAX_FRAMES_PER_PUSH * 2],
             frames_total: 0,
-            enrol: Enrolment::default(),
         })
     }
 
@@ -159,7 +174,6 @@ impl Analyzer {
         if self.frontend.hop() != SPEAKER_HOP {
             self.frontend = FrontEnd::new(SPEAKER_HOP);
         }
-        self.enrol.set_scale(FRAME_LEN / SPEAKER_HOP);
         let state = SpeakerState::new(&model);
         self.bank = None;
         self.speaker = Some((model, state));
@@ -282,7 +296,8 @@ impl Analyzer {
     }
 
     /// Clears signal history (resampler, pre-emphasis, partial frame, gate, smoothing, frame count)
-    /// and restores the speaker mean of the active set. Weights and enrolment results stay.
+    /// and restores the speaker mean of the active set. Weights, and an enrolment installed in
+    /// them, stay.
     pub fn reset(&mut self) {
         self.resampler.reset();
         self.frontend.reset();
@@ -305,12 +320,23 @@ impl Analyzer {
     /// Analyses a block of input samples (at most [`MAX_BLOCK`]). Each completed frame is
     /// appended to `frames` (cleared first). Errors if no weights are loaded or the block is too long.
     pub fn push(&mut self, input: &[f32], frames: &mut Vec<Frame>) -> Result<usize, VoiceError> {
+        self.push_observed(input, frames, &mut ())
+    }
+
+    /// [`Analyzer::push`] that also shows every scheduled frame to `observer` (see
+    /// [`FrameObserver`]).
+    pub fn push_observed<O: FrameObserver>(
+        &mut self,
+        input: &[f32],
+        frames: &mut Vec<Frame>,
+        observer: &mut O,
+    ) -> Result<usize, VoiceError> {
         frames.clear();
         if input.len() > MAX_BLOCK {
             return Err(VoiceError::BlockTooLarge.with_detail(MAX_BLOCK as u32, input.len() as u32));
         }
         if self.speaker.is_some() {
-            self.push_speaker(input, frames);
+            self.push_speaker(input, frames, observer);
             return Ok(frames.len());
         }
         let keys = match &self.bank {
@@ -333,7 +359,7 @@ impl Analyzer {
                 .process(&rest[..take], |f, end| scheduled = Some((*f, end)));
             rest = &rest[take..];
             if let Some((f, end)) = scheduled {
-                let fr = self.frame(&f, &keys, f.level_db, end, false);
+                let fr = self.frame(&f, &keys, f.level_db, end, false, observer);
                 frames.push(fr);
             } else if take == to_boundary && self.onset_enabled && self.onset_armed {
                 let ms = self.frontend.recent_mean_square(ONSET_BLOCK);
@@ -343,7 +369,7 @@ impl Analyzer {
                     let end = self.frontend.position();
                     // The 512-sample window is mostly what came before the onset: gate on the
                     // onset block's level, so that the mouth opens now.
-                    let fr = self.frame(&f, &keys, f.level_db.max(block_db), end, true);
+                    let fr = self.frame(&f, &keys, f.level_db.max(block_db), end, true, observer);
                     // Once it has opened the mouth, the schedule restarts from this frame; an
                     // onset frame that still shows the closed mouth (a slow rise) leaves the
                     // schedule alone, and the next block may try again.
@@ -360,7 +386,12 @@ impl Analyzer {
 
     /// The speaker model's path: every scheduled frame goes through the gate and into the
     /// context ring; the frame two hops back comes out decided.
-    fn push_speaker(&mut self, input: &[f32], frames: &mut Vec<Frame>) {
+    fn push_speaker<O: FrameObserver>(
+        &mut self,
+        input: &[f32],
+        frames: &mut Vec<Frame>,
+        observer: &mut O,
+    ) {
         self.resampled.clear();
         self.resampler.process(input, &mut self.resampled);
         let resampled = core::mem::take(&mut self.resampled);
@@ -368,10 +399,11 @@ impl Analyzer {
         for piece in resampled.chunks(SPEAKER_HOP) {
             // A piece of at most one hop completes at most one frame.
             let mut done = None;
-            self.frontend.process(piece, |f, end| done = Some((*f, end)));
+            self.frontend
+                .process(piece, |f, end| done = Some((*f, end)));
             let Some((f, end)) = done else { continue };
             let gate = self.gate.update(f.level_db);
-            self.enrol.capture(self.frames_total, &f.cepstrum, gate);
+            observer.observe(self.frames_total, &f.cepstrum, gate);
             let tag = self.frames_total;
             self.pending[(tag % SLOTS) as usize] = (f, end, gate);
             self.frames_total += 1;
@@ -401,12 +433,21 @@ impl Analyzer {
     /// Like [`Analyzer::push`] on `self.input[..n]`, writing [`RECORD_LEN`]-float records into
     /// `self.records`; returns the frame count.
     pub fn push_input(&mut self, n: usize) -> Result<usize, VoiceError> {
+        self.push_input_observed(n, &mut ())
+    }
+
+    /// [`Analyzer::push_input`] that also shows every scheduled frame to `observer`.
+    pub fn push_input_observed<O: FrameObserver>(
+        &mut self,
+        n: usize,
+        observer: &mut O,
+    ) -> Result<usize, VoiceError> {
         if n > MAX_BLOCK {
             return Err(VoiceError::BlockTooLarge.with_detail(MAX_BLOCK as u32, n as u32));
         }
         let input = core::mem::take(&mut self.input);
         let mut frames = core::mem::take(&mut self.frame_buf);
-        let r = self.push(&input[..n], &mut frames);
+        let r = self.push_observed(&input[..n], &mut frames, observer);
         self.input = input;
         let count = frames.len().min(MAX_FRAMES_PER_PUSH);
         if let Err(e) = r {
@@ -430,13 +471,15 @@ impl Analyzer {
 
     /// One frame through gate, normalisation, network, blend and smoothing; `gate_db` is the
     /// level the gate sees (the frame level, or for an onset frame the onset block's if higher).
-    fn frame(
+    /// A scheduled (non-onset) frame is shown to `observer`.
+    fn frame<O: FrameObserver>(
         &mut self,
         f: &Features,
         keys: &[[f32; MOUTH_LEN]; KEY_COUNT],
         gate_db: f32,
         end: u64,
         onset: bool,
+        observer: &mut O,
     ) -> Frame {
         let gate = self.gate.update(gate_db);
         let mut norm = [0.0f32; CEPSTRUM_LEN];
@@ -460,7 +503,7 @@ impl Analyzer {
             }
         }
         if !onset {
-            self.enrol.capture(self.frames_total, &f.cepstrum, gate);
+            observer.observe(self.frames_total, &f.cepstrum, gate);
         }
         let closed = &keys[KEY_CLOSED];
         let mut target = [0.0f32; MOUTH_LEN];

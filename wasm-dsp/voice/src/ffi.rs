@@ -23,6 +23,8 @@ pub const MAX_INSTANCES: usize = 16;
 
 struct Slot {
     an: Analyzer,
+    /// Enrolment capture, shown the scheduled frames of `an` by [`voice_push`], and its last result.
+    enrol: adapt::Enrolment,
     export: Vec<u8>,
 }
 
@@ -145,6 +147,7 @@ pub extern "C" fn voice_create(rate_hz: u32, hop: u32) -> i32 {
     slots(|slots| {
         let slot = Some(Box::new(Slot {
             an,
+            enrol: adapt::Enrolment::default(),
             export: Vec::new(),
         }));
         if let Some(i) = slots.iter().position(|s| s.is_none()) {
@@ -201,6 +204,8 @@ pub unsafe extern "C" fn voice_load_weights(h: i32, ptr: *const u8, len: usize) 
         // Version 2 is the speaker model; version 1 (and anything else, for its errors) the bank.
         if data.len() >= 6 && data[4..6] == crate::speaker::VERSION.to_le_bytes() {
             s.an.load_speaker(SpeakerModel::parse(data)?);
+            // Its frames come every 16 ms: the enrolment's frame-count rules count double.
+            s.enrol.set_scale(FRAME_LEN / crate::speaker::HOP);
             return Ok(1);
         }
         let bank = Bank::parse(data)?;
@@ -223,7 +228,9 @@ pub extern "C" fn voice_model_version(h: i32) -> i32 {
 /// Whether the loaded speaker model holds an enrolment (1) or not (0); 0 for the paper's network.
 #[no_mangle]
 pub extern "C" fn voice_enrolled(h: i32) -> i32 {
-    code(with(h, |s| Ok(s.an.speaker().is_some_and(|(m, _)| m.enrol.is_some()) as usize)))
+    code(with(h, |s| {
+        Ok(s.an.speaker().is_some_and(|(m, _)| m.enrol.is_some()) as usize)
+    }))
 }
 
 /// Number of loaded weight sets.
@@ -245,7 +252,11 @@ pub extern "C" fn voice_select(h: i32, index: i32) -> i32 {
         }
         if s.an.speaker().is_some() {
             // One model: set 0 is it, its enrolment kept.
-            return if index == 0 { Ok(0) } else { Err(VoiceError::SetIndex.with_detail(1, index as u32)) };
+            return if index == 0 {
+                Ok(0)
+            } else {
+                Err(VoiceError::SetIndex.with_detail(1, index as u32))
+            };
         }
         s.an.select(index as usize).map(|_| index as usize)
     }))
@@ -262,7 +273,11 @@ pub extern "C" fn voice_active_index(h: i32) -> i32 {
 pub extern "C" fn voice_label_ptr(h: i32, index: i32) -> *const u8 {
     with(h, |s| {
         if let Some((m, _)) = s.an.speaker() {
-            return if index == 0 { Ok(m.label.as_ptr()) } else { Err(VoiceError::SetIndex) };
+            return if index == 0 {
+                Ok(m.label.as_ptr())
+            } else {
+                Err(VoiceError::SetIndex)
+            };
         }
         let b = s.an.bank().ok_or(VoiceError::NoWeights)?;
         b.sets
@@ -299,7 +314,9 @@ pub extern "C" fn voice_input_ptr(h: i32) -> *mut f32 {
 /// Analyses the first `n` samples of the input buffer; returns the number of frame records.
 #[no_mangle]
 pub extern "C" fn voice_push(h: i32, n: u32) -> i32 {
-    code(with(h, |s| s.an.push_input(n as usize)))
+    code(with(h, |s| {
+        s.an.push_input_observed(n as usize, &mut s.enrol)
+    }))
 }
 
 /// Pointer to the frame records of the last push (`RECORD_LEN` f32 each:
@@ -368,36 +385,36 @@ pub extern "C" fn voice_speaker_mean_ptr(h: i32) -> *const f32 {
 /// Starts enrolment capture: 0..=4 one vowel (a i u e o), -2 one recording of all five, -1 stop.
 #[no_mangle]
 pub extern "C" fn voice_enroll_begin(h: i32, vowel: i32) -> i32 {
-    code(with(h, |s| s.an.enrol.begin(vowel).map(|_| 0)))
+    code(with(h, |s| s.enrol.begin(vowel).map(|_| 0)))
 }
 
 /// Voiced frames captured for `vowel` (auto mode: in total).
 #[no_mangle]
 pub extern "C" fn voice_enroll_count(h: i32, vowel: i32) -> i32 {
-    code(with(h, |s| Ok(s.an.enrol.count(vowel))))
+    code(with(h, |s| Ok(s.enrol.count(vowel))))
 }
 
-/// Ends enrolment (see `adapt::finish`); returns the chosen set index.
+/// Ends enrolment (see `adapt::Enrolment::finish`); returns the chosen set index.
 #[no_mangle]
 pub extern "C" fn voice_enroll_finish(h: i32, finetune_steps: u32) -> i32 {
     code(with(h, |s| {
         if s.an.speaker().is_some() {
-            return adapt::finish_speaker(&mut s.an);
+            return s.enrol.finish_speaker(&mut s.an);
         }
-        adapt::finish(&mut s.an, finetune_steps.min(10_000))
+        s.enrol.finish(&mut s.an, finetune_steps.min(10_000))
     }))
 }
 
 /// Pointer to the enrolment result (layout in `adapt::RESULT_HEAD`).
 #[no_mangle]
 pub extern "C" fn voice_enroll_result_ptr(h: i32) -> *const f32 {
-    with(h, |s| Ok(s.an.enrol.result.as_ptr())).unwrap_or(core::ptr::null())
+    with(h, |s| Ok(s.enrol.result.as_ptr())).unwrap_or(core::ptr::null())
 }
 
 /// Length in f32 of the enrolment result (0 before the first finish).
 #[no_mangle]
 pub extern "C" fn voice_enroll_result_len(h: i32) -> i32 {
-    code(with(h, |s| Ok(s.an.enrol.result.len())))
+    code(with(h, |s| Ok(s.enrol.result.len())))
 }
 
 /// Serialises the active network (with the speaker mean as its `in_mean`) as a one-set weights
