@@ -89,8 +89,12 @@ class VoiceProcessor extends AudioWorkletProcessor {
     x.set(input[0]);
     for (let c = 1; c < input.length; c++) for (let i = 0; i < n; i++) x[i] += input[c][i];
     if (input.length > 1) for (let i = 0; i < n; i++) x[i] /= input.length;
-    // AudioContext time of the first sample analysed; currentTime is this block's start.
-    if (this.startTime < 0) this.startTime = currentTime - this.samplesIn / sampleRate;
+    // Frames are stamped against this block's clock, not an anchor taken once: quanta the
+    // processor never sees (no input channels, a late audio thread) would otherwise stamp every
+    // later frame early by the time lost, and the listener's mouth would fall behind the voice the
+    // PCM tap stamps block by block. `startTime` is the context time of analysed sample 0 as
+    // seen from this block.
+    this.startTime = currentTime - this.samplesIn / sampleRate;
     this.samplesIn += n;
     try {
       let produced = 0;
