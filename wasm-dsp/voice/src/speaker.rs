@@ -25,6 +25,7 @@
 
 use crate::consts::{CEPSTRUM_LEN as D, FRAME_LEN, KEY_CLOSED, KEY_COUNT, LPC_ORDER, MOUTH_LEN};
 use crate::error::VoiceError;
+use crate::simd::F32x4;
 use crate::weights::{check_header, check_length_and_crc, crc32, Reader, MAGIC};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -332,6 +333,52 @@ impl SpeakerModel {
         (w, b)
     }
 
+    /// The log-score of [`SpeakerState`] as one linear function: `alpha (b_k + w_k . x) + bias_k`
+    /// plus `beta` times the enrolment Gaussians' log-likelihood averaged over the `nf` centre
+    /// frames, `-1/2 ||U (x_j - mu_k)||^2`. Without the `||U x_j||^2` that every class shares,
+    /// that term is linear in `x`: `x_j . P mu_k - 1/2 ||U mu_k||^2` (P = U^T U), so it folds
+    /// into the weights of the centre frames and the bias, computed once per state instead of
+    /// whitening five frames for eight classes on every frame.
+    pub fn fold_scores(
+        &self,
+        w: &[f32],
+        b: &[f32; CLASSES],
+        rel: &[[f32; D]; 5],
+        beta: f32,
+    ) -> (Vec<f32>, [f32; CLASSES]) {
+        let alpha = self.scalars[S_ALPHA];
+        let nf = (self.scalars[S_ENROL_FRAMES] as usize).clamp(1, CONTEXT) | 1;
+        let per_frame = beta / nf as f32;
+        let mut wf: Vec<f32> = w.iter().map(|&v| alpha * v).collect();
+        let mut bf = [0.0f32; CLASSES];
+        for k in 0..CLASSES {
+            bf[k] = alpha * b[k] + self.bias[k];
+            if beta <= 0.0 {
+                continue;
+            }
+            let mu = if k < 5 {
+                &rel[k]
+            } else {
+                &self.other_means[k - 5]
+            };
+            // z = U mu; P mu = U^T z; ||U mu||^2 = z . z.
+            let z = self.whiten(mu);
+            let mut pmu = [0.0f32; D];
+            for i in 0..D {
+                bf[k] -= 0.5 * beta * z[i] * z[i];
+                for j in i..D {
+                    pmu[j] += self.chol[i * D + j] * z[i];
+                }
+            }
+            for c in HALF - nf / 2..=HALF + nf / 2 {
+                for i in 0..D {
+                    wf[k * X + c * D + i] += per_frame * pmu[i];
+                }
+            }
+        }
+        (wf, bf)
+    }
+
     /// `U x` for a D-vector.
     #[inline(never)]
     fn whiten(&self, x: &[f32; D]) -> [f32; D] {
@@ -386,13 +433,11 @@ pub struct SpeakerState {
     pub mean_rate: f32,
     /// One-pole coefficient of the mouth.
     pub smoothing: f32,
-    /// The vowels' Gaussian means relative to the speaker mean, whitened (U rel).
-    urel: [[f32; D]; 5],
-    uother: [[f32; D]; 3],
-    /// The classifier in use: the model's, or adapted to the enrolment.
+    /// The whole log-score as one linear function of the stacked, mean-relative context
+    /// frames: the classifier in use (the model's, or adapted to the enrolment) times alpha,
+    /// plus the enrolment Gaussians' log-likelihood folded in ([`SpeakerModel::fold_scores`]).
     w: Vec<f32>,
     b: [f32; CLASSES],
-    beta: f32,
     mouth: [f32; MOUTH_LEN],
     started: bool,
 }
@@ -416,20 +461,13 @@ impl SpeakerState {
             prior = m.scalars[S_ENROL_WEIGHT];
             beta = m.scalars[S_BETA];
         }
-        let mut urel = [[0.0; D]; 5];
-        for v in 0..5 {
-            urel[v] = m.whiten(&rel[v]);
-        }
-        let mut uother = [[0.0; D]; 3];
-        for k in 0..3 {
-            uother[k] = m.whiten(&m.other_means[k]);
-        }
         let lambda = m.scalars[S_MAP_LAMBDA];
         let (w, b) = if m.enrol.is_some() && lambda > 0.0 && !m.map_q.is_empty() {
             m.adapt_classifier(&rel, lambda)
         } else {
             (m.w.clone(), m.b)
         };
+        let (w, b) = m.fold_scores(&w, &b, &rel, beta);
         SpeakerState {
             ring: [RingFrame {
                 cep: [0.0; D],
@@ -442,11 +480,8 @@ impl SpeakerState {
             mean_prior: prior.max(1.0),
             mean_rate: m.scalars[S_MEAN_RATE],
             smoothing: m.scalars[S_SMOOTHING],
-            urel,
-            uother,
             w,
             b,
-            beta,
             mouth: m.keys[KEY_CLOSED],
             started: false,
         }
@@ -464,48 +499,31 @@ impl SpeakerState {
         self.started = false;
     }
 
-    /// Log-scores of the centre frame.
+    /// Log-scores of the centre frame, up to a constant shared by every class (which no
+    /// posterior, decision or mouth depends on): `b + W (x - mean)` over the five context frames,
+    /// four lanes per class, 8 x 100 products.
     #[inline(never)]
-    fn scores(&self, m: &SpeakerModel) -> [f32; CLASSES] {
+    fn scores(&self) -> [f32; CLASSES] {
         let mut x = [0.0f32; X];
         for c in 0..CONTEXT {
             for i in 0..D {
                 x[c * D + i] = self.ring[c].cep[i] - self.mean[i];
             }
         }
-        let alpha = m.scalars[S_ALPHA];
+        let w = &self.w[..CLASSES * X];
+        let mut acc = [F32x4::zero(); CLASSES];
+        for i in (0..X).step_by(4) {
+            let xv = F32x4::load(&x, i);
+            for (k, a) in acc.iter_mut().enumerate() {
+                // SAFETY: k * X + i + 4 <= CLASSES * X = w.len() (i < X, X % 4 == 0).
+                *a = a.mul_add(unsafe { F32x4::load_unchecked(w, k * X + i) }, xv);
+            }
+        }
+        let lo = F32x4::sums4(acc[0], acc[1], acc[2], acc[3]).to_array();
+        let hi = F32x4::sums4(acc[4], acc[5], acc[6], acc[7]).to_array();
         let mut s = [0.0f32; CLASSES];
         for k in 0..CLASSES {
-            let w = &self.w[k * X..(k + 1) * X];
-            let mut v = self.b[k];
-            for i in 0..X {
-                v += w[i] * x[i];
-            }
-            s[k] = alpha * v + m.bias[k];
-        }
-        if self.beta > 0.0 {
-            // ||U (c - mean - rel_k)||^2 = ||U (c - mean) - U rel_k||^2, averaged over the
-            // centre frames.
-            let nf = (m.scalars[S_ENROL_FRAMES] as usize).clamp(1, CONTEXT) | 1;
-            let w = 0.5 * self.beta / nf as f32;
-            for j in HALF - nf / 2..=HALF + nf / 2 {
-                let mut centred = [0.0f32; D];
-                centred.copy_from_slice(&x[j * D..(j + 1) * D]);
-                let z = m.whiten(&centred);
-                for k in 0..CLASSES {
-                    let mu = if k < 5 {
-                        &self.urel[k]
-                    } else {
-                        &self.uother[k - 5]
-                    };
-                    let mut q = 0.0f32;
-                    for i in 0..D {
-                        let d = z[i] - mu[i];
-                        q += d * d;
-                    }
-                    s[k] -= w * q;
-                }
-            }
+            s[k] = self.b[k] + if k < 4 { lo[k] } else { hi[k - 4] };
         }
         s
     }
@@ -535,7 +553,7 @@ impl SpeakerState {
             return None;
         }
         let centre = self.ring[HALF];
-        let s = self.scores(m);
+        let s = self.scores();
         let mut top = s[0];
         for &v in &s[1..] {
             top = top.max(v);
@@ -793,6 +811,84 @@ mod tests {
             Err(VoiceError::SpeakerShape)
         );
         assert_eq!(crate::error::last_detail(), (900, 1500));
+    }
+
+    #[test]
+    fn folded_scores_are_the_classifier_plus_the_gaussians_up_to_one_constant() {
+        // A full upper-triangular U, a classifier, biases and three centre frames: the folded
+        // linear score minus the definition (alpha (b + w x) + bias - beta/(2 nf) sum_j
+        // ||U (x_j - mu_k)||^2) is the same for every class, on every frame.
+        let mut m = sample(true);
+        m.scalars[S_ALPHA] = 0.7;
+        m.scalars[S_BETA] = 1.3;
+        m.scalars[S_ENROL_FRAMES] = 3.0;
+        for i in 0..D {
+            for j in i..D {
+                m.chol[i * D + j] = if i == j {
+                    1.0 + 0.05 * i as f32
+                } else {
+                    0.02 * ((i + 2 * j) % 5) as f32 - 0.04
+                };
+            }
+        }
+        m.w = (0..CLASSES * X)
+            .map(|n| ((n * 13) % 17) as f32 * 0.01 - 0.08)
+            .collect();
+        m.b = core::array::from_fn(|k| 0.3 * k as f32 - 1.0);
+        m.bias = core::array::from_fn(|k| if k == LAB { -5.0 } else { 0.1 * k as f32 });
+        m.other_means =
+            core::array::from_fn(|k| core::array::from_fn(|j| 0.1 * ((k + j) % 3) as f32));
+        let mut st = SpeakerState::new(&m);
+        for t in 0..CONTEXT + 3 {
+            let cep: [f32; D] = core::array::from_fn(|i| ((t * 7 + i * 3) % 11) as f32 * 0.2 - 1.0);
+            st.push(
+                &m,
+                RingFrame {
+                    cep,
+                    gate: 1.0,
+                    tag: t as u64,
+                },
+            );
+            if st.filled < CONTEXT {
+                continue;
+            }
+            let got = st.scores();
+            let mean = st.mean;
+            let rel: [[f32; D]; 5] = core::array::from_fn(|v| {
+                core::array::from_fn(|i| {
+                    m.enrol.as_ref().unwrap().means[v][i] + m.shift[v][i]
+                        - (m.enrol.as_ref().unwrap().mean[i] + m.speech_offset[i])
+                })
+            });
+            let want: Vec<f64> = (0..CLASSES)
+                .map(|k| {
+                    let mut v = m.b[k] as f64;
+                    for c in 0..CONTEXT {
+                        for i in 0..D {
+                            v += m.w[k * X + c * D + i] as f64
+                                * (st.ring[c].cep[i] - mean[i]) as f64;
+                        }
+                    }
+                    let mut s = 0.7 * v + m.bias[k] as f64;
+                    let mu = if k < 5 { rel[k] } else { m.other_means[k - 5] };
+                    for j in HALF - 1..=HALF + 1 {
+                        let d: [f32; D] =
+                            core::array::from_fn(|i| st.ring[j].cep[i] - mean[i] - mu[i]);
+                        let z = m.whiten(&d);
+                        s -= 1.3 / 6.0 * z.iter().map(|v| (*v as f64) * (*v as f64)).sum::<f64>();
+                    }
+                    s
+                })
+                .collect();
+            let offset = got[0] as f64 - want[0];
+            for k in 1..CLASSES {
+                let e = got[k] as f64 - want[k] - offset;
+                assert!(
+                    e.abs() < 1e-3 * (1.0 + want[k].abs()),
+                    "frame {t} class {k}: off by {e}"
+                );
+            }
+        }
     }
 
     #[test]
