@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
-import { fitPersonalModel, fitSimilarity } from '../../web/render/face/personal-model.js';
+import { fitPersonalModel, umeyama2d } from '../../web/render/face/personal-model.js';
 import { loadFaceWasm } from '../../web/render/face/face-wasm.js';
 import { computeFaceFields } from '../../web/render/face/face-fields.js';
 
@@ -27,7 +27,7 @@ function photograph({ ppm = 2.2, deg = 8, cx = 300, cy = 260, stretchX = 1 } = {
 test('similarity fit recovers scale, rotation and translation exactly', () => {
   const a = [[0, 0], [1, 0], [0, 2], [3, 1]];
   const b = a.map(([x, y]) => [2 * (Math.cos(0.3) * x - Math.sin(0.3) * y) + 5, 2 * (Math.sin(0.3) * x + Math.cos(0.3) * y) - 1]);
-  const s = fitSimilarity(a, b);
+  const s = umeyama2d(a, b);
   assert.ok(Math.abs(s.scale - 2) < 1e-12 && Math.abs(Math.atan2(s.sin, s.cos) - 0.3) < 1e-12);
   s.apply(a[3]).forEach((v, k) => assert.ok(Math.abs(v - b[3][k]) < 1e-12));
 });

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { FitDocument, mirrorPairs, skinEdges, FIT_REGIONS } from '../../web/fit/fit-document.js';
-import { placeFromEyes, buildProfileFace, personalModel, fitSimilarity, standard2d, EYE_CORNERS } from '../../web/fit/personal-model.js';
+import { placeFromEyes, buildProfileFace, personalModel, fitSimilarityMatrix, standard2d, EYE_CORNERS } from '../../web/fit/profile-face.js';
 import { validateFace } from '../../protocol/profile-format.js';
 import { model } from './fixtures.js';
 
@@ -37,7 +37,7 @@ test('whole-mesh move, scale and rotate are exact; a drag is one undo step', () 
   assert.equal(d.undoStack.length, 1);
   const c = d.pose().centre;
   d.beginDrag('scale', [c[0] + 50, c[1]]); d.dragTo([c[0] + 75, c[1]]); d.endDrag();
-  close(d.pose().scale, fitSimilarity(standard2d(model), before).scale * 1.5, 1e-9, 'scale 1.5x');
+  close(d.pose().scale, fitSimilarityMatrix(standard2d(model), before).scale * 1.5, 1e-9, 'scale 1.5x');
   d.beginDrag('rotate', [c[0] + 50, c[1]]); d.dragTo([c[0], c[1] + 50]); d.endDrag();
   close(d.pose().rotation, Math.PI / 2, 1e-9, 'rotated 90 deg');
   assert.equal(d.undo(), true); assert.equal(d.undo(), true); assert.equal(d.undo(), true); assert.equal(d.undo(), false);

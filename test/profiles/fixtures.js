@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { deflateSync, deflateRawSync, constants as zlibConstants } from 'node:zlib';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { standard2d, fitSimilarity, applySimilarity, buildProfileFace } from '../../web/fit/personal-model.js';
+import { standard2d, fitSimilarityMatrix, applySimilarity, buildProfileFace } from '../../web/fit/profile-face.js';
 
 export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 export const model = JSON.parse(readFileSync(path.join(ROOT, 'static/models/face-model.json'), 'utf8'));
@@ -91,4 +91,4 @@ export function makeFace({ width = 256, height = 256, scale = 1.2, rotation = 0.
   return buildProfileFace({ model, points, texture: { width, height }, fit: { method: 'test' } });
 }
 
-export { fitSimilarity };
+export { fitSimilarityMatrix };

@@ -6,7 +6,7 @@
  * @module web/fit/fit-document
  */
 import { SKIN_VERTICES } from '../../protocol/profile-format.js';
-import { fitSimilarity, standard2d } from './personal-model.js';
+import { fitSimilarityMatrix, standard2d } from './profile-face.js';
 
 /** Regions a region drag can move (face-model.json `regions`, skin only). */
 export const FIT_REGIONS = ['brow_r', 'brow_l', 'eye_r', 'eye_l', 'nose', 'lips', 'jaw', 'forehead', 'cheek'];
@@ -106,7 +106,7 @@ export class FitDocument {
 
   /** Face pose in the image: similarity from the standard face (scale px/mm, rotation, centre). */
   pose() {
-    const T = fitSimilarity(this.standard, this.vertices());
+    const T = fitSimilarityMatrix(this.standard, this.vertices());
     const c = [0, 0];
     for (let i = 0; i < SKIN_VERTICES; i++) { c[0] += this.points[i * 2] / SKIN_VERTICES; c[1] += this.points[i * 2 + 1] / SKIN_VERTICES; }
     return { ...T, centre: c };

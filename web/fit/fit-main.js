@@ -9,7 +9,7 @@ import { FitDocument } from './fit-document.js';
 import { FitView } from './fit-view.js';
 import { FitPreview, PREVIEW_VOWELS } from './fit-preview.js';
 import { detectFace, loadLandmarker } from './landmarks.js';
-import { placeFromEyes, buildProfileFace } from './personal-model.js';
+import { placeFromEyes, buildProfileFace } from './profile-face.js';
 import { photoFromFile, acceptDrops, startCamera, encodeTexture, blobToBase64, PhotoError } from './photo-input.js';
 import { createProfile, updateProfile, loadProfileFace, tokenFor, chooseProfile, chosenProfile } from './profile-client.js';
 import { validateFace } from '../../protocol/profile-format.js';

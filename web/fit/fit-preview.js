@@ -11,7 +11,7 @@ import { loadFaceWasm } from '../render/face/face-wasm.js';
 import { createFaceAvatar, preferredDeform } from '../render/face/face-avatar.js';
 import { createFaceStage } from '../render/face/face-preview.js';
 import { ExpressionTimeline, mouthFromKeyShapes } from '../render/face/expression.js';
-import { buildProfileFace, personalModel } from './personal-model.js';
+import { buildProfileFace, personalModel } from './profile-face.js';
 import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 
 /** Vowels the preview can play (mouth.json key shapes). */

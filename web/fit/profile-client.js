@@ -7,7 +7,7 @@
  */
 import { validateFace, PROFILE_ERRORS } from '../../protocol/profile-format.js';
 import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
-import { personalModel } from './personal-model.js';
+import { personalModel } from './profile-face.js';
 
 const API = '/api/profiles';
 

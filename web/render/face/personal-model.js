@@ -12,12 +12,13 @@ const SKIN = 468;
 
 /**
  * Least-squares 2D similarity (rotation, uniform scale, translation) mapping points a onto b
- * (Umeyama without reflection).
+ * (Umeyama without reflection), as scale, cos, sin and translation with an `apply` function. The
+ * fitting tool's matrix form of the same fit is `fitSimilarityMatrix` (web/fit/profile-face.js).
  * @param {number[][]} a source points [x, y]
  * @param {number[][]} b target points [x, y]
  * @returns {{scale: number, cos: number, sin: number, tx: number, ty: number, apply: (p: number[]) => number[]}}
  */
-export function fitSimilarity(a, b) {
+export function umeyama2d(a, b) {
   const n = a.length;
   let [ax, ay, bx, by] = [0, 0, 0, 0];
   for (let i = 0; i < n; i++) { ax += a[i][0]; ay += a[i][1]; bx += b[i][0]; by += b[i][1]; }
@@ -60,7 +61,7 @@ export function fitPersonalModel(model, landmarks, { imageWidth, imageHeight }) 
   const std = model.positions;
   const img = Array.from({ length: SKIN }, (_, i) => [landmarks[i][0], -landmarks[i][1]]);
   const ref = Array.from({ length: SKIN }, (_, i) => [std[i * 3], std[i * 3 + 1]]);
-  const sim = fitSimilarity(img, ref);
+  const sim = umeyama2d(img, ref);
   if (!(sim.scale > 0) || !Number.isFinite(sim.scale)) throw new RangeError('landmarks do not span a face');
   const n = model.counts.vertices;
   const P = Float64Array.from(std);

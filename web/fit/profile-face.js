@@ -3,13 +3,13 @@
  * to the full 3D personal model. The 3D rule itself (similarity to the standard face, depth from the
  * standard model, lips closed for the rest pose, authored parts following eyes and mouth) is the face
  * engineer's `fitPersonalModel` (web/render/face/personal-model.js); this module adds what the
- * fitting tool and the profile need: the 2D similarity for the tool, the two-click placement, the
+ * fitting tool and the profile need: the 2D similarity in matrix form for the tool, the two-click placement, the
  * face JSON with its face-size normalisation, and the personal model rebuilt from a stored face.
  * Pure math, no DOM.
- * @module web/fit/personal-model
+ * @module web/fit/profile-face
  */
 import { FACE_FORMAT, FACE_VERSION, SKIN_VERTICES, SIZE_LANDMARKS } from '../../protocol/profile-format.js';
-import { fitPersonalModel, fitSimilarity as umeyama } from '../render/face/personal-model.js';
+import { fitPersonalModel, umeyama2d } from '../render/face/personal-model.js';
 
 /** Eye-centre landmarks used for the two-click placement: the mean of each eye's ring corners. */
 export const EYE_CORNERS = { right: [33, 133], left: [362, 263] };
@@ -26,14 +26,15 @@ export function standard2d(model) {
 }
 
 /**
- * Least-squares similarity transform `p = k R(theta) q + t` from points q to points p.
+ * Least-squares similarity transform `p = k R(theta) q + t` from points q to points p, in the matrix
+ * form `applySimilarity` takes (the fit itself is `umeyama2d`, web/render/face/personal-model.js).
  * @param {number[][]} q source points
  * @param {number[][]} p target points (same length)
  * @returns {{a: number, b: number, tx: number, ty: number, scale: number, rotation: number}}
  *   the matrix is [[a, -b], [b, a]]; scale = hypot(a, b), rotation = atan2(b, a) (radians)
  */
-export function fitSimilarity(q, p) {
-  const T = umeyama(q, p);
+export function fitSimilarityMatrix(q, p) {
+  const T = umeyama2d(q, p);
   return { a: T.scale * T.cos, b: T.scale * T.sin, tx: T.tx, ty: T.ty, scale: T.scale, rotation: Math.atan2(T.sin, T.cos) };
 }
 
@@ -57,7 +58,7 @@ export function applySimilarity(T, pts) {
 export function placeFromEyes(model, rightEye, leftEye) {
   const std = standard2d(model);
   const centre = (ids) => ids.reduce((s, i) => [s[0] + std[i][0] / ids.length, s[1] + std[i][1] / ids.length], [0, 0]);
-  const T = fitSimilarity([centre(EYE_CORNERS.right), centre(EYE_CORNERS.left)], [rightEye, leftEye]);
+  const T = fitSimilarityMatrix([centre(EYE_CORNERS.right), centre(EYE_CORNERS.left)], [rightEye, leftEye]);
   return applySimilarity(T, std);
 }
 
