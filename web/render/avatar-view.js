@@ -75,6 +75,35 @@ export function bodyColour(id) {
  * One user's avatar: a shaded balloon body with a face on its front and a name label. It draws a
  * given state; it decides nothing.
  */
+/**
+ * One frame of an avatar, as the renderer hands it to {@link AvatarView#update}.
+ * @typedef {object} AvatarFrame
+ * @property {{position:number[], heading:number}} state
+ * @property {import('../world/balloon-motion.js').BalloonPose} pose
+ * @property {string} emotion
+ * @property {ArrayLike<number>} [mouth] the 13 mouth values (mm) to show, when the user has a voice
+ * @property {boolean} [speaking]
+ * @property {Record<string, number>|null} [aus] a custom emotion's AU weights
+ */
+
+function isEmpty(o) {
+  for (const _ in o) return false;
+  return true;
+}
+
+/** True when two AU weight sets (or nulls) hold the same weights. */
+export function sameWeights(a, b) {
+  if (a === b) return true;
+  if (!a || !b) return !a && !b;
+  let n = 0;
+  for (const k in a) {
+    if (a[k] !== b[k]) return false;
+    n++;
+  }
+  for (const _ in b) n--;
+  return n === 0;
+}
+
 export class AvatarView {
   /**
    * @param {object} opts
@@ -124,24 +153,26 @@ export class AvatarView {
     this.speaking.visible = false;
     this.root.add(this.speaking);
     this.emotion = 'neutral';
+    /** The custom AU weights last applied to the face model (null: the emotion's own). */
+    this.aus = null;
     this.tmpColour = new THREE.Color();
   }
 
   /**
-   * @param {{position:number[], heading:number}} s
-   * @param {import('../world/balloon-motion.js').BalloonPose} pose
-   * @param {string} emotion
-   * @param {ArrayLike<number>} [mouth] the 13 mouth values (mm) to show, when the user has a voice
-   * @param {boolean} [speaking]
+   * Shows one frame of this avatar.
+   * @param {AvatarFrame} frame what the avatar shows now
+   * @param {number} [nowS] seconds (performance.now clock)
    */
-  update(s, pose, emotion, mouth, speaking = false, nowS = performance.now() / 1000, aus = null) {
+  update(frame, nowS = performance.now() / 1000) {
+    const { state: s, pose, emotion, mouth, speaking = false, aus = null } = frame;
     this.speaking.visible = speaking;
     if (this.faceModel) {
-      // Custom or redefined emotions come with their own AU weights.
-      const ausKey = aus && Object.keys(aus).length ? JSON.stringify(aus) : '';
-      if (emotion !== this.faceModel.emotion || ausKey !== this.ausKey) {
-        this.faceModel.setEmotion(emotion, nowS, ausKey ? { aus } : {});
-        this.ausKey = ausKey;
+      // Custom or redefined emotions come with their own AU weights (compared by value, without
+      // building a string per avatar per frame).
+      const custom = aus && !isEmpty(aus) ? aus : null;
+      if (emotion !== this.faceModel.emotion || !sameWeights(custom, this.aus)) {
+        this.faceModel.setEmotion(emotion, nowS, custom ? { aus: custom } : {});
+        this.aus = custom && { ...custom };
       }
       this.shown = this.faceModel.update(nowS, { mouth });
       this.mouth.visible = false;

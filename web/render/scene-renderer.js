@@ -226,7 +226,7 @@ export class SceneRenderer {
 
   /**
    * Draws one frame.
-   * @param {{id:number, state:{position:number[], heading:number}, pose:object, emotion:string}[]} avatars
+   * @param {(import('./avatar-view.js').AvatarFrame & {id:number})[]} avatars
    */
   render(avatars) {
     const nowS = performance.now() / 1000;
@@ -234,7 +234,7 @@ export class SceneRenderer {
     for (const a of avatars) {
       const view = this.avatars.get(a.id);
       if (!view) continue;
-      view.update(a.state, a.pose, a.emotion, a.mouth, a.speaking, nowS, a.aus);
+      view.update(a, nowS);
       if (a.id === this.selfId) self = a.state;
     }
     const selfView = this.avatars.get(this.selfId);

@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { ROOT } from '../../voice/helpers.js';
-import { paintedMouth } from '../../../web/render/avatar-view.js';
+import { paintedMouth, sameWeights } from '../../../web/render/avatar-view.js';
 import { MOUTH_INDEX } from '../../../protocol/mouth-layout.js';
 
 const mouthJson = JSON.parse(readFileSync(path.join(ROOT, 'static/models/mouth.json'), 'utf8'));
@@ -25,4 +25,15 @@ test('the painted mouth is scaled against the loaded mouth model\'s rest, by par
   assert.ok(Math.abs(paintedMouth(a, wide).scaleX - width / 59.12) < 1e-12);
   assert.deepEqual(paintedMouth(a, null), { visible: false, scaleX: 1, scaleY: 1 }, 'no mouth model yet: no painted mouth');
   assert.equal(paintedMouth(null, rest).visible, false);
+});
+
+test('a custom emotion\'s AU weights are compared by value (no string built per avatar per frame)', () => {
+  assert.equal(sameWeights(null, null), true);
+  assert.equal(sameWeights(null, undefined), true, 'no custom weights either way: unchanged');
+  assert.equal(sameWeights({ AU12: 0.5 }, null), false);
+  assert.equal(sameWeights(null, { AU12: 0.5 }), false);
+  assert.equal(sameWeights({ AU12: 0.5, AU6: 0.2 }, { AU6: 0.2, AU12: 0.5 }), true, 'key order does not matter');
+  assert.equal(sameWeights({ AU12: 0.5 }, { AU12: 0.6 }), false);
+  assert.equal(sameWeights({ AU12: 0.5 }, { AU12: 0.5, AU6: 0 }), false, 'an extra weight is a change');
+  assert.equal(sameWeights({ AU12: 0.5, AU6: 0 }, { AU12: 0.5 }), false);
 });
