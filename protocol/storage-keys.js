@@ -27,7 +27,7 @@ export const STORAGE_KEYS = Object.freeze({
    */
   PROFILE_TOKENS: 'cyberspace.profileTokens',
   /**
-   * localStorage. The emotion set of the AU editor (web/editor/emotion-store.js): JSON
+   * localStorage. The emotion set of the AU editor (web/world/emotion-set.js): JSON
    * `{version: 1, emotions: {[name]: {key, aus: {AUn: weight}, balloon, standard?}}}`.
    */
   EMOTIONS: 'cyberspace.emotions.v1',

@@ -11,7 +11,7 @@ import { loadStandardFace } from '../render/face/face-fields.js';
 import { loadProfileFaceParts } from '../fit/profile-avatar.js';
 import { chosenProfile, tokenFor } from '../fit/profile-client.js';
 import { profileJoinProof } from '../../protocol/profile-proof.js';
-import { loadEmotionSet, standardSet } from '../editor/emotion-store.js';
+import { loadEmotionSet, standardSet } from '../world/emotion-set.js';
 import { EmotionId } from '../../protocol/wire.js';
 import { STORAGE_KEYS, passcodeKey } from '../../protocol/storage-keys.js';
 

@@ -14,7 +14,7 @@ import { createFaceStage } from '../render/face/face-preview.js';
 import { envelope, mouthFromKeyShapes, blendWithSpeech, mouthOpenness, addAus, createBlinker } from '../render/face/expression.js';
 import { balloonPose } from '../world/balloon-reaction.js';
 import { placeFaceOnBalloon } from '../render/face/balloon-face.js';
-import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, BINDABLE_KEYS } from './emotion-store.js';
+import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, BINDABLE_KEYS } from '../world/emotion-set.js';
 import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 

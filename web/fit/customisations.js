@@ -1,6 +1,6 @@
 /**
  * The customisations a profile carries besides the face, gathered from where their owners keep them
- * in this browser: the emotion set of the AU editor (web/editor/emotion-store.js, with each
+ * in this browser: the emotion set of the AU editor (web/world/emotion-set.js, with each
  * emotion's AUs, key and balloon reaction) and the speaker-adaptation result of the voice
  * enrolment (web/audio/enrolment-panel.js). Saved with the profile so they follow the user to
  * another browser; each is left out (with a note) if it would break the profile's limits.

@@ -1,10 +1,11 @@
 /**
  * The user's emotion set: the six standard emotions (static/models/emotions.json), possibly
  * redefined, plus custom ones, each with AU weights, a key binding and balloon reaction parameters.
+ * Edited on the AU editor page (web/editor/) and read by the room client (web/app/room-app.js).
  * Stored in localStorage under STORAGE_KEYS.EMOTIONS (protocol/storage-keys.js); plain data so the
  * room client can read it and send custom AU weights on the wire. No DOM beyond the `storage`
  * object passed in.
- * @module web/editor/emotion-store
+ * @module web/world/emotion-set
  */
 import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 

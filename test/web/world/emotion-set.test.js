@@ -1,13 +1,13 @@
-// The AU editor's emotion store: standard set, custom emotions, redefinition, key binding, reset.
+// The emotion set (web/world/emotion-set.js, edited on the AU editor page): standard set, custom emotions, redefinition, key binding, reset.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
-import { standardSet, loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, emotionForKey } from '../../web/editor/emotion-store.js';
-import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
+import { standardSet, loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, emotionForKey } from '../../../web/world/emotion-set.js';
+import { STORAGE_KEYS } from '../../../protocol/storage-keys.js';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..', '..');
 const load = (f) => JSON.parse(readFileSync(join(ROOT, 'static/models', f), 'utf8'));
 const emotionsJson = load('emotions.json');
 const au = load('au.json');
