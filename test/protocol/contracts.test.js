@@ -121,3 +121,50 @@ test('Web Storage keys come from protocol/storage-keys.js, not string literals',
   for (const ok of ['localStorage.getItem(STORAGE_KEYS.NAME)', 'sessionStorage.getItem(passcodeKey(room))']) assert.doesNotMatch(ok, re, ok);
   assert.deepEqual(hits(CODE.filter((f) => rel(f).startsWith('web/')), re), [], 'import STORAGE_KEYS (or passcodeKey) from protocol/storage-keys.js');
 });
+
+/** The import maps of web/'s pages: each maps a bare specifier ('three', 'three/addons/') to a URL. */
+function importMaps() {
+  const pages = (dir) => readdirSync(dir).flatMap((name) => {
+    const p = path.join(dir, name);
+    return statSync(p).isDirectory() ? pages(p) : name.endsWith('.html') ? [p] : [];
+  });
+  const maps = [];
+  for (const f of pages(path.join(ROOT, 'web'))) {
+    for (const m of readFileSync(f, 'utf8').matchAll(/<script\s+type=["']importmap["']\s*>([\s\S]*?)<\/script>/g)) maps.push(JSON.parse(m[1]).imports ?? {});
+  }
+  return maps;
+}
+
+test('only web/render/ imports three.js (by its bare specifier, the import maps\' URLs or a path to the package)', () => {
+  // three.js's specifiers are the import-map keys whose URL is three.js's (served from
+  // node_modules/three at /vendor/three/), and the URLs themselves
+  const maps = importMaps();
+  assert.ok(maps.length >= 5, `${maps.length} import maps`);
+  const isThreeUrl = (u) => /(^|\/)(vendor|node_modules)\/three\//.test(u) || /\/three\.module(\.min)?\.js$/.test(u);
+  const keys = new Set();
+  const urls = new Set();
+  for (const map of maps) {
+    for (const [k, u] of Object.entries(map)) if (isThreeUrl(u)) { keys.add(k); urls.add(u); }
+  }
+  assert.ok(keys.has('three'), 'the import maps map \'three\'');
+  const isThree = (spec) => [...keys].some((k) => (k.endsWith('/') ? spec.startsWith(k) : spec === k))
+    || [...urls].some((u) => spec.startsWith(u)) || isThreeUrl(spec);
+  const specifiers = (src) => [...stripSource(src).matchAll(/(?:\bfrom\s*|\bimport\s*\(\s*|\bimport\s+)['"]([^'"]+)['"]/g)].map((m) => m[1]);
+  const bad = [
+    "import * as THREE from 'three';",
+    "import { OrbitControls } from 'three/addons/controls/OrbitControls.js';",
+    "const T = await import('three');",
+    "import '/vendor/three/build/three.module.js';",
+    "import { Color } from '../../node_modules/three/build/three.module.js';",
+  ];
+  for (const src of bad) assert.ok(specifiers(src).some(isThree), src);
+  for (const src of ["import { x } from './three-ish.js';", "// import * as THREE from 'three';", "import { a } from '../render/face/face-avatar.js';"]) {
+    assert.ok(!specifiers(src).some(isThree), src);
+  }
+  const found = [];
+  for (const f of CODE.filter((x) => rel(x).startsWith('web/') && !rel(x).startsWith('web/render/'))) {
+    for (const spec of specifiers(readFileSync(f, 'utf8'))) if (isThree(spec)) found.push(`${rel(f)}: ${spec}`);
+  }
+  assert.deepEqual(found, [], 'move the three.js code into a module under web/render/ (the page passes data, or takes `THREE` from it)');
+  assert.ok(CODE.some((f) => rel(f).startsWith('web/render/') && specifiers(readFileSync(f, 'utf8')).some(isThree)), 'web/render/ does import three.js');
+});

@@ -6,13 +6,11 @@
  * looks at the face renders only, so the machine's fonts never change the result (issue 17 §1).
  * Query: ?style=neutral|cartoon|cartoon-blue|cartoon-clown  ?cell=256 (pixels)  ?drop=AU12
  *   ?cells=anger,/a/ (only these cells)  ?deform=gpu|cpu  ?labelFont=serif (CSS font family of the labels)
+ * The face renders come from web/render/face/face-still.js.
  * Exposes window.contactSheet = {ready, cells, png(), compare(url, {threshold})}.
  */
-import * as THREE from 'three';
 import { loadStandardFace } from '../render/face/face-fields.js';
-import { createFaceAvatar } from '../render/face/face-avatar.js';
-import { createFaceTexture } from '../render/face/face-texture.js';
-import { createFaceStage } from '../render/face/face-preview.js';
+import { createFaceStill } from '../render/face/face-still.js';
 import { VOWELS } from '../../protocol/voice-constants.js';
 
 const EMOTIONS = ['anger', 'sadness', 'happiness', 'disgust', 'surprise', 'fear'];
@@ -41,14 +39,7 @@ async function main() {
   const only = params.get('cells')?.split(',');
   if (only) cells.splice(0, cells.length, ...cells.filter((c) => only.includes(c.label)));
   const rows = Math.ceil(cells.length / COLS);
-  const gl = document.createElement('canvas');
-  const renderer = new THREE.WebGLRenderer({ canvas: gl, antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(1);
-  renderer.setSize(cell, cell, false);
-  const { scene, camera } = createFaceStage({ aspect: 1 });
-  const texture = createFaceTexture(THREE, face.model, { style });
-  const avatar = createFaceAvatar({ model: face.model, fields: face.fields, mouth: face.mouth, texture, shading: 'standard', deform: params.get('deform') ?? 'gpu' });
-  scene.add(avatar.object);
+  const still = createFaceStill({ face, size: cell, style, deform: params.get('deform') ?? 'gpu' });
 
   const sheet = document.getElementById('sheet');
   sheet.width = COLS * cell;
@@ -57,11 +48,10 @@ async function main() {
   g.fillStyle = '#111';
   g.fillRect(0, 0, sheet.width, sheet.height);
   cells.forEach((c, i) => {
-    avatar.setExpression({ aus: c.aus, mouth: c.mouth });
-    renderer.render(scene, camera);
+    still.render({ aus: c.aus, mouth: c.mouth });
     const x = (i % COLS) * cell;
     const y = Math.floor(i / COLS) * (cell + LABEL_STRIP_PX);
-    g.drawImage(gl, x, y);
+    g.drawImage(still.canvas, x, y);
     // The label goes below the face, outside what compare() counts: text is drawn with the
     // machine's own fonts.
     g.fillStyle = '#fff';

@@ -2,18 +2,15 @@
  * The AU editor page (/editor/): a slider per Action Unit on a live 3D preview of the face, mouth
  * key-shape sliders to check that expressions blend with speech, the balloon reaction parameters,
  * and a store of named emotions (redefine the six, add custom ones, bind keys, reset to standard).
+ * The 3D preview is web/render/face/editor-viewport.js.
  * Exposes window.auEditor = {ready, state()} for tests.
  */
-import * as THREE from 'three';
-import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { loadStandardFace } from '../render/face/face-fields.js';
-import { createFaceAvatar } from '../render/face/face-avatar.js';
-import { createFaceTexture, FACE_TEXTURE_STYLES } from '../render/face/face-texture.js';
+import { FACE_TEXTURE_STYLES } from '../render/face/face-texture.js';
+import { EditorViewport } from '../render/face/editor-viewport.js';
 import { loadProfileFaceParts } from '../fit/profile-avatar.js';
-import { createFaceStage } from '../render/face/face-preview.js';
 import { envelope, mouthFromKeyShapes, blendWithSpeech, mouthOpenness, addAus, createBlinker } from '../render/face/expression.js';
 import { balloonPose } from '../world/balloon-reaction.js';
-import { placeFaceOnBalloon } from '../render/face/balloon-face.js';
 import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, BINDABLE_KEYS } from '../world/emotion-set.js';
 import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
@@ -39,72 +36,25 @@ function slider({ name, title, min = 0, max = 1, step = 0.01, value = 0, onInput
 
 async function main() {
   const face = await loadStandardFace();
-  const { model, au, mouth, emotions } = face;
+  const { au, mouth, emotions } = face;
   let { set, warning } = loadEmotionSet(localStorage, emotions, au);
   const status = (msg) => { $('status').textContent = msg; };
   if (warning) status(warning);
 
   // 3D preview: the face on a small balloon, orbitable
-  const host = $('preview');
-  const renderer = new THREE.WebGLRenderer({ antialias: true });
-  renderer.setPixelRatio(Math.min(2, devicePixelRatio));
-  host.appendChild(renderer.domElement);
-  const { scene, camera } = createFaceStage({ aspect: 1 });
-  camera.position.set(0, -0.06, 0.95);
-  const controls = new OrbitControls(camera, renderer.domElement);
-  controls.target.set(0, -0.06, 0);
-  controls.update();
-  const rig = new THREE.Group();
-  scene.add(rig);
-  const balloonMat = new THREE.MeshLambertMaterial({ color: 0xf0f0f0 });
-  const balloon = new THREE.Mesh(new THREE.SphereGeometry(0.13, 32, 24), balloonMat);
-  balloon.position.set(0, -0.2, -0.07);
-  rig.add(balloon);
+  const viewport = new EditorViewport($('preview'));
   // Your own face when this browser has a profile (the fitting tool, /fit/), else the standard one.
   const profileId = localStorage.getItem(STORAGE_KEYS.PROFILE_ID);
   let own = null;
   if (profileId) {
     try {
-      own = await loadProfileFaceParts({ THREE, standard: face, profileId });
+      own = await loadProfileFaceParts({ THREE: viewport.THREE, standard: face, profileId });
     } catch (e) {
       status(`Your profile's face could not be loaded (${e.message}); showing the standard face.`);
     }
   }
-  let texture = own?.texture ?? createFaceTexture(THREE, model, { style: own?.style ?? 'neutral' });
-  const avatar = createFaceAvatar({
-    model, fields: own?.fields ?? face.fields, mouth, texture, shading: 'standard',
-    positions: own?.positions ?? undefined, uvs: own?.uvs ?? undefined,
-  });
+  const avatar = viewport.showFace(face, own);
   window.cyberspace = { ...window.cyberspace, editor: { ...window.cyberspace?.editor, ownFace: own?.kind ?? null } };
-  rig.add(avatar.object);
-  // two views: the face at life size over a small balloon, or the whole avatar as others see it
-  const faceHome = { position: avatar.object.position.clone(), scale: avatar.object.scale.clone(), rotation: avatar.object.rotation.clone() };
-  function setView(view) {
-    if (view === 'avatar') {
-      balloon.scale.set(0.55 / 0.13 * 0.92, 0.55 / 0.13 * 1.08, 0.55 / 0.13 * 0.92);
-      balloon.position.set(0, 0, 0);
-      placeFaceOnBalloon(avatar.object, { radiusM: 0.55, scale: [0.92, 1.08, 0.92], front: '+z' });
-      camera.position.set(0, 0.1, 4.4);
-      controls.target.set(0, 0, 0);
-    } else {
-      balloon.scale.setScalar(1);
-      balloon.position.set(0, -0.2, -0.07);
-      avatar.object.position.copy(faceHome.position);
-      avatar.object.scale.copy(faceHome.scale);
-      avatar.object.rotation.copy(faceHome.rotation);
-      camera.position.set(0, -0.06, 0.95);
-      controls.target.set(0, -0.06, 0);
-    }
-    controls.update();
-  }
-  const resize = () => {
-    const w = host.clientWidth; const h = host.clientHeight;
-    renderer.setSize(w, h, false);
-    camera.aspect = w / h;
-    camera.updateProjectionMatrix();
-  };
-  addEventListener('resize', resize);
-  resize();
 
   // editor state
   const current = { emotion: 'happiness', aus: {}, vowels: {}, balloon: {}, key: null };
@@ -175,8 +125,8 @@ async function main() {
     selectEmotion(name);
   }));
   $('reset-all').addEventListener('click', () => { set = standardSet(emotions); saveEmotionSet(localStorage, set); selectEmotion('happiness'); status('all emotions reset to standard'); });
-  $('view').addEventListener('change', () => setView($('view').value));
-  $('style').addEventListener('change', () => { const old = texture; texture = createFaceTexture(THREE, model, { style: $('style').value }); avatar.setTexture(texture); old.dispose(); });
+  $('view').addEventListener('change', () => viewport.setView($('view').value));
+  $('style').addEventListener('change', () => viewport.setStyle($('style').value));
   let playing = null;
   $('play').addEventListener('click', () => { playing = { start: performance.now() / 1000 }; });
   addEventListener('keydown', (e) => {
@@ -204,14 +154,7 @@ async function main() {
     const aus = blendWithSpeech(Object.fromEntries(Object.entries(current.aus).map(([k, w]) => [k, w * level])), mouthOpenness(m, mouth));
     avatar.setExpression({ aus: current.aus.AU43 ? aus : addAus(aus, { AU43: blink(now) }), mouth: m });
     const pose = balloonPose({ ...emotions.emotions.happiness.balloon, ...current.balloon }, t, playing ? level : 0);
-    // the whole body swells, face included, as on the room's avatars
-    rig.scale.setScalar(pose.scale);
-    rig.position.set(pose.offsetX, pose.offsetY, 0);
-    rig.rotation.set(pose.pitchRad, pose.yawRad, pose.rollRad);
-    balloonMat.color.setRGB(1, 1, 1).lerp(new THREE.Color().setRGB(...pose.tint), pose.tintAmount);
-    avatar.setTint(pose.tint, pose.tintAmount * 0.6);
-    controls.update();
-    renderer.render(scene, camera);
+    viewport.render(pose);
     requestAnimationFrame(frame);
   }
   requestAnimationFrame(frame);

@@ -3,13 +3,11 @@
  * cycling with smooth onsets and releases, blinking, mouths talking), filling the window: a demo and
  * the render benchmark of bench/face/render.bench.js.
  * Query: ?n=16  ?seconds=4 (measurement length)  ?aa=1 (MSAA on)  ?deform=cpu|gpu (default: preferredDeform)  ?still=1
+ * The renderer, scene and faces are web/render/face/face-grid-view.js.
  * Exposes window.faceGrid = {ready, result: null | {n, fps, frames, cpuMsPerFrame, setupMs}}.
  */
-import * as THREE from 'three';
 import { loadStandardFace } from '../render/face/face-fields.js';
-import { preferredDeform } from '../render/face/face-avatar.js';
-import { createFaceTexture } from '../render/face/face-texture.js';
-import { AvatarFace } from '../render/face/avatar-face.js';
+import { createFaceGridView } from '../render/face/face-grid-view.js';
 import { mouthFromKeyShapes } from '../render/face/expression.js';
 
 const params = new URLSearchParams(location.search);
@@ -20,32 +18,11 @@ const styles = ['neutral', 'cartoon', 'cartoon-blue', 'cartoon-clown'];
 
 async function main() {
   const face = await loadStandardFace();
-  const renderer = new THREE.WebGLRenderer({ antialias: params.get('aa') === '1' });
-  renderer.setPixelRatio(1);
-  renderer.setSize(innerWidth, innerHeight);
-  document.body.appendChild(renderer.domElement);
-  const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0x87a8d0);
-  scene.add(new THREE.HemisphereLight(0xffffff, 0x404040, 1.4));
-  const sun = new THREE.DirectionalLight(0xffffff, 1.8);
-  sun.position.set(-1, 2, 3);
-  scene.add(sun);
-  const cols = Math.ceil(Math.sqrt(n * (innerWidth / innerHeight)));
-  const rows = Math.ceil(n / cols);
-  const camera = new THREE.PerspectiveCamera(40, innerWidth / innerHeight, 0.05, 50);
-  camera.position.set(0, 0, Math.max(rows * 0.25, cols * 0.25 / camera.aspect) / Math.tan((20 * Math.PI) / 180) + 0.1);
-  const textures = styles.map((style) => createFaceTexture(THREE, face.model, { style }));
+  const grid = createFaceGridView({ face, n, styles, width: innerWidth, height: innerHeight, antialias: params.get('aa') === '1', deform: params.get('deform') });
+  document.body.appendChild(grid.canvas);
+  const { deform, setupMs } = grid;
   const emotionNames = Object.keys(face.emotions.emotions);
-  const avatars = [];
-  const deform = params.get('deform') ?? preferredDeform(renderer);
-  const t0 = performance.now();
-  for (let i = 0; i < n; i++) {
-    const f = new AvatarFace({ THREE, face, texture: textures[i % textures.length], deform, seed: i + 1 });
-    f.object.position.set(((i % cols) - (cols - 1) / 2) * 0.25, (Math.floor(i / cols) - (rows - 1) / 2) * -0.25, 0);
-    scene.add(f.object);
-    avatars.push({ f, phase: i * 0.7 });
-  }
-  const setupMs = performance.now() - t0;
+  const avatars = grid.faces.map((f, i) => ({ f, phase: i * 0.7 }));
   let frames = 0;
   let cpuMs = 0;
   let start = null;
@@ -67,7 +44,7 @@ async function main() {
     const c0 = performance.now();
     if (!still) avatars.forEach((v, i) => animate(v, i, s));
     cpuMs += performance.now() - c0;
-    renderer.render(scene, camera);
+    grid.render();
     if (start === null) { start = now; cpuMs = 0; } else frames++;
     if (start !== null && now - start >= seconds * 1000 && !window.faceGrid.result) {
       window.faceGrid.result = { n, width: innerWidth, height: innerHeight, fps: (frames * 1000) / (now - start), frames, cpuMsPerFrame: cpuMs / frames, cpuUsPerAvatar, deform, setupMs, fieldsMs: face.setupMs };

@@ -1,15 +1,13 @@
 /**
  * Live 3D preview of the fitted, texture-mapped face (web/render/face/ avatar), with the six
  * emotions and five vowels to play so unnatural spots show up. Rebuilt when the fit changes
- * (fields recomputed for the personal positions in wasm, ~1-15 ms).
+ * (fields recomputed for the personal positions in wasm, ~1-15 ms). The three.js view is
+ * web/render/face/photo-face-view.js.
  * @module web/fit/fit-preview
  */
-import * as THREE from 'three';
-import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { loadStandardFace, computeFaceFields } from '../render/face/face-fields.js';
 import { loadFaceWasm } from '../render/face/face-wasm.js';
-import { createFaceAvatar, preferredDeform } from '../render/face/face-avatar.js';
-import { createFaceStage } from '../render/face/face-preview.js';
+import { PhotoFaceView } from '../render/face/photo-face-view.js';
 import { ExpressionTimeline, mouthFromKeyShapes } from '../render/face/expression.js';
 import { buildProfileFace, personalModel } from './profile-face.js';
 import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
@@ -23,7 +21,6 @@ export class FitPreview {
   constructor(host) {
     this.host = host;
     this.avatar = null;
-    this.texture = null;
     this.mouth = null;
     this.vowel = null;
     this.buildMs = 0;
@@ -33,22 +30,12 @@ export class FitPreview {
   async init() {
     this.face = await loadStandardFace();
     this.wasm = await loadFaceWasm();
-    const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    renderer.setPixelRatio(1);
-    const w = this.host.clientWidth || 360;
-    const h = this.host.clientHeight || 360;
-    renderer.setSize(w, h);
-    this.host.appendChild(renderer.domElement);
-    renderer.domElement.setAttribute('aria-label', '3D preview of the fitted face');
-    const { scene, camera } = createFaceStage({ aspect: w / h });
-    this.controls = new OrbitControls(camera, renderer.domElement);
-    this.controls.target.set(0, -0.005, 0);
-    this.controls.update();
-    Object.assign(this, { renderer, scene, camera, deform: preferredDeform(renderer) });
+    this.view = new PhotoFaceView(this.host);
     this.timeline = new ExpressionTimeline(this.face.emotions.timing);
-    renderer.setAnimationLoop(() => this.frame());
+    this.view.start(() => this.frame());
   }
 
+  /** Sets this frame's expression (the view renders it). */
   frame() {
     const now = performance.now() / 1000;
     if (this.avatar) {
@@ -56,7 +43,6 @@ export class FitPreview {
       if (this.vowel && now < this.vowel.untilS) mouth = mouthFromKeyShapes({ [this.vowel.name]: 1 }, this.face.mouth);
       this.avatar.setExpression({ aus: this.timeline.sample(now), mouth });
     }
-    this.renderer.render(this.scene, this.camera);
   }
 
   /**
@@ -71,16 +57,7 @@ export class FitPreview {
     const fitted = buildProfileFace({ model, points, texture: { width: photo.width, height: photo.height } });
     const { positions, uvs } = personalModel(model, fitted);
     const fields = computeFaceFields({ wasm: this.wasm, model, au, positions });
-    if (!this.texture || this.texture.image !== photo) {
-      this.texture?.dispose();
-      this.texture = new THREE.CanvasTexture(photo);
-      this.texture.colorSpace = THREE.SRGBColorSpace;
-    }
-    const avatar = createFaceAvatar({ model, fields, mouth, texture: this.texture, positions, uvs, shading: 'standard', deform: this.deform });
-    // the personal model is normalised to the standard face's size: the same camera frames it
-    if (this.avatar) { this.scene.remove(this.avatar.object); this.avatar.dispose(); }
-    this.avatar = avatar;
-    this.scene.add(avatar.object);
+    this.avatar = this.view.showPhotoFace({ photo, model, fields, mouth, positions, uvs });
     this.buildMs = performance.now() - t0;
   }
 

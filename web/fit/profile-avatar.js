@@ -1,8 +1,10 @@
 /**
  * One call from a profile id to a face avatar, for the room page: fetches the profile's face and
  * texture (profile-client.js), computes the personal deformation fields, and creates the
- * web/render/face avatar with the photo texture, or the chosen cartoon face. three.js is passed in
- * (as createFaceTexture takes it), so this folder does not import the renderer.
+ * web/render/face avatar with the photo texture, or the chosen cartoon face. The textures are made
+ * with the three.js namespace passed in (as createFaceTexture takes it), so this module has no
+ * import of three.js itself; it does load three.js, though, through web/render/face/face-avatar.js,
+ * which creates the avatar's meshes and materials.
  * @module web/fit/profile-avatar
  */
 import { loadProfileFace } from './profile-client.js';
