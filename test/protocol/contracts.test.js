@@ -72,7 +72,7 @@ test('the checks themselves see what they look for, and not in comments or strin
   for (const bad of ['k.length !== 13', 'new Float32Array(13)', 'i * 13 + j']) assert.match(bad, MOUTH_RE, bad);
   for (const ok of ['0.13 * 0.92', 'vertex 130', 'P[13]']) assert.doesNotMatch(ok, MOUTH_RE, ok);
   assert.ok(CODE.length > 50, `${CODE.length} files scanned`);
-  assert.ok(VOICE.some((f) => rel(f) === 'web/audio/voice-core.js'));
+  assert.ok(VOICE.some((f) => rel(f) === 'web/audio/voice-worklet.js'));
 });
 
 test('the vowel list is written once, in protocol/voice-constants.js', () => {
@@ -94,15 +94,14 @@ test(`the mouth length ${MOUTH_LEN} is MOUTH_LEN, not a number`, () => {
   assert.deepEqual(hits(CODE.filter((f) => !rel(f).startsWith('scripts/face/')), MOUTH_RE, { strings: false }), []);
 });
 
-test('nothing outside web/ imports web/ but the CLI, which drives the browser\'s voice core (tools/lipsync/analysis.js: voice-core.js)', () => {
-  const allowed = new Set(['tools/lipsync/analysis.js web/audio/voice-core.js']);
+test('nothing outside web/ imports web/ (the voice core\'s JavaScript side, shared with the CLI, is protocol/voice-core.js)', () => {
   const found = [];
   for (const f of CODE.filter((x) => !rel(x).startsWith('web/'))) {
     const src = stripSource(readFileSync(f, 'utf8'));
     for (const m of src.matchAll(/(?:from\s*|import\s*\(\s*)['"]([^'"]+)['"]/g)) {
       if (!m[1].startsWith('.')) continue;
       const target = rel(path.resolve(path.dirname(f), m[1]));
-      if (target.startsWith('web/') && !allowed.has(`${rel(f)} ${target}`)) found.push(`${rel(f)} -> ${target}`);
+      if (target.startsWith('web/')) found.push(`${rel(f)} -> ${target}`);
     }
   }
   assert.deepEqual(found, []);

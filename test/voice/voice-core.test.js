@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { VoiceCore, VoiceCoreError } from '../../web/audio/voice-core.js';
+import { VoiceCore, VoiceCoreError } from '../../protocol/voice-core.js';
 import { parseWav } from '../../tools/lipsync/wav.js';
 import { voiceModule, weights, noise, ENROLL_WAV } from './helpers.js';
 

@@ -6,7 +6,7 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import path from 'node:path';
-import { VoiceCore } from '../../web/audio/voice-core.js';
+import { VoiceCore } from '../../protocol/voice-core.js';
 import { ENROLLED_MEAN_WEIGHT, HOP_DEFAULT, MOUTH_LEN, SPEAKER_HOP, VOWELS, isSpeakerModel } from '../../protocol/voice-constants.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -138,7 +138,7 @@ export function enrollFromWav(wav, { finetuneSteps = 0, weights, model } = {}) {
  * @param {boolean} [o.onset=true] onset frames
  * @param {(keys: number[][]) => void} [o.onKeys] receives the key shapes stored in the weights
  * @param {'speaker'|'paper'} [o.model='speaker'] without a profile: which shipped weights
- * @returns {import('../../web/audio/voice-core.js').VoiceFrame[]}
+ * @returns {import('../../protocol/voice-core.js').VoiceFrame[]}
  */
 export function analyzeWav(wav, { profile, hop = HOP_DEFAULT, meanRate, onset = true, onKeys, model } = {}) {
   const core = createCore(wav.sampleRateHz, { hop, weights: profile, onset, model });

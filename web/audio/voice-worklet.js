@@ -7,7 +7,7 @@
  * instantiated here synchronously. Each analysed frame is posted as MSG.FRAME.
  * @module web/audio/voice-worklet
  */
-import { VoiceCore } from './voice-core.js';
+import { VoiceCore } from '../../protocol/voice-core.js';
 import { ENROLLED_MEAN_WEIGHT, HOP_DEFAULT } from '../../protocol/voice-constants.js';
 import { MSG, PROCESSOR_NAME, errorMessage } from '../../protocol/thread-messages.js';
 

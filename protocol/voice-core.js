@@ -1,12 +1,14 @@
 /**
- * Thin wrapper over the raw `extern "C"` exports of static/wasm/voice.wasm. Runs unchanged in
- * Node (CLI, tests, bench), on the main thread and inside the AudioWorklet (it needs neither
- * TextDecoder nor fetch: strings are ASCII and decoded by hand).
- * @module web/audio/voice-core
+ * Thin wrapper over the raw `extern "C"` exports of static/wasm/voice.wasm: the JavaScript side of
+ * the voice core's ABI (export names, the per-frame record layout, error codes), shared by the
+ * browser's worklet and the CLI, hence here with the other contracts and not under web/. Runs
+ * unchanged in Node (CLI, tests, bench), on the main thread and inside the AudioWorklet (it needs
+ * neither TextDecoder nor fetch: strings are ASCII and decoded by hand).
+ * @module protocol/voice-core
  */
 import {
   CEPSTRUM_LEN, ENROL_RESULT_HEAD, ENROL_VOWELS, HOP_DEFAULT, KEY_COUNT, MAX_BLOCK, MOUTH_LEN, RECORD_LEN, REC, SAMPLE_RATE_HZ, SPEAKER_HOP, SPEAKER_VERSION, VOWELS, isSpeakerModel,
-} from '../../protocol/voice-constants.js';
+} from './voice-constants.js';
 
 /** Error raised by the core, with its stable code (see docs/voice.md). */
 export class VoiceCoreError extends Error {
