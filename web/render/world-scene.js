@@ -1,4 +1,5 @@
 import * as THREE from 'three';
+import { FOUNTAIN, PILLARS, TOWER, TREES } from '../world/scenery.js';
 
 /**
  * The space everyone shares: a gradient sky, a textured ground and a few landmarks so that
@@ -78,30 +79,29 @@ function addLandmarks(scene) {
   const leaves = new THREE.MeshLambertMaterial({ color: 0x2f7d32 });
   const red = new THREE.MeshLambertMaterial({ color: 0xc0392b });
 
-  // A ring of pillars around the meeting place.
-  for (let i = 0; i < 8; i++) {
-    const a = (i / 8) * Math.PI * 2;
-    const pillar = new THREE.Mesh(new THREE.CylinderGeometry(0.35, 0.4, 4, 12), stone);
-    pillar.position.set(Math.cos(a) * 14, 2, Math.sin(a) * 14);
+  // A ring of pillars around the meeting place (where they stand: web/world/scenery.js, which
+  // movement also keeps avatars out of).
+  for (const p of PILLARS) {
+    const pillar = new THREE.Mesh(new THREE.CylinderGeometry(p.radiusM - 0.05, p.radiusM, p.heightM, 12), stone);
+    pillar.position.set(p.x, p.heightM / 2, p.z);
     scene.add(pillar);
   }
   // Trees scattered outside it.
-  const trees = [[-22, -8], [-26, 12], [20, -24], [28, 6], [6, 30], [-10, -30], [34, -14], [-34, 30]];
-  for (const [x, z] of trees) {
-    const trunk = new THREE.Mesh(new THREE.CylinderGeometry(0.25, 0.3, 2.4, 8), wood);
-    trunk.position.set(x, 1.2, z);
-    const crown = new THREE.Mesh(new THREE.ConeGeometry(1.8, 4, 10), leaves);
-    crown.position.set(x, 4.2, z);
+  for (const t of TREES) {
+    const trunk = new THREE.Mesh(new THREE.CylinderGeometry(t.radiusM - 0.05, t.radiusM, 2.4, 8), wood);
+    trunk.position.set(t.x, 1.2, t.z);
+    const crown = new THREE.Mesh(new THREE.ConeGeometry(t.crownRadiusM, 4, 10), leaves);
+    crown.position.set(t.x, 4.2, t.z);
     scene.add(trunk, crown);
   }
   // A red tower far north: a compass for everyone.
-  const tower = new THREE.Mesh(new THREE.BoxGeometry(3, 14, 3), red);
-  tower.position.set(0, 7, -45);
+  const tower = new THREE.Mesh(new THREE.BoxGeometry(TOWER.sizeM, TOWER.heightM, TOWER.sizeM), red);
+  tower.position.set(TOWER.x, TOWER.heightM / 2, TOWER.z);
   scene.add(tower);
   // A fountain in the centre.
-  const basin = new THREE.Mesh(new THREE.CylinderGeometry(2.2, 2.4, 0.6, 24), stone);
-  basin.position.set(0, 0.3, 0);
-  const water = new THREE.Mesh(new THREE.CylinderGeometry(2.0, 2.0, 0.05, 24), new THREE.MeshLambertMaterial({ color: 0x4aa3df }));
-  water.position.set(0, 0.6, 0);
+  const basin = new THREE.Mesh(new THREE.CylinderGeometry(FOUNTAIN.radiusM - 0.2, FOUNTAIN.radiusM, FOUNTAIN.heightM, 24), stone);
+  basin.position.set(FOUNTAIN.x, FOUNTAIN.heightM / 2, FOUNTAIN.z);
+  const water = new THREE.Mesh(new THREE.CylinderGeometry(FOUNTAIN.radiusM - 0.4, FOUNTAIN.radiusM - 0.4, 0.05, 24), new THREE.MeshLambertMaterial({ color: 0x4aa3df }));
+  water.position.set(FOUNTAIN.x, FOUNTAIN.heightM, FOUNTAIN.z);
   scene.add(basin, water);
 }

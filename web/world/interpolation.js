@@ -75,4 +75,9 @@ export class SnapshotBuffer {
     const last = this.items[this.items.length - 1];
     return last ? { position: last.position.slice(), heading: last.heading } : null;
   }
+
+  /** The newest snapshot's position itself (not a copy; read it, do not change it), or null. */
+  latestPosition() {
+    return this.items[this.items.length - 1]?.position ?? null;
+  }
 }

@@ -2,6 +2,7 @@ import { EMOTIONS } from '../../protocol/wire.js';
 import { SnapshotBuffer } from './interpolation.js';
 import { BalloonAnimator } from './balloon-motion.js';
 import { wrapAngle } from './movement.js';
+import { AVATAR_RADIUS_M, SOLID_CIRCLES } from './scenery.js';
 
 /**
  * What this client knows about the room: itself and every peer, as plain data. The network layer
@@ -78,6 +79,20 @@ export class WorldState {
   setSelfEmotion(emotion, nowMs, intensity = 1, aus = {}, balloon = null) {
     this.self.expression = { emotion, intensity, aus, balloon };
     this.self.animator.set(emotion, intensity, nowMs / 1000, balloon);
+  }
+
+  /**
+   * The circles this client's own avatar must stay out of when it walks: the scenery and every
+   * peer's footprint at its newest known position (web/world/movement.js `step`).
+   * @returns {{x:number, z:number, r:number}[]}
+   */
+  solids() {
+    const out = SOLID_CIRCLES.slice();
+    for (const p of this.peers.values()) {
+      const at = p.buffer.latestPosition();
+      if (at) out.push({ x: at[0], z: at[2], r: AVATAR_RADIUS_M });
+    }
+    return out;
   }
 
   /**
