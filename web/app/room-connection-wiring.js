@@ -1,0 +1,114 @@
+/**
+ * The room page's connection: opens the RoomConnection (this deployment's other relays, the
+ * private room's passcode, the chosen profile and its proof) and wires what it reports into the
+ * world state, the renderer's avatars, the HUD and the voice session.
+ * @module web/app/room-connection-wiring
+ */
+import { RoomConnection } from '../net/room-connection.js';
+import { chosenProfile, tokenFor } from '../fit/profile-client.js';
+import { profileJoinProof } from '../../protocol/profile-proof.js';
+import { passcodeKey } from '../../protocol/storage-keys.js';
+
+/**
+ * Creates the connection (not yet connected) and sets `ctx.conn`.
+ * @param {import('./room-app.js').RoomContext} ctx reads room, name, world
+ * @returns {Promise<RoomConnection>}
+ */
+export async function openRoomConnection(ctx) {
+  const { room, name, world } = ctx;
+  const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
+  // A private room's passcode comes from the lobby (kept for this tab only, never in the URL).
+  const passcode = sessionStorage.getItem(passcodeKey(room)) ?? '';
+  ctx.conn = new RoomConnection({
+    url: wsUrl,
+    alternates: await clusterRelays(),
+    room,
+    name,
+    passcode,
+    ...await ownProfile(),
+    currentState: () => ({
+      position: world.self.position,
+      heading: world.self.heading,
+      expression: { emotion: world.self.expression.emotion, intensity: world.self.expression.intensity },
+    }),
+  });
+  return ctx.conn;
+}
+
+/**
+ * Listens to `ctx.conn` (welcome, peers joining and leaving, their states and expressions, the
+ * connection status), connects, and closes the connection when the page goes.
+ * @param {import('./room-app.js').RoomContext} ctx reads conn, name, world, renderer, hud,
+ *   refreshPeople, and (when the events come) loadProfile and voice
+ */
+export function wireRoomConnection(ctx) {
+  const { conn, name, world, renderer, hud } = ctx;
+  conn.on('welcome', (w) => {
+    const now = performance.now();
+    const { removed } = world.applySnapshot(w.selfId, w.users, now);
+    for (const id of removed) renderer.removeAvatar(id);
+    for (const id of [...renderer.avatars.keys()]) if (id !== w.selfId) renderer.removeAvatar(id);
+    renderer.addAvatar(w.selfId, name, true);
+    ctx.voice?.retainSpeakers(new Set(world.peers.keys()));
+    ctx.loadProfile(w.selfId, conn.profileId);
+    for (const p of world.peers.values()) {
+      renderer.addAvatar(p.id, p.name, false);
+      ctx.loadProfile(p.id, w.users.find((u) => u.id === p.id)?.profileId);
+    }
+    ctx.refreshPeople();
+  });
+  conn.on('peerJoined', (u) => {
+    if (u.id === world.self.id) return;
+    world.addPeer(u, performance.now());
+    renderer.addAvatar(u.id, u.name, false);
+    ctx.loadProfile(u.id, u.profileId);
+    ctx.refreshPeople();
+  });
+  conn.on('peerLeft', (id) => {
+    world.removePeer(id);
+    renderer.removeAvatar(id);
+    ctx.refreshPeople();
+  });
+  conn.on('state', (s) => world.applyState(s, performance.now()));
+  conn.on('expression', (e) => {
+    world.applyExpression(e, performance.now());
+    ctx.refreshPeople();
+  });
+  conn.on('status', (s) => hud.setStatus(s));
+  conn.on('error', (e) => console.warn(`server: ${e.message}`));
+  conn.connect();
+  // Leaving the page says goodbye, so the others see you go at once (a lost connection instead
+  // keeps your seat for a while).
+  window.addEventListener('pagehide', () => conn.close());
+}
+
+/** WebSocket URLs of the other relays of this deployment (empty for a single server). */
+async function clusterRelays() {
+  try {
+    const r = await fetch('/cluster.json');
+    return r.ok ? (await r.json()).relays : [];
+  } catch {
+    return [];
+  }
+}
+
+/**
+ * The chosen profile and the proof that this browser may wear it (protocol/profile-proof.js, from
+ * the owner token it holds); none when it holds no token for it or cannot compute the proof.
+ * @returns {Promise<{profileId: string, profileProof: string}>}
+ */
+async function ownProfile() {
+  const profileId = chosenProfile() ?? '';
+  if (!profileId) return { profileId: '', profileProof: '' };
+  const token = tokenFor(profileId);
+  if (!token) {
+    console.warn(`profile ${profileId} was made in another browser: joining with the standard face`);
+    return { profileId: '', profileProof: '' };
+  }
+  try {
+    return { profileId, profileProof: await profileJoinProof(profileId, token) };
+  } catch (err) {
+    console.warn(`profile ${profileId}: ${err.message}`);
+    return { profileId: '', profileProof: '' };
+  }
+}

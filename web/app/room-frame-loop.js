@@ -1,0 +1,93 @@
+/**
+ * The room page's frame loop: once per animation frame it moves this user by the controls' intent,
+ * sends the state (15 Hz while moving, once a second when idle), samples the others' interpolated
+ * states, draws their mouths for the sound heard when the frame reaches the screen, and renders.
+ * @module web/app/room-frame-loop
+ */
+import { step } from '../world/movement.js';
+
+/** State is sent at this rate while moving (the issue asks 10-20 Hz). */
+const STATE_SEND_HZ = 15;
+/** An idle avatar's state heartbeat. */
+const IDLE_STATE_INTERVAL_MS = 1000;
+
+/**
+ * What the frame loop measures, for the test API.
+ * @typedef {object} FrameLoop
+ * @property {() => number} fps frames drawn per second over the last whole second
+ * @property {() => {frameMs:number, heardS:number}|null} lastDrawn the rAF time of the last frame
+ *   drawn and the heard time its mouths were drawn for
+ * @property {() => number} displayedHeardTime the voice session's heard time (s) at the next
+ *   vsync; only while `ctx.voice` is set
+ */
+
+/**
+ * Starts drawing (requestAnimationFrame) until the page goes.
+ * @param {import('./room-app.js').RoomContext} ctx reads world, conn, renderer, voice
+ * @param {{intent: () => object}} controls
+ * @returns {FrameLoop}
+ */
+export function startFrameLoop(ctx, controls) {
+  const { world, conn, renderer } = ctx;
+  let lastFrameMs = performance.now();
+  let lastSentMs = 0;
+  let unsentMove = false;
+  let frames = 0;
+  let fpsWindowStart = lastFrameMs;
+  let fps = 0;
+  // A frame drawn now reaches the screen at the next vsync: mouths are drawn for the sound heard
+  // at that moment, not at this one. The vsync period is the shortest recent frame interval.
+  const recentIntervalsMs = [];
+  let vsyncMs = 1000 / 60;
+  const displayedHeardTime = () => ctx.voice.heardTime() + vsyncMs / 1000;
+  /** The rAF time of the last frame drawn and the heard time its mouths were drawn for. */
+  let lastDrawn = null;
+
+  function frame(nowMs) {
+    const { voice } = ctx;
+    const dtS = (nowMs - lastFrameMs) / 1000;
+    lastFrameMs = nowMs;
+    recentIntervalsMs.push(dtS * 1000);
+    if (recentIntervalsMs.length > 60) recentIntervalsMs.shift();
+    vsyncMs = Math.max(4, Math.min(...recentIntervalsMs));
+    const next = step(world.self, controls.intent(), dtS);
+    if (next.moved) {
+      world.self.position = next.position;
+      world.self.heading = next.heading;
+      unsentMove = true;
+    }
+    // Idle avatars still send one state a second, so that viewers far away, who get positions at
+    // a reduced rate (interest management), converge on where everyone stands.
+    if ((unsentMove && nowMs - lastSentMs >= 1000 / STATE_SEND_HZ) || nowMs - lastSentMs >= IDLE_STATE_INTERVAL_MS) {
+      // Also sends the final resting state one interval after the last movement.
+      if (conn.sendState(world.self)) {
+        lastSentMs = nowMs;
+        unsentMove = next.moved;
+      }
+    }
+    const nowS = nowMs / 1000;
+    const selfMouth = voice?.localFrame && voice.transmitting ? { mouth: voice.localFrame.mouth, speaking: voice.localSpeaking } : null;
+    const list = [{ id: world.self.id, state: world.self, pose: world.self.animator.pose(nowS), emotion: world.self.expression.emotion, aus: world.self.expression.aus, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking }];
+    const shown = new Map();
+    const heard = voice ? displayedHeardTime() : 0;
+    lastDrawn = { frameMs: nowMs, heardS: heard };
+    for (const p of world.peers.values()) {
+      const state = p.buffer.sample(nowMs);
+      shown.set(p.id, state);
+      const v = voice?.peerVoice(p.id, heard);
+      list.push({ id: p.id, state, pose: p.animator.pose(nowS), emotion: p.expression.emotion, aus: p.expression.aus, mouth: v?.mouth, speaking: v?.speaking });
+    }
+    voice?.update(world.self, shown);
+    renderer.render(list);
+    frames++;
+    if (nowMs - fpsWindowStart >= 1000) {
+      fps = (frames * 1000) / (nowMs - fpsWindowStart);
+      frames = 0;
+      fpsWindowStart = nowMs;
+    }
+    requestAnimationFrame(frame);
+  }
+  requestAnimationFrame(frame);
+
+  return { fps: () => fps, lastDrawn: () => lastDrawn, displayedHeardTime };
+}

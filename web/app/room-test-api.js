@@ -1,0 +1,52 @@
+/**
+ * The room page's test API, `window.cyberspace` (docs/testing.md): `state()`, a plain-data
+ * snapshot of what this client knows and shows, `setMode()`, and `debug`, internals for the
+ * benchmarks (bench/voice-chat/).
+ * @module web/app/room-test-api
+ */
+
+/**
+ * Sets `window.cyberspace`.
+ * @param {import('./room-app.js').RoomContext} ctx reads world, renderer, room, conn, mode,
+ *   setMode and voice when called
+ * @param {import('./room-frame-loop.js').FrameLoop} loop
+ */
+export function installTestApi(ctx, loop) {
+  const { world, renderer, room, conn } = ctx;
+  window.cyberspace = {
+    /** Plain-data snapshot of what this client knows and shows (docs/testing.md). */
+    state() {
+      const { voice } = ctx;
+      const r = world.report(performance.now());
+      if (voice) {
+        const heard = loop.displayedHeardTime();
+        for (const p of r.peers) {
+          const v = voice.peerVoice(p.id, heard);
+          Object.assign(p, { audible: v.audible, gain: v.gain, mouth: v.mouth, vowel: v.vowel, playoutDelayMs: v.playoutDelayMs, speaking: v.speaking, audioStats: v.stats ?? null });
+        }
+        const f = voice.localFrame;
+        Object.assign(r.self, { mouth: f ? Array.from(f.mouth) : voice.mouthModel.rest.slice(), vowel: f?.vowel ?? 'closed', speaking: voice.localSpeaking, muted: voice.muted });
+      }
+      const audio = voice ? {
+        outputLevelDb: voice.outputLevelDb(), needsGesture: voice.needsGesture, micError: voice.micError,
+        transmitting: voice.transmitting, upstreamKbps: voice.upstreamKbps(), sender: voice.sender ? { ...voice.sender.stats } : null,
+        voiceLabel: voice.voiceLabel ?? null, mediaAttached: voice.mediaAttached, sent: { ...voice.sent },
+      } : null;
+      const selfFace = renderer.shownFace(world.self.id);
+      r.self.aus = selfFace?.aus ?? {};
+      r.self.face = renderer.profileFaces.get(world.self.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
+      if (selfFace) r.self.mouth = Array.from(selfFace.mouth);
+      for (const p of r.peers) {
+        const shown = renderer.shownFace(p.id);
+        p.aus = shown?.aus ?? {};
+        p.face = renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
+        if (shown) p.mouthShown = Array.from(shown.mouth);
+      }
+      r.self.selfView = renderer.selfViewRect();
+      return { ...r, room, connected: conn.connected, mode: ctx.mode, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
+    },
+    setMode: ctx.setMode,
+    /** Internals for benchmarks only (bench/voice-chat/): the voice session, or null. */
+    debug: { renderer: () => renderer, voice: () => ctx.voice, lastDrawn: () => loop.lastDrawn(), avatarsInView: () => renderer.avatarsInView(), frameStats: () => renderer.frameStats() },
+  };
+}
