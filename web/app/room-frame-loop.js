@@ -1,10 +1,12 @@
 /**
- * The room page's frame loop: once per animation frame it moves this user by the controls' intent,
+ * The room page's frame loop: once per animation frame it moves this user by the controls' intent
+ * (never into the scenery or another avatar),
  * sends the state (15 Hz while moving, once a second when idle), samples the others' interpolated
  * states, draws their mouths for the sound heard when the frame reaches the screen, and renders.
  * @module web/app/room-frame-loop
  */
 import { step } from '../world/movement.js';
+import { AVATAR_RADIUS_M } from '../world/scenery.js';
 
 /** State is sent at this rate while moving (the issue asks 10-20 Hz). */
 const STATE_SEND_HZ = 15;
@@ -50,7 +52,9 @@ export function startFrameLoop(ctx, controls) {
     recentIntervalsMs.push(dtS * 1000);
     if (recentIntervalsMs.length > 60) recentIntervalsMs.shift();
     vsyncMs = Math.max(4, Math.min(...recentIntervalsMs));
-    const next = step(world.self, controls.intent(), dtS);
+    // Walking keeps out of the scenery and the others' footprints (web/world/scenery.js).
+    const intent = controls.intent();
+    const next = step(world.self, intent, dtS, intent.forward ? world.solids() : [], AVATAR_RADIUS_M);
     if (next.moved) {
       world.self.position = next.position;
       world.self.heading = next.heading;
