@@ -1,7 +1,7 @@
 /**
  * The user's emotion set: the six standard emotions (static/models/emotions.json), possibly
  * redefined, plus custom ones, each with AU weights, a key binding and balloon reaction parameters.
- * Edited on the AU editor page (web/editor/) and read by the room client (web/app/room-app.js).
+ * Edited on the AU editor page (web/editor/) and read by the room client (web/app/room-faces.js).
  * Stored in localStorage under STORAGE_KEYS.EMOTIONS (protocol/storage-keys.js); plain data so the
  * room client can read it and send custom AU weights on the wire. No DOM beyond the `storage`
  * object passed in.
