@@ -1,5 +1,6 @@
-// Balloons do not pass through each other or the scenery (issue 18 §4): walking straight into
-// another avatar leaves the two centres at least 0.8 m apart, walking into a pillar stops at it.
+// Balloons do not pass through each other or the scenery, and far names do not pile up (issue 18
+// §4): walking straight into another avatar leaves the two centres at least 0.8 m apart, walking
+// into a pillar stops at it, a label 47 m away is not drawn.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { launchUser, screenshot, waitForState } from './helpers/browser.js';
@@ -23,7 +24,19 @@ test('walking into another avatar or a pillar stops short of it', { timeout: 240
   const A = await launchUser({ viewport: VIEWPORT });
   users.push(A);
   await A.page.goto(`${server.url}/r/personal-space?name=Alice&x=0&z=12&heading=0`);
-  for (const u of [A, B]) await waitForState(u.page, () => window.cyberspace?.state().peers.length === 1);
+  // Carol stands far off, 47 m behind Alice: her name label is not drawn at Bob's, Alice's is.
+  const C = await launchUser({ viewport: VIEWPORT });
+  users.push(C);
+  await C.page.goto(`${server.url}/r/personal-space?name=Carol&x=0&z=55&heading=0`);
+  for (const u of [A, B, C]) await waitForState(u.page, () => window.cyberspace?.state().peers.length === 2);
+  const labels = await waitForState(B.page, () => {
+    const ps = window.cyberspace.state().peers;
+    return ps.every((p) => p.labelOpacity !== null) && Object.fromEntries(ps.map((p) => [p.name, p.labelOpacity]));
+  });
+  t.diagnostic(`label opacity at Bob: ${JSON.stringify(labels)}`);
+  assert.equal(labels.Alice, 1, 'the near label is fully drawn');
+  assert.equal(labels.Carol, 0, 'the label 47 m away is not drawn');
+  const byName = (s, name) => s.peers.find((p) => p.name === name);
 
   // Alice holds W for 2.5 s (3 m/s would take her 7.5 m, through Bob and on), sampling the
   // distance she sees between the two centres.
@@ -32,18 +45,18 @@ test('walking into another avatar or a pillar stops short of it', { timeout: 240
   const t0 = Date.now();
   while (Date.now() - t0 < 2500) {
     const s = await A.page.evaluate(() => window.cyberspace.state());
-    nearest = Math.min(nearest, distance(s.self.position, s.peers[0].position));
+    nearest = Math.min(nearest, distance(s.self.position, byName(s, 'Bob').position));
     await new Promise((r) => setTimeout(r, 50));
   }
   await A.page.keyboard.up('KeyW');
   const end = await A.page.evaluate(() => window.cyberspace.state());
-  const gap = distance(end.self.position, end.peers[0].position);
+  const gap = distance(end.self.position, byName(end, 'Bob').position);
   t.diagnostic(`Alice stopped ${gap.toFixed(3)} m from Bob (nearest ${nearest.toFixed(3)} m), at z = ${end.self.position[2].toFixed(3)}`);
   assert.ok(end.self.position[2] < 10, `Alice walked towards Bob: z = ${end.self.position[2]}`);
   assert.ok(nearest >= 0.8, `the centres stayed at least 0.8 m apart: nearest ${nearest.toFixed(3)} m`);
   // Bob sees the same: Alice in front of him, not inside him.
   const atB = await waitForState(B.page, (z) => {
-    const a = window.cyberspace.state().peers[0];
+    const a = window.cyberspace.state().peers.find((p) => p.name === 'Alice');
     return a && Math.abs(a.position[2] - z) < 0.01 && a;
   }, { arg: end.self.position[2] });
   assert.ok(distance(atB.position, [0, 0, 8]) >= 0.8, `at Bob: ${atB.position}`);

@@ -41,6 +41,7 @@ export function installTestApi(ctx, loop) {
         p.aus = shown?.aus ?? {};
         p.face = renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
         if (shown) p.mouthShown = Array.from(shown.mouth);
+        p.labelOpacity = renderer.labelOpacity(p.id);
       }
       r.self.selfView = renderer.selfViewRect();
       return { ...r, room, connected: conn.connected, mode: ctx.mode, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };

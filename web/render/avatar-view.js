@@ -86,6 +86,21 @@ export function bodyColour(id) {
  * @property {Record<string, number>|null} [aus] a custom emotion's AU weights
  */
 
+/** Name labels are fully opaque up to this distance from the viewer (m)… */
+export const LABEL_FULL_M = 15;
+/** …fade out linearly to nothing at this one, so that a crowd far off is not a pile of names. */
+export const LABEL_HIDE_M = 40;
+
+/**
+ * Opacity of a name label seen from `distanceM` away.
+ * @param {number} distanceM
+ * @returns {number} 0..1
+ */
+export function labelOpacity(distanceM) {
+  if (!(distanceM > LABEL_FULL_M)) return 1;
+  return Math.max(0, (LABEL_HIDE_M - distanceM) / (LABEL_HIDE_M - LABEL_FULL_M));
+}
+
 function isEmpty(o) {
   for (const _ in o) return false;
   return true;
@@ -147,6 +162,8 @@ export class AvatarView {
     this.label = makeLabel(isSelf ? `${name} (you)` : name);
     this.label.position.y = BALLOON_CENTRE_Y + 0.95;
     this.root.add(this.label);
+    /** The label's opacity as last drawn (fadeLabel). */
+    this.labelOpacity = 1;
     this.speaking = new THREE.Sprite(speakingMaterial);
     this.speaking.scale.set(0.14, 0.14, 1);
     this.speaking.position.y = BALLOON_CENTRE_Y + 1.2;
@@ -202,6 +219,17 @@ export class AvatarView {
       this.faceMaterial.map = defaultFaceTexture(emotion);
       this.faceMaterial.needsUpdate = true;
     }
+  }
+
+  /**
+   * Fades the name label with the avatar's distance from the viewer ({@link labelOpacity}).
+   * @param {{x:number, z:number}} viewer the camera's position
+   */
+  fadeLabel(viewer) {
+    const o = labelOpacity(Math.hypot(this.root.position.x - viewer.x, this.root.position.z - viewer.z));
+    this.labelOpacity = o;
+    this.label.material.opacity = o;
+    this.label.visible = o > 0;
   }
 
   /**
@@ -263,7 +291,7 @@ function makeLabel(text) {
   g.fillText(text, w / 2, 33);
   const texture = new THREE.CanvasTexture(canvas);
   texture.colorSpace = THREE.SRGBColorSpace;
-  const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: texture, depthWrite: false }));
+  const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: texture, depthWrite: false, transparent: true }));
   sprite.scale.set((w / 64) * 0.32, 0.32, 1);
   sprite.name = 'label';
   return sprite;

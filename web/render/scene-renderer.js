@@ -184,6 +184,11 @@ export class SceneRenderer {
     return this.avatars.get(id)?.shown ?? null;
   }
 
+  /** @param {number} id @returns {number|null} the opacity its name label was last drawn with */
+  labelOpacity(id) {
+    return this.avatars.get(id)?.labelOpacity ?? null;
+  }
+
   /** @param {number} id @param {string} name @param {boolean} isSelf */
   addAvatar(id, name, isSelf) {
     this.removeAvatar(id);
@@ -240,6 +245,7 @@ export class SceneRenderer {
     const selfView = this.avatars.get(this.selfId);
     if (selfView) selfView.root.visible = this.mode === ViewMode.FLY;
     if (self) this.placeCamera(self);
+    for (const view of this.avatars.values()) view.fadeLabel(this.camera.position);
     this.renderer.render(this.scene, this.camera);
     const info = this.renderer.info.render;
     this.lastFrameInfo = { drawCalls: info.calls, triangles: info.triangles };

@@ -37,3 +37,15 @@ test('a custom emotion\'s AU weights are compared by value (no string built per 
   assert.equal(sameWeights({ AU12: 0.5 }, { AU12: 0.5, AU6: 0 }), false, 'an extra weight is a change');
   assert.equal(sameWeights({ AU12: 0.5, AU6: 0 }, { AU12: 0.5 }), false);
 });
+
+test('name labels are opaque near the viewer and fade out with distance', async () => {
+  const { labelOpacity, LABEL_FULL_M, LABEL_HIDE_M } = await import('../../../web/render/avatar-view.js');
+  assert.equal(labelOpacity(0), 1);
+  assert.equal(labelOpacity(LABEL_FULL_M), 1);
+  assert.equal(labelOpacity(LABEL_HIDE_M), 0);
+  assert.equal(labelOpacity(LABEL_HIDE_M + 10), 0);
+  const mid = labelOpacity((LABEL_FULL_M + LABEL_HIDE_M) / 2);
+  assert.ok(Math.abs(mid - 0.5) < 1e-12, `${mid}`);
+  assert.ok(labelOpacity(20) > labelOpacity(30), 'farther is fainter');
+  assert.equal(labelOpacity(NaN), 1, 'an unknown distance shows the label');
+});
