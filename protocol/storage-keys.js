@@ -38,6 +38,11 @@ export const STORAGE_KEYS = Object.freeze({
    */
   VOICE_PROFILE: 'voice.profile.v1',
   /**
+   * localStorage. The room page's view choices (web/app/view-choices.js): JSON
+   * `{mode: 'walk'|'fly', selfView: boolean}`.
+   */
+  VIEW: 'cyberspace.view.v1',
+  /**
    * sessionStorage, a prefix: `PASSCODE_PREFIX + room` holds the passcode typed in the lobby for
    * that room, a plain string (kept for the tab only, never put in the URL). Use {@link passcodeKey}.
    */

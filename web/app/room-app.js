@@ -18,6 +18,7 @@ import { startVoice } from './room-voice.js';
 import { bindRoomInput } from './room-input.js';
 import { startFrameLoop } from './room-frame-loop.js';
 import { installTestApi } from './room-test-api.js';
+import { loadViewChoices, saveViewChoices } from './view-choices.js';
 
 /**
  * What the room page's modules share; each reads and sets only the fields named for it.
@@ -68,11 +69,21 @@ export async function startRoomApp() {
     conn: null, loadProfile: null, emotionSet: null, voice: null,
   };
   const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
-  ctx.hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode, onSelfView: (on) => renderer.setSelfView(on) });
+  // Walk or Fly Mode and the self-view are kept across reloads (web/app/view-choices.js).
+  const storage = (() => { try { return window.localStorage; } catch { return null; } })();
+  const view = loadViewChoices(storage);
+  const onSelfView = (on) => {
+    renderer.setSelfView(on);
+    view.selfView = on;
+    saveViewChoices(storage, view);
+  };
+  ctx.hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode, onSelfView });
   function setMode(m) {
     ctx.mode = m === 'fly' ? 'fly' : 'walk';
     renderer.setMode(ctx.mode);
     ctx.hud.setMode(ctx.mode);
+    view.mode = ctx.mode;
+    saveViewChoices(storage, view);
   }
   function refreshPeople() {
     ctx.hud.setPeople([
@@ -88,7 +99,9 @@ export async function startRoomApp() {
   const controls = bindRoomInput(ctx);
   const loop = startFrameLoop(ctx, controls);
   installTestApi(ctx, loop);
-  setMode('walk');
+  const { mode: savedMode, selfView: savedSelfView } = view;
+  setMode(savedMode);
+  if (!savedSelfView) ctx.hud.toggleSelfView(false);
   refreshPeople();
 }
 
