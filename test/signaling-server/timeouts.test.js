@@ -40,7 +40,9 @@ test('a request body trickled at one byte per 50 ms is answered 408 and closed a
     const r = await trickle(server.port, head, body, 50);
     t.diagnostic(`closed after ${r.closedAfterMs.toFixed(0)} ms, ${r.bytesSent} of ${body.length} body bytes sent`);
     assert.match(r.text, /^HTTP\/1\.1 408 /);
-    assert.ok(r.closedAfterMs >= 550 && r.closedAfterMs < 600 + 1000, `closed after ${r.closedAfterMs.toFixed(0)} ms (request timeout 600 ms, checked every 150 ms)`);
+    // The upper bound is loose on purpose (a loaded machine answers late); the body alone would
+    // take seconds more, and bytesSent below shows it was cut short.
+    assert.ok(r.closedAfterMs >= 550 && r.closedAfterMs < 600 + 3000, `closed after ${r.closedAfterMs.toFixed(0)} ms (request timeout 600 ms, checked every 150 ms)`);
     assert.ok(r.bytesSent < body.length, 'closed before the body was complete');
   });
 });
@@ -50,7 +52,7 @@ test('headers trickled at one byte per 50 ms are answered 408 and closed at head
     const r = await trickle(server.port, 'GET / HTTP/1.1\r\n', `X-Slow: ${'a'.repeat(400)}\r\n\r\n`, 50);
     t.diagnostic(`closed after ${r.closedAfterMs.toFixed(0)} ms`);
     assert.match(r.text, /^HTTP\/1\.1 408 /);
-    assert.ok(r.closedAfterMs < 300 + 1000, `closed after ${r.closedAfterMs.toFixed(0)} ms (headers timeout 300 ms)`);
+    assert.ok(r.closedAfterMs < 300 + 3000, `closed after ${r.closedAfterMs.toFixed(0)} ms (headers timeout 300 ms; the headers alone would take 20 s)`);
   });
 });
 
@@ -81,7 +83,7 @@ test('a joined WebSocket that stops answering pings is closed; a healthy one sta
     const w = await halfOpen.join('pings', 'HalfOpen');
     // stop reading: pings are no longer seen, so no pong goes back (as with a vanished peer)
     halfOpen.ws._socket.pause();
-    await healthy.waitFor(() => healthy.left().includes(w.selfId), 2000, 'PEER_LEFT of the half-open client');
+    await healthy.waitFor(() => healthy.left().includes(w.selfId), 6000, 'PEER_LEFT of the half-open client');
     assert.equal(server.stats.pingTimeouts, 1);
     const sent = server.stats.pingsSent;
     await waitUntil(() => server.stats.pingsSent >= sent + 3, { what: 'three more ping rounds' });

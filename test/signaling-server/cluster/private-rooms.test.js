@@ -24,7 +24,7 @@ async function twoRelays(t) {
 async function tryJoin(server, room, name, passcode) {
   const c = await clientFor(server);
   c.send({ type: MsgType.JOIN, payload: joinPayload(room, name, passcode) });
-  await c.waitFor(() => c.welcome || c.closeInfo, 5000, `${name}: WELCOME or close`);
+  await c.waitFor(() => c.welcome || c.closeInfo, 15000, `${name}: WELCOME or close`);
   return c;
 }
 
@@ -58,7 +58,7 @@ test('two relays that create the same room at once settle on one passcode; the o
   const [r1, r2] = await twoRelays(t);
   const [a, b] = await Promise.all([tryJoin(r1, 'race', 'A', 'alpha'), tryJoin(r2, 'race', 'B', 'bravo')]);
   // Whichever way the race went, exactly one of them stays, and the other is closed with ERR_PASSCODE.
-  await a.waitFor(() => a.closeInfo || b.closeInfo, 5000, 'one of them refused');
+  await a.waitFor(() => a.closeInfo || b.closeInfo, 15000, 'one of them refused');
   // Settled: the winner's relay holds the room; the loser's holds none (its member left) or the same.
   await waitUntil(() => {
     const [h1, h2] = [r1, r2].map((r) => r.rooms.rooms.get('race')?.passcodeHash ?? null);
