@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { FitDocument, mirrorPairs, skinEdges, FIT_REGIONS } from '../../web/fit/fit-document.js';
+import { FitDocument, mirrorPairs, skinEdges, FIT_REGIONS, SCALE_GAIN_PER_PX, ROTATE_GAIN_PER_PX } from '../../web/fit/fit-document.js';
 import { placeFromEyes, buildProfileFace, personalModel, fitSimilarityMatrix, standard2d, EYE_CORNERS } from '../../web/fit/profile-face.js';
 import { validateFace } from '../../protocol/profile-format.js';
 import { model } from './fixtures.js';
@@ -37,13 +37,61 @@ test('whole-mesh move, scale and rotate are exact; a drag is one undo step', () 
   assert.equal(d.undoStack.length, 1);
   const c = d.pose().centre;
   d.beginDrag('scale', [c[0] + 50, c[1]]); d.dragTo([c[0] + 75, c[1]]); d.endDrag();
-  close(d.pose().scale, fitSimilarityMatrix(standard2d(model), before).scale * 1.5, 1e-9, 'scale 1.5x');
-  d.beginDrag('rotate', [c[0] + 50, c[1]]); d.dragTo([c[0], c[1] + 50]); d.endDrag();
-  close(d.pose().rotation, Math.PI / 2, 1e-9, 'rotated 90 deg');
+  close(d.pose().scale, fitSimilarityMatrix(standard2d(model), before).scale * Math.exp(25 * SCALE_GAIN_PER_PX), 1e-9, 'scale: 25 px out');
+  d.beginDrag('rotate', [c[0] + 50, c[1]]); d.dragTo([c[0] + 50, c[1] + 50]); d.endDrag();
+  close(d.pose().rotation, 50 * ROTATE_GAIN_PER_PX, 1e-9, 'rotated: 50 px around, clockwise on screen');
   assert.equal(d.undo(), true); assert.equal(d.undo(), true); assert.equal(d.undo(), true); assert.equal(d.undo(), false);
   assert.deepEqual(d.vertices(), before);
   assert.equal(d.redo(), true);
   close(pt(d, 0)[0], before[0][0] + 10, 1e-9, 'redo move');
+});
+
+test('scale and rotate follow the drag in screen pixels, not where it starts: 20 px is a few percent or degrees', () => {
+  const deg = (r) => (r * 180) / Math.PI;
+  const drag = (mode, from, by, o) => {
+    const d = doc();
+    const p0 = d.pose();
+    d.beginDrag(mode, from(p0.centre), o);
+    const a = d.drag.at;
+    const seen = [];
+    for (let k = 1; k <= 5; k++) { d.dragTo([a[0] + (by[0] * k) / 5, a[1] + (by[1] * k) / 5]); seen.push(d.pose()); }
+    d.endDrag();
+    return { ratio: d.pose().scale / p0.scale, turn: d.pose().rotation - p0.rotation, seen, p0, d };
+  };
+  // 20 px out from the centre, grabbed far out or right beside it: the same x1.030
+  for (const r of [120, 30, 2]) {
+    const { ratio, turn, seen, p0 } = drag('scale', (c) => [c[0] + r, c[1]], [20, 0]);
+    close(ratio, Math.exp(20 * SCALE_GAIN_PER_PX), 1e-9, `scale grabbed ${r} px out`);
+    assert.ok(ratio > 1.02 && ratio < 1.04, `20 px: x${ratio}`);
+    close(turn, 0, 1e-9, 'a scale drag does not turn');
+    // smooth: every 4 px step grows it by the same factor
+    seen.forEach((p, k) => close(p.scale / p0.scale, Math.exp(4 * (k + 1) * SCALE_GAIN_PER_PX), 1e-9, `step ${k}`));
+  }
+  close(drag('scale', (c) => [c[0] - 80, c[1]], [20, 0]).ratio, Math.exp(-20 * SCALE_GAIN_PER_PX), 1e-9, 'towards the centre shrinks');
+  close(drag('scale', (c) => [c[0], c[1] - 80], [0, -20]).ratio, Math.exp(20 * SCALE_GAIN_PER_PX), 1e-9, 'up from above the centre grows');
+  // 20 px around the centre: 2 degrees clockwise, wherever it is grabbed
+  for (const r of [120, 30, 2]) {
+    const { ratio, turn } = drag('rotate', (c) => [c[0] + r, c[1]], [0, 20]);
+    close(deg(turn), 2, 1e-9, `rotate grabbed ${r} px out`);
+    close(ratio, 1, 1e-9, 'a rotate drag does not scale');
+  }
+  close(deg(drag('rotate', (c) => [c[0], c[1] - 80], [20, 0]).turn), 2, 1e-9, 'right along the top is clockwise');
+  // the gains are per screen pixel: zoomed in 2x, 10 image px are the same 20 px of hand movement
+  close(drag('scale', (c) => [c[0] + 60, c[1]], [10, 0], { screenPxPerImagePx: 2 }).ratio, Math.exp(20 * SCALE_GAIN_PER_PX), 1e-9, 'zoomed scale');
+  close(deg(drag('rotate', (c) => [c[0] + 60, c[1]], [0, 10], { screenPxPerImagePx: 2 }).turn), 2, 1e-9, 'zoomed rotate');
+  // back where it started: back to the start exactly
+  const d = doc();
+  const before = d.vertices();
+  const c = d.pose().centre;
+  d.beginDrag('scale', [c[0] + 50, c[1]]); d.dragTo([c[0] + 90, c[1] + 7]); d.dragTo([c[0] + 50, c[1]]); d.endDrag();
+  d.vertices().forEach((p, i) => { close(p[0], before[i][0], 1e-9, `x ${i}`); close(p[1], before[i][1], 1e-9, `y ${i}`); });
+  // a cancelled drag (a second finger came down to pinch) leaves no trace
+  const undo = d.undoStack.length;
+  const kept = d.vertices();
+  d.beginDrag('move', [0, 0]); d.dragTo([30, 5]); d.cancelDrag();
+  assert.deepEqual(d.vertices(), kept);
+  assert.equal(d.endDrag(), false);
+  assert.equal(d.undoStack.length, undo);
 });
 
 test('vertex drag moves one vertex; region drag moves the region fully and fades with distance', () => {

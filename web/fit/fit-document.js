@@ -21,6 +21,24 @@ export const FEATURE_RINGS = {
 };
 const MAX_HISTORY = 200;
 
+/**
+ * Gain of the whole-mesh scale drag: the fit's scale is multiplied by exp(gain x d), d the drag's
+ * component away from the face centre in screen pixels (a 20 px drag outwards: x1.030, inwards:
+ * x0.970), wherever the drag starts.
+ */
+export const SCALE_GAIN_PER_PX = 0.0015;
+/**
+ * Gain of the whole-mesh rotate drag: radians per screen pixel of the drag's component around the
+ * face centre (0.1 degree per pixel; a 20 px drag turns the mesh 2 degrees), wherever it starts.
+ */
+export const ROTATE_GAIN_PER_PX = (0.1 * Math.PI) / 180;
+/**
+ * A scale or rotate drag that starts this close to the face centre (screen pixels) has no
+ * meaningful "away from the centre": it is read as if it started to the right of the centre
+ * (drag right to grow, down to turn clockwise).
+ */
+const NEAR_CENTRE_PX = 16;
+
 const smoothstep = (e0, e1, x) => {
   const t = Math.min(1, Math.max(0, (x - e0) / (e1 - e0)));
   return t * t * (3 - 2 * t);
@@ -134,10 +152,12 @@ export class FitDocument {
    * and rounding never accumulates.
    * @param {'move'|'scale'|'rotate'|'region'|'vertex'} mode
    * @param {[number, number]} at image point where the drag starts
-   * @param {{vertex?: number, falloffPx?: number}} [o] the grabbed vertex (region/vertex modes) and
-   *   the soft fall-off radius around a region (image pixels; default 12 % of the face width)
+   * @param {{vertex?: number, falloffPx?: number, screenPxPerImagePx?: number}} [o] the grabbed
+   *   vertex (region/vertex modes), the soft fall-off radius around a region (image pixels;
+   *   default 12 % of the face width), and how many screen pixels one image pixel covers now (the
+   *   scale and rotate gains are per screen pixel of the drag; default 1)
    */
-  beginDrag(mode, at, { vertex = -1, falloffPx } = {}) {
+  beginDrag(mode, at, { vertex = -1, falloffPx, screenPxPerImagePx = 1 } = {}) {
     if (!this.points) throw new Error('no fit to edit');
     const pose = this.pose();
     const faceWidthPx = pose.scale * this.model.rig.standardSize.widthMm;
@@ -156,7 +176,12 @@ export class FitDocument {
     }
     // the face's vertical axis in the image (unit vector, pointing down the face) for mirroring
     const axis = [-Math.sin(pose.rotation), Math.cos(pose.rotation)];
-    this.drag = { mode, at, start, weights, pose, axis, moved: false };
+    // scale and rotate: the unit vector from the face centre to where the drag starts (screen
+    // pixels relate to image pixels by one factor, so the direction is the same in both)
+    const c = pose.centre;
+    const r0 = Math.hypot(at[0] - c[0], at[1] - c[1]);
+    const out = r0 * screenPxPerImagePx >= NEAR_CENTRE_PX ? [(at[0] - c[0]) / r0, (at[1] - c[1]) / r0] : [1, 0];
+    this.drag = { mode, at, start, weights, pose, axis, out, screenPxPerImagePx, moved: false };
   }
 
   /**
@@ -175,9 +200,13 @@ export class FitDocument {
     if (g.mode === 'move') {
       for (let i = 0; i < SKIN_VERTICES; i++) { p[i * 2] = s[i * 2] + dx; p[i * 2 + 1] = s[i * 2 + 1] + dy; }
     } else if (g.mode === 'scale' || g.mode === 'rotate') {
-      const r0 = Math.hypot(g.at[0] - c[0], g.at[1] - c[1]) || 1;
-      const k = g.mode === 'scale' ? Math.max(0.05, Math.hypot(to[0] - c[0], to[1] - c[1]) / r0) : 1;
-      const th = g.mode === 'rotate' ? Math.atan2(to[1] - c[1], to[0] - c[0]) - Math.atan2(g.at[1] - c[1], g.at[0] - c[0]) : 0;
+      // proportional to the drag, not to where it started: the drag in screen pixels, split into
+      // its part away from the centre (scale) and its part around it (rotate, clockwise on screen)
+      const [ux, uy] = g.out;
+      const away = (dx * ux + dy * uy) * g.screenPxPerImagePx;
+      const around = (dy * ux - dx * uy) * g.screenPxPerImagePx;
+      const k = g.mode === 'scale' ? Math.exp(SCALE_GAIN_PER_PX * away) : 1;
+      const th = g.mode === 'rotate' ? ROTATE_GAIN_PER_PX * around : 0;
       const cos = Math.cos(th) * k;
       const sin = Math.sin(th) * k;
       for (let i = 0; i < SKIN_VERTICES; i++) {
@@ -203,6 +232,13 @@ export class FitDocument {
         p[i * 2 + 1] = s[i * 2 + 1] + oy;
       }
     }
+  }
+
+  /** Abandons the drag (a second finger came down to pinch): the points are as before it. */
+  cancelDrag() {
+    const g = this.drag;
+    this.drag = null;
+    if (g) this.points = g.start;
   }
 
   /** Ends the drag; a drag that moved is one undo step. @returns {boolean} whether anything changed */

@@ -1,6 +1,7 @@
 /**
  * The fitting page's test API, `window.cyberspace.fit` (docs/testing.md): `state()`, plain data
- * about the photo, the fit, saving and timings, and `clientPoint(i)`, where vertex i is on the page.
+ * about the photo, the fit, saving and timings, `clientPoint(i)`, where vertex i is on the page, and
+ * `imageAt(x, y)`, the image pixel under a page point.
  * @module web/fit/fit-test-api
  */
 
@@ -35,6 +36,8 @@ export function installFitTestApi(ctx) {
       }),
       /** Page (client) coordinates of a vertex, for tests that drag it. */
       clientPoint: (i) => view.toClient(doc.points[i * 2], doc.points[i * 2 + 1]),
+      /** The image pixel under a page (client) point, e.g. the pointer's, for tests of zooming. */
+      imageAt: (clientX, clientY) => view.toImage(clientX, clientY),
     },
   };
 }

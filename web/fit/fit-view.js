@@ -42,6 +42,12 @@ export class FitView {
     return Math.min(this.canvas.width / this.photo.width, this.canvas.height / this.photo.height) * this.zoom;
   }
 
+  /** Client (CSS) pixels per image pixel: what a pointer moves over one image pixel. */
+  clientScale() {
+    const r = this.canvas.getBoundingClientRect();
+    return (this.scale() * r.width) / this.canvas.width;
+  }
+
   /** Image-to-canvas offset (photo centred, then panned). */
   origin() {
     const s = this.scale();
