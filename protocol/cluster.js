@@ -16,6 +16,7 @@
 import {
   MsgType, ProtocolError, ByteWriter, ByteReader, DEFAULT_LIMITS,
   encodePeerJoined, decodePeerJoined, decodeState, decodeExpression, decodeMouth, decodeAudio,
+  decodePresence, decodeChat, decodeReaction,
   checkInWorld, normaliseName,
 } from './wire.js';
 
@@ -34,7 +35,7 @@ export const ClusterKind = Object.freeze({
   JOIN: 1,
   /** A member of the sending relay left: id u32. */
   LEAVE: 2,
-  /** A member's STATE, EXPRESSION, MOUTH or AUDIO: type u8, senderId u32, x f32, z f32, client payload. */
+  /** A member's STATE, EXPRESSION, MOUTH, AUDIO, PRESENCE, CHAT or REACTION: type u8, senderId u32, x f32, z f32, client payload. */
   RELAY: 3,
   /** The sending relay has just subscribed to the room: the others answer with their JOINs. */
   HELLO: 4,
@@ -46,7 +47,7 @@ export const ClusterKind = Object.freeze({
 const KIND_NAMES = Object.freeze(Object.fromEntries(Object.entries(ClusterKind).map(([k, v]) => [v, k])));
 
 /** The client types a relay may forward to the others. */
-export const RELAYED_TYPES = Object.freeze([MsgType.STATE, MsgType.EXPRESSION, MsgType.MOUTH, MsgType.AUDIO]);
+export const RELAYED_TYPES = Object.freeze([MsgType.STATE, MsgType.EXPRESSION, MsgType.MOUTH, MsgType.AUDIO, MsgType.PRESENCE, MsgType.CHAT, MsgType.REACTION]);
 const RELAYED = new Set(RELAYED_TYPES);
 
 /** Profile ids on the wire: '' or up to 64 of [A-Za-z0-9_-]. */
@@ -198,6 +199,12 @@ export function decodeClusterMessage(bytes, limits = DEFAULT_LIMITS) {
         m.decoded = decodeExpression(m.payload); // at most MAX_EXPRESSION_AUS, each once
       } else if (type === MsgType.MOUTH) {
         m.decoded = decodeMouth(m.payload);
+      } else if (type === MsgType.PRESENCE) {
+        m.decoded = decodePresence(m.payload);
+      } else if (type === MsgType.CHAT) {
+        m.decoded = decodeChat(m.payload);
+      } else if (type === MsgType.REACTION) {
+        m.decoded = decodeReaction(m.payload);
       } else {
         m.decoded = decodeAudio(m.payload);
       }

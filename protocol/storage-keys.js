@@ -43,6 +43,11 @@ export const STORAGE_KEYS = Object.freeze({
    */
   VIEW: 'cyberspace.view.v1',
   /**
+   * localStorage. The avatar's look chosen in the lobby (web/app/look-choice.js): JSON
+   * `{balloonColor: '#rrggbb', faceStyle}` (protocol/look.js), sent in JOIN.
+   */
+  LOOK: 'cyberspace.look.v1',
+  /**
    * sessionStorage, a prefix: `PASSCODE_PREFIX + room` holds the passcode typed in the lobby for
    * that room, a plain string (kept for the tab only, never put in the URL). Use {@link passcodeKey}.
    */

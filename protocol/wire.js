@@ -10,13 +10,15 @@
  * @module protocol/wire
  */
 import { VOWELS } from './voice-constants.js';
+import { DEFAULT_LOOK, FACE_STYLES, normaliseLook } from './look.js';
 
 /**
  * Protocol version carried in byte 0 of every frame. 2: JOIN ends with profileProof, WELCOME with
  * mediaToken, MEDIA_READY with the next media token (issue 16 items 7 and 12). 3: WELCOME carries
- * the hearing radius after maxUsersPerRoom (issue 17 §2).
+ * the hearing radius after maxUsersPerRoom (issue 17 §2). 4: user records and JOIN end with the
+ * look and the presence flags; PRESENCE, CHAT and REACTION (issue 18).
  */
-export const PROTOCOL_VERSION = 3;
+export const PROTOCOL_VERSION = 4;
 
 /** Bytes before the first message: the version byte. */
 export const FRAME_HEADER_BYTES = 1;
@@ -58,7 +60,20 @@ export const MsgType = Object.freeze({
   MEDIA_ATTACH: 0x0c,
   /** S2C: the media connection is attached; payload: the session's id (u32), the next media token (str8). */
   MEDIA_READY: 0x0d,
+  /** C2S: the sender's look and presence flags (muted). S2C: sender id + the same. */
+  PRESENCE: 0x0e,
+  /** C2S: a chat message (str16, 1..MAX_CHAT_CHARS characters). S2C: sender id + the same. */
+  CHAT: 0x0f,
+  /** C2S: a quick reaction (u8 index into REACTIONS). S2C: sender id + the same. */
+  REACTION: 0x10,
 });
+
+/** Longest chat message, in characters (after trimming and NFC). */
+export const MAX_CHAT_CHARS = 500;
+/** Quick reactions in wire order (the reaction byte indexes it). */
+export const REACTIONS = Object.freeze(['👍', '👏', '😂', '❤️', '😮', '🎉', '👋', '🤔']);
+/** Presence flag bits. */
+export const PresenceFlag = Object.freeze({ MUTED: 1 });
 
 /** Emotions in wire order; the index is the emotion id on the wire. */
 export const EMOTIONS = Object.freeze(['neutral', 'anger', 'sadness', 'happiness', 'disgust', 'surprise', 'fear']);
@@ -111,6 +126,14 @@ export const DEFAULT_LIMITS = Object.freeze({
   maxExpressionsPerSecond: 5,
   /** EXPRESSION token bucket burst, in messages. */
   expressionBurst: 20,
+  /** Sustained PRESENCE and REACTION messages per second per client (token bucket). */
+  maxPresencePerSecond: 5,
+  /** PRESENCE and REACTION token bucket burst, in messages. */
+  presenceBurst: 20,
+  /** Sustained CHAT messages per second per client (token bucket). */
+  maxChatsPerSecond: 2,
+  /** CHAT token bucket burst, in messages. */
+  chatBurst: 8,
   /** Coordinates must stay within +-worldExtent metres on x and z. */
   worldExtent: 10000,
   /** Interest management: full-rate state and mouth from avatars within this distance, metres. */
@@ -284,6 +307,12 @@ export class ByteWriter {
     if (b.length > 255) throw new RangeError(`string of ${b.length} bytes exceeds 255`);
     return this.u8(b.length).raw(b);
   }
+  /** UTF-8 string with a u16 byte-length prefix (at most 65535 bytes). */
+  str16(s) {
+    const b = textEncoder.encode(s);
+    if (b.length > 0xffff) throw new RangeError(`string of ${b.length} bytes exceeds 65535`);
+    return this.u16(b.length).raw(b);
+  }
   /** @returns {Uint8Array} a view of what was written */
   finish() { return this.bytes.subarray(0, this.length); }
 }
@@ -312,6 +341,11 @@ export class ByteReader {
   raw(n, what = 'bytes') { this.need(n, what); const b = this.bytes.subarray(this.offset, this.offset + n); this.offset += n; return b; }
   str8(what = 'string') {
     const n = this.u8(`${what} length`);
+    const b = this.raw(n, what);
+    try { return textDecoder.decode(b); } catch { throw new ProtocolError('ERR_BAD_PAYLOAD', `${what} is not valid UTF-8`); }
+  }
+  str16(what = 'string') {
+    const n = this.u16(`${what} length`);
     const b = this.raw(n, what);
     try { return textDecoder.decode(b); } catch { throw new ProtocolError('ERR_BAD_PAYLOAD', `${what} is not valid UTF-8`); }
   }
@@ -482,13 +516,37 @@ function readExpression(r) {
  * @property {number} heading radians, 0 = facing -z, growing counter-clockwise seen from above
  * @property {Expression} expression
  * @property {string} profileId saved profile whose face and texture peers fetch over HTTP ('' = none)
+ * @property {import('./look.js').Look} look balloon colour and face style
+ * @property {boolean} muted the user's microphone is muted
  */
+
+/**
+ * Look and presence flags: balloon colour (r, g, b u8), face style (u8, FACE_STYLES index), flags
+ * (u8, PresenceFlag bits; the others must be 0). Five bytes.
+ * @param {ByteWriter} w
+ * @param {{look?: import('./look.js').Look, muted?: boolean}} p
+ */
+function writePresence(w, p) {
+  const look = normaliseLook(p.look) ?? DEFAULT_LOOK;
+  for (const i of [1, 3, 5]) w.u8(parseInt(look.balloonColor.slice(i, i + 2), 16));
+  w.u8(FACE_STYLES.indexOf(look.faceStyle)).u8(p.muted ? PresenceFlag.MUTED : 0);
+}
+function readPresence(r) {
+  const rgb = [r.u8('balloon red'), r.u8('balloon green'), r.u8('balloon blue')];
+  const style = r.u8('face style');
+  const flags = r.u8('presence flags');
+  if (style >= FACE_STYLES.length) throw new ProtocolError('ERR_BAD_VALUE', `face style ${style} is not 0..${FACE_STYLES.length - 1}`);
+  if (flags & ~PresenceFlag.MUTED) throw new ProtocolError('ERR_BAD_VALUE', `presence flags 0x${flags.toString(16)} set unknown bits`);
+  const balloonColor = `#${rgb.map((v) => v.toString(16).padStart(2, '0')).join('')}`;
+  return { look: { balloonColor, faceStyle: FACE_STYLES[style] }, muted: Boolean(flags & PresenceFlag.MUTED) };
+}
 
 function writeUser(w, u) {
   w.u32(u.id).str8(u.name);
   writeState(w, u);
   writeExpression(w, u.expression);
   w.str8(u.profileId ?? '');
+  writePresence(w, u);
 }
 function readUser(r) {
   const id = r.u32('user id');
@@ -496,15 +554,18 @@ function readUser(r) {
   const { position, heading } = readState(r, 'user');
   const expression = readExpression(r);
   const profileId = r.str8('profile id');
-  return { id, name, position, heading, expression, profileId };
+  const { look, muted } = readPresence(r);
+  return { id, name, position, heading, expression, profileId, look, muted };
 }
 
 /**
  * JOIN payload: room (str8), name (str8), initial state (16 B), expression, profileId (str8),
  * passcode (str8, '' = none), resumeToken (str8, '' = a new seat), profileProof (str8: that the
- * sender may wear profileId, protocol/profile-proof.js; '' without a profile).
+ * sender may wear profileId, protocol/profile-proof.js; '' without a profile), look and presence
+ * flags (5 B, see PRESENCE).
  * @param {{room:string, name:string, position:number[], heading:number, expression?:Expression,
- *   profileId?:string, passcode?:string, resumeToken?:string, profileProof?:string}} j
+ *   profileId?:string, passcode?:string, resumeToken?:string, profileProof?:string,
+ *   look?:import('./look.js').Look, muted?:boolean}} j
  */
 export function encodeJoin(j) {
   const w = new ByteWriter(160);
@@ -512,6 +573,7 @@ export function encodeJoin(j) {
   writeState(w, j);
   writeExpression(w, j.expression ?? { emotion: 0, intensity: 0 });
   w.str8(j.profileId ?? '').str8(j.passcode ?? '').str8(j.resumeToken ?? '').str8(j.profileProof ?? '');
+  writePresence(w, j);
   return w.finish();
 }
 /** @param {Uint8Array} p */
@@ -525,8 +587,9 @@ export function decodeJoin(p) {
   const passcode = r.str8('passcode');
   const resumeToken = r.str8('resume token');
   const profileProof = r.str8('profile proof');
+  const { look, muted } = readPresence(r);
   r.end('JOIN');
-  return { room, name, position, heading, expression, profileId, passcode, resumeToken, profileProof };
+  return { room, name, position, heading, expression, profileId, passcode, resumeToken, profileProof, look, muted };
 }
 
 /**
@@ -542,7 +605,7 @@ export function decodeJoin(p) {
 export function encodeWelcome(m) {
   const hearingRadiusM = m.hearingRadiusM ?? HEARING_RADIUS_M;
   if (!(Number.isFinite(hearingRadiusM) && hearingRadiusM > 0)) throw new RangeError(`hearing radius ${hearingRadiusM} m is not a finite number > 0`);
-  const w = new ByteWriter(64 + m.users.length * 48);
+  const w = new ByteWriter(64 + m.users.length * 56);
   w.u32(m.selfId).f64(m.serverTimeMs).u16(m.bundleIntervalMs).u16(m.maxUsersPerRoom).f32(hearingRadiusM).u16(m.users.length);
   for (const u of m.users) writeUser(w, u);
   w.str8(m.resumeToken ?? '').str8(m.mediaToken ?? '');
@@ -591,7 +654,7 @@ export function decodeMediaReady(p) {
 }
 
 /** PEER_JOINED payload: one user record. @param {UserRecord} u */
-export function encodePeerJoined(u) { const w = new ByteWriter(48); writeUser(w, u); return w.finish(); }
+export function encodePeerJoined(u) { const w = new ByteWriter(56); writeUser(w, u); return w.finish(); }
 /** @param {Uint8Array} p */
 export function decodePeerJoined(p) { const r = new ByteReader(p); const u = readUser(r); r.end('PEER_JOINED'); return u; }
 
@@ -614,7 +677,72 @@ export function encodeExpression(e) { const w = new ByteWriter(8); writeExpressi
 export function decodeExpression(p) { const r = new ByteReader(p); const e = readExpression(r); r.end('EXPRESSION'); return e; }
 
 /**
- * Relayed payloads (S2C STATE, EXPRESSION, MOUTH, AUDIO) are the sender's payload prefixed by the
+ * PRESENCE payload: look and presence flags (5 B; layout in docs/protocol.md).
+ * @param {{look: import('./look.js').Look, muted: boolean}} p
+ */
+export function encodePresence(p) { const w = new ByteWriter(5); writePresence(w, p); return w.finish(); }
+/**
+ * @param {Uint8Array} p
+ * @returns {{look: import('./look.js').Look, muted: boolean}}
+ * @throws {ProtocolError} ERR_BAD_PAYLOAD (layout), ERR_BAD_VALUE (unknown style or flag bits)
+ */
+export function decodePresence(p) { const r = new ByteReader(p); const v = readPresence(r); r.end('PRESENCE'); return v; }
+
+/**
+ * A chat message's text as sent: trimmed, NFC, 1..maxChars characters, no control characters
+ * other than line breaks (at most 8 lines).
+ * @param {unknown} text
+ * @param {number} [maxChars=MAX_CHAT_CHARS]
+ * @returns {{text: string}|{error: string}} the text, or why it cannot be sent (plain words)
+ */
+export function checkChatText(text, maxChars = MAX_CHAT_CHARS) {
+  const t = String(text ?? '').trim().normalize('NFC');
+  const n = [...t].length;
+  if (n === 0) return { error: 'The message is empty.' };
+  if (n > maxChars) return { error: `The message is ${n} characters long; the limit is ${maxChars}.` };
+  // eslint-disable-next-line no-control-regex
+  if (/[\u0000-\u0009\u000b-\u001f\u007f-\u009f]/.test(t)) return { error: 'The message has control characters.' };
+  if (t.split('\n').length > 8) return { error: 'The message has more than 8 lines.' };
+  return { text: t };
+}
+/** CHAT payload: the text (str16). @param {string} text checked by {@link checkChatText} */
+export function encodeChat(text) {
+  const c = checkChatText(text);
+  if ('error' in c) throw new RangeError(c.error);
+  return new ByteWriter(8 + c.text.length * 3).str16(c.text).finish();
+}
+/**
+ * @param {Uint8Array} p
+ * @returns {string}
+ * @throws {ProtocolError} ERR_BAD_PAYLOAD (layout, or text that {@link checkChatText} refuses
+ *   or that is not in its checked form)
+ */
+export function decodeChat(p) {
+  const r = new ByteReader(p);
+  const raw = r.str16('chat text');
+  r.end('CHAT');
+  const c = checkChatText(raw);
+  if ('error' in c) throw new ProtocolError('ERR_BAD_PAYLOAD', `chat: ${c.error}`);
+  if (c.text !== raw) throw new ProtocolError('ERR_BAD_PAYLOAD', 'chat text is not trimmed and NFC-normalised');
+  return c.text;
+}
+/** REACTION payload: index into REACTIONS (u8). @param {string} emoji one of REACTIONS */
+export function encodeReaction(emoji) {
+  const i = REACTIONS.indexOf(emoji);
+  if (i < 0) throw new RangeError(`reaction ${emoji} is not one of ${REACTIONS.join(' ')}`);
+  return new ByteWriter(1).u8(i).finish();
+}
+/** @param {Uint8Array} p @returns {string} the emoji */
+export function decodeReaction(p) {
+  const r = new ByteReader(p);
+  const i = r.u8('reaction');
+  r.end('REACTION');
+  if (i >= REACTIONS.length) throw new ProtocolError('ERR_BAD_VALUE', `reaction ${i} is not 0..${REACTIONS.length - 1}`);
+  return REACTIONS[i];
+}
+
+/**
+ * Relayed payloads (S2C STATE, EXPRESSION, MOUTH, AUDIO, PRESENCE, CHAT, REACTION) are the sender's payload prefixed by the
  * sender's id, which the server writes: a client can never speak for another id.
  * @param {number} senderId
  * @param {Uint8Array} payload

@@ -1,10 +1,12 @@
 import {
   MsgType, ErrorCode, ProtocolError, EMOTIONS,
   decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing, decodeMouth, decodeAudio, decodeMediaAttach,
+  decodePresence, decodeChat, decodeReaction, encodePresence,
   encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong, encodeState, encodeExpression, encodeMediaReady,
   normaliseName, isValidRoomName, checkInWorld,
 } from '../protocol/wire.js';
 import { randomBytes } from 'node:crypto';
+import { DEFAULT_LOOK } from '../protocol/look.js';
 import { TokenBucket } from './rate-limiter.js';
 import { hashPasscode } from './room.js';
 import { addressKey } from './admission.js';
@@ -13,7 +15,7 @@ import { addressKey } from './admission.js';
 export const MAX_EMOTION_ID = 255;
 
 const KNOWN_TYPES = new Set(Object.values(MsgType));
-const CLIENT_TYPES = new Set([MsgType.JOIN, MsgType.STATE, MsgType.EXPRESSION, MsgType.MOUTH, MsgType.AUDIO, MsgType.PING, MsgType.MEDIA_ATTACH]);
+const CLIENT_TYPES = new Set([MsgType.JOIN, MsgType.STATE, MsgType.EXPRESSION, MsgType.MOUTH, MsgType.AUDIO, MsgType.PING, MsgType.MEDIA_ATTACH, MsgType.PRESENCE, MsgType.CHAT, MsgType.REACTION]);
 /** What a media connection (after MEDIA_ATTACH) may send. */
 const MEDIA_TYPES = new Set([MsgType.MOUTH, MsgType.AUDIO, MsgType.PING]);
 
@@ -56,6 +58,8 @@ export class ClientSession {
     this.position = [0, 0, 0];
     this.heading = 0;
     this.expression = { emotion: 0, intensity: 0, aus: {} };
+    this.look = DEFAULT_LOOK;
+    this.muted = false;
     /** Interest management bookkeeping (see Room.relay). */
     this.lastFarStateMs = -Infinity;
     this.lastCrowdStateMs = -Infinity;
@@ -67,6 +71,9 @@ export class ClientSession {
     this.bucket = new TokenBucket(limits.maxMessagesPerSecond, limits.messageBurst, now);
     /** Expressions are relayed to the whole room: their own, lower rate. */
     this.expressionBucket = new TokenBucket(limits.maxExpressionsPerSecond, limits.expressionBurst, now);
+    /** Presence changes and reactions go to the whole room as well. */
+    this.presenceBucket = new TokenBucket(limits.maxPresencePerSecond, limits.presenceBurst, now);
+    this.chatBucket = new TokenBucket(limits.maxChatsPerSecond, limits.chatBurst, now);
     this.closed = false;
     /** A JOIN is waiting for the cluster's answer (rooms.bridge.roomSettings); `waiting` holds what came after it. */
     this.joining = false;
@@ -85,7 +92,7 @@ export class ClientSession {
 
   /** The user record others see. */
   record() {
-    return { id: this.id, name: this.name, position: this.position, heading: this.heading, expression: this.expression, profileId: this.profileId };
+    return { id: this.id, name: this.name, position: this.position, heading: this.heading, expression: this.expression, profileId: this.profileId, look: this.look, muted: this.muted };
   }
 
   /** @param {Uint8Array} msg */
@@ -209,6 +216,30 @@ export class ClientSession {
         this.room.relay(MsgType.EXPRESSION, this, payload, this.now());
         return;
       }
+      case MsgType.PRESENCE: {
+        if (!this.presenceBucket.take()) {
+          throw new ProtocolError('ERR_RATE_LIMITED', `PRESENCE and REACTION limit ${this.limits.maxPresencePerSecond}/s, burst ${this.limits.presenceBurst}`);
+        }
+        const p = decodePresence(payload);
+        this.look = p.look;
+        this.muted = p.muted;
+        this.room.relay(MsgType.PRESENCE, this, payload, this.now());
+        return;
+      }
+      case MsgType.REACTION:
+        if (!this.presenceBucket.take()) {
+          throw new ProtocolError('ERR_RATE_LIMITED', `PRESENCE and REACTION limit ${this.limits.maxPresencePerSecond}/s, burst ${this.limits.presenceBurst}`);
+        }
+        decodeReaction(payload);
+        this.room.relay(MsgType.REACTION, this, payload, this.now());
+        return;
+      case MsgType.CHAT:
+        if (!this.chatBucket.take()) {
+          throw new ProtocolError('ERR_RATE_LIMITED', `CHAT limit ${this.limits.maxChatsPerSecond}/s, burst ${this.limits.chatBurst}`);
+        }
+        decodeChat(payload);
+        this.room.relay(MsgType.CHAT, this, payload, this.now());
+        return;
       case MsgType.MOUTH:
         decodeMouth(payload);
         this.room.relay(MsgType.MOUTH, this, payload, this.now());
@@ -331,13 +362,15 @@ export class ClientSession {
     this.position = j.position;
     this.heading = j.heading;
     this.expression = j.expression;
+    this.look = j.look;
+    this.muted = j.muted;
     this.room = room;
     if (held) {
       // Same seat: the id the others know, their view updated to where the user is now.
       this.id = held.id;
       this.resumeToken = held.resumeToken;
       this.passcodeHash = held.passcodeHash;
-      room.takeOver(this, encodeState(j), encodeExpression(j.expression));
+      room.takeOver(this, encodeState(j), encodeExpression(j.expression), encodePresence(j));
     } else {
       this.resumeToken = randomBytes(12).toString('base64url');
       room.add(this);

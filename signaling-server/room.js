@@ -2,6 +2,9 @@ import { timingSafeEqual, createHash } from 'node:crypto';
 import { MsgType, DEFAULT_LIMITS, encodeMessage, encodePeerJoined, encodePeerLeft, encodeRelayed } from '../protocol/wire.js';
 import { InterestGrid } from './interest-grid.js';
 
+/** Relayed types that go to everyone in the room, through the control queue (they must arrive). */
+export const ROOM_WIDE_TYPES = new Set([MsgType.EXPRESSION, MsgType.PRESENCE, MsgType.CHAT, MsgType.REACTION]);
+
 /**
  * SHA-256 of a room passcode, as rooms keep and compare it (null for '': no passcode).
  * @param {string} [passcode]
@@ -70,24 +73,27 @@ export class Room {
 
   /**
    * Hands a held seat to the session that resumed it: same id, no leave/join for the others,
-   * who get the resumed state and expression instead.
+   * who get the resumed state, expression and presence instead.
    * @param {import('./client-session.js').ClientSession} session
-   * @param {Uint8Array} statePayload @param {Uint8Array} expressionPayload
+   * @param {Uint8Array} statePayload @param {Uint8Array} expressionPayload @param {Uint8Array} presencePayload
    */
-  takeOver(session, statePayload, expressionPayload) {
+  takeOver(session, statePayload, expressionPayload, presencePayload) {
     const old = this.members.get(session.id);
     if (old) this.grid.remove(old);
     this.members.set(session.id, session);
     this.grid.place(session);
     const state = encodeRelayed(MsgType.STATE, session.id, statePayload);
     const expression = encodeRelayed(MsgType.EXPRESSION, session.id, expressionPayload);
+    const presence = encodeRelayed(MsgType.PRESENCE, session.id, presencePayload);
     for (const other of this.members.values()) {
       if (other === session) continue;
       other.enqueueControl(state);
       other.enqueueControl(expression);
+      other.enqueueControl(presence);
     }
     this.bridge?.localRelay(this, MsgType.STATE, session, statePayload);
     this.bridge?.localRelay(this, MsgType.EXPRESSION, session, expressionPayload);
+    this.bridge?.localRelay(this, MsgType.PRESENCE, session, presencePayload);
   }
 
   /** Everyone in the room, on this relay and on the others. */
@@ -146,7 +152,7 @@ export class Room {
    * Relays a client's payload to the other members, prefixed by the sender's id, with interest
    * management by distance: STATE and MOUTH at full rate within nearRadiusM, reduced within
    * viewRangeM, positions only at a low rate beyond (the far crowd); AUDIO only within
-   * hearingRadiusM; EXPRESSION to everyone. The message is encoded once and shared by every
+   * hearingRadiusM; EXPRESSION, PRESENCE, CHAT and REACTION to everyone (ROOM_WIDE_TYPES). The message is encoded once and shared by every
    * recipient's queue.
    * @param {number} type MsgType
    * @param {import('./client-session.js').ClientSession} sender
@@ -158,7 +164,7 @@ export class Room {
     if (this.bridge && !(sender instanceof RemoteMember)) this.bridge.localRelay(this, type, sender, payload);
     const msg = encodeRelayed(type, sender.id, payload);
     const lim = sender.limits;
-    if (type === MsgType.EXPRESSION) {
+    if (ROOM_WIDE_TYPES.has(type)) {
       for (const other of this.members.values()) if (other !== sender) other.enqueueControl(msg);
       return this.members.size;
     }
@@ -220,6 +226,8 @@ export class RemoteMember {
     this.heading = record.heading;
     this.expression = record.expression;
     this.profileId = record.profileId;
+    this.look = record.look;
+    this.muted = record.muted;
     this.relayId = relayId;
     this.limits = limits;
     this.stats = stats;
@@ -229,7 +237,7 @@ export class RemoteMember {
   }
 
   record() {
-    return { id: this.id, name: this.name, position: this.position, heading: this.heading, expression: this.expression, profileId: this.profileId };
+    return { id: this.id, name: this.name, position: this.position, heading: this.heading, expression: this.expression, profileId: this.profileId, look: this.look, muted: this.muted };
   }
 }
 

@@ -12,6 +12,8 @@ const MIME = {
   '.js': 'text/javascript; charset=utf-8',
   '.mjs': 'text/javascript; charset=utf-8',
   '.css': 'text/css; charset=utf-8',
+  '.woff2': 'font/woff2',
+  '.woff': 'font/woff',
   '.json': 'application/json; charset=utf-8',
   '.wasm': 'application/wasm',
   '.png': 'image/png',
@@ -37,6 +39,9 @@ export const MOUNTS = [
   { prefix: '/static/', dir: path.join(ROOT, 'static') },
   { prefix: '/protocol/', dir: path.join(ROOT, 'protocol') },
   { prefix: '/vendor/three/build/', dir: path.join(ROOT, 'node_modules/three/build') },
+  // fonts for names and chat in any script where the system has none (SIL OFL 1.1, docs/sources.md)
+  { prefix: '/vendor/fonts/noto-sans-jp/', dir: path.join(ROOT, 'node_modules/@fontsource/noto-sans-jp') },
+  { prefix: '/vendor/fonts/noto-emoji/', dir: path.join(ROOT, 'node_modules/@fontsource/noto-emoji') },
   { prefix: '/vendor/three/examples/jsm/', dir: path.join(ROOT, 'node_modules/three/examples/jsm') },
   { prefix: '/', dir: path.join(ROOT, 'web') },
 ];

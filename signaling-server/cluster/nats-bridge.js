@@ -210,6 +210,11 @@ export async function createNatsBridge({ servers, relayId, rooms, limits, stats,
           sender.heading = m.decoded.heading;
         } else if (m.type === MsgType.EXPRESSION) {
           sender.expression = m.decoded;
+        } else if (m.type === MsgType.PRESENCE) {
+          sender.look = m.decoded.look;
+          sender.muted = m.decoded.muted;
+        } else if (m.type === MsgType.CHAT || m.type === MsgType.REACTION) {
+          // Nothing to keep: relayed as they come.
         } else {
           sender.position = [m.x, sender.position[1], m.z];
         }

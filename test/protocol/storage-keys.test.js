@@ -12,6 +12,7 @@ test('the storage keys keep the values users\' saved data is under', () => {
     EMOTIONS: 'cyberspace.emotions.v1',
     VOICE_PROFILE: 'voice.profile.v1',
     VIEW: 'cyberspace.view.v1',
+    LOOK: 'cyberspace.look.v1',
     PASSCODE_PREFIX: 'cyberspace.passcode.',
   });
   assert.ok(Object.isFrozen(STORAGE_KEYS));

@@ -5,7 +5,10 @@ import {
   encodeFrame, decodeFrame, encodeMessage, encodeJoin, decodeJoin, encodeWelcome, decodeWelcome,
   encodeState, decodeState, encodeExpression, decodeExpression, encodeRelayed, decodeRelayed,
   encodeError, decodeError, encodePeerLeft, decodePeerLeft, normaliseName, isValidRoomName,
+  encodePresence, decodePresence, encodeChat, decodeChat, encodeReaction, decodeReaction, checkChatText,
+  encodePeerJoined, decodePeerJoined, PresenceFlag, REACTIONS, MAX_CHAT_CHARS, ByteWriter,
 } from '../../protocol/wire.js';
+import { DEFAULT_LOOK, FACE_STYLES, normaliseLook, starterLook } from '../../protocol/look.js';
 
 const user = (id, name) => ({ id, name, position: [1.5, 0, -2.25], heading: 0.5, expression: { emotion: 3, intensity: 1, aus: {} } });
 
@@ -13,7 +16,8 @@ test('JOIN round-trips, byte layout as documented', () => {
   const p = encodeJoin({ room: 'r1', name: 'Aiko', position: [1, 2, 3], heading: -1, expression: { emotion: 1, intensity: 0.5 }, profileId: 'p7' });
   // str8 "r1" (3) + str8 "Aiko" (5) + 16 state + emotion, intensity, AU count, balloon count (4)
   // + profileId "p7" (3) + passcode "" (1) + resumeToken "" (1) + profileProof "" (1)
-  assert.equal(p.length, 3 + 5 + 16 + 4 + 3 + 1 + 1 + 1);
+  // + look and presence flags (5)
+  assert.equal(p.length, 3 + 5 + 16 + 4 + 3 + 1 + 1 + 1 + 5);
   assert.deepEqual([...p.subarray(0, 3)], [2, 0x72, 0x31]);
   const j = decodeJoin(p);
   assert.equal(j.room, 'r1');
@@ -26,6 +30,12 @@ test('JOIN round-trips, byte layout as documented', () => {
   assert.equal(j.passcode, '');
   assert.equal(j.resumeToken, '');
   assert.equal(j.profileProof, '');
+  assert.deepEqual(j.look, DEFAULT_LOOK, 'a JOIN encoded without a look carries the default');
+  assert.equal(j.muted, false);
+  const look = { balloonColor: '#12ab9f', faceStyle: 'cartoon-blue' };
+  const withLook = encodeJoin({ room: 'r1', name: 'Aiko', position: [1, 2, 3], heading: -1, look, muted: true });
+  assert.deepEqual([...withLook.subarray(withLook.length - 5)], [0x12, 0xab, 0x9f, FACE_STYLES.indexOf('cartoon-blue'), PresenceFlag.MUTED]);
+  assert.deepEqual({ look: decodeJoin(withLook).look, muted: decodeJoin(withLook).muted }, { look, muted: true });
   assert.equal(decodeJoin(encodeJoin({ room: 'r', name: 'A', position: [0, 0, 0], heading: 0, profileProof: 'x'.repeat(43) })).profileProof, 'x'.repeat(43));
 });
 
@@ -173,4 +183,51 @@ test('docs/protocol.md lists every error code with its id and close status', asy
   for (const [name, e] of Object.entries(ErrorCode)) {
     assert.match(doc, new RegExp(`^\\| ${name} \\| ${e.id} \\| ${e.status} \\|`, 'm'), `${name} row in the error table`);
   }
+});
+
+test('user records carry the look and the mute state; PRESENCE is 5 bytes, range-checked', () => {
+  const look = { balloonColor: '#e8716d', faceStyle: 'cartoon-clown' };
+  const u = decodePeerJoined(encodePeerJoined({ ...user(4, 'Aiko'), look, muted: true }));
+  assert.deepEqual(u.look, look);
+  assert.equal(u.muted, true);
+  const w = decodeWelcome(encodeWelcome({ selfId: 9, serverTimeMs: 0, bundleIntervalMs: 20, maxUsersPerRoom: 256, users: [{ ...user(9, 'Ben'), look, muted: false }] }));
+  assert.deepEqual([w.users[0].look, w.users[0].muted], [look, false]);
+  const p = encodePresence({ look: { balloonColor: '#5AA9E6', faceStyle: 'neutral' }, muted: false });
+  assert.deepEqual([...p], [0x5a, 0xa9, 0xe6, 0, 0]);
+  assert.deepEqual(decodePresence(p), { look: { balloonColor: '#5aa9e6', faceStyle: 'neutral' }, muted: false });
+  const code = (bytes) => { try { decodePresence(Uint8Array.from(bytes)); return 'ok'; } catch (e) { return e.code; } };
+  assert.equal(code([1, 2, 3, FACE_STYLES.length, 0]), 'ERR_BAD_VALUE', 'an unknown face style');
+  assert.equal(code([1, 2, 3, 0, 2]), 'ERR_BAD_VALUE', 'an unknown flag bit');
+  assert.equal(code([1, 2, 3, 0]), 'ERR_BAD_PAYLOAD', 'truncated');
+  assert.equal(code([1, 2, 3, 0, 0, 0]), 'ERR_BAD_PAYLOAD', 'trailing bytes');
+});
+
+test('looks: only #rrggbb and known styles; a starter look is never the clown', () => {
+  assert.deepEqual(normaliseLook({ balloonColor: '#ABCDEF', faceStyle: 'cartoon' }), { balloonColor: '#abcdef', faceStyle: 'cartoon' });
+  for (const bad of [null, 'x', {}, { balloonColor: 'red', faceStyle: 'cartoon' }, { balloonColor: '#abc', faceStyle: 'cartoon' }, { balloonColor: '#abcdef', faceStyle: 'robot' }]) {
+    assert.equal(normaliseLook(bad), null, JSON.stringify(bad));
+  }
+  const styles = new Set();
+  for (let i = 0; i < 100; i++) styles.add(starterLook(() => i / 100).faceStyle);
+  assert.ok(!styles.has('cartoon-clown'));
+  assert.ok(styles.size >= 2, 'a starter look varies');
+});
+
+test('CHAT: trimmed NFC text of 1..MAX_CHAT_CHARS characters, no control characters; REACTION: an index', () => {
+  assert.equal(decodeChat(encodeChat('  こんにちは、みなさん  ')), 'こんにちは、みなさん');
+  assert.equal(decodeChat(encodeChat('e\u0301')), '\u00e9', 'NFC');
+  assert.equal(decodeChat(encodeChat('x'.repeat(MAX_CHAT_CHARS))).length, MAX_CHAT_CHARS);
+  assert.match(checkChatText('x'.repeat(MAX_CHAT_CHARS + 1)).error, new RegExp(`${MAX_CHAT_CHARS + 1} characters long; the limit is ${MAX_CHAT_CHARS}`));
+  assert.throws(() => encodeChat('   '), /empty/);
+  const raw = (s) => new ByteWriter(8).str16(s).finish();
+  const code = (p) => { try { decodeChat(p); return 'ok'; } catch (e) { return e.code; } };
+  assert.equal(code(raw('a\u0007b')), 'ERR_BAD_PAYLOAD', 'a control character');
+  assert.equal(code(raw(' padded')), 'ERR_BAD_PAYLOAD', 'not in its checked form');
+  assert.equal(code(raw('y'.repeat(MAX_CHAT_CHARS + 1))), 'ERR_BAD_PAYLOAD', 'too long');
+  assert.equal(code(raw('')), 'ERR_BAD_PAYLOAD', 'empty');
+  assert.equal(code(Uint8Array.from([5, 0, 0x61])), 'ERR_BAD_PAYLOAD', 'truncated');
+  assert.equal(code(Uint8Array.from([1, 0, 0xff])), 'ERR_BAD_PAYLOAD', 'not UTF-8');
+  for (const e of REACTIONS) assert.equal(decodeReaction(encodeReaction(e)), e);
+  assert.throws(() => decodeReaction(Uint8Array.from([REACTIONS.length])), (e) => e.code === 'ERR_BAD_VALUE');
+  assert.throws(() => encodeReaction('🍕'), RangeError);
 });

@@ -111,6 +111,12 @@ const violations = [
   ['oversized audio', (c) => c.send({ type: MsgType.AUDIO, payload: new Uint8Array(4 + 1276) }), 'ERR_BAD_PAYLOAD'],
   ['oversized frame', (c) => c.sendRaw(new Uint8Array(4096)), 'ERR_FRAME_TOO_LARGE'],
   ['one AU twice in an expression', (c) => c.send({ type: MsgType.EXPRESSION, payload: Uint8Array.from([7, 255, 2, 12, 255, 12, 0, 0]) }), 'ERR_BAD_PAYLOAD'],
+  ['presence with an unknown face style', (c) => c.send({ type: MsgType.PRESENCE, payload: Uint8Array.from([1, 2, 3, 99, 0]) }), 'ERR_BAD_VALUE'],
+  ['presence with unknown flag bits', (c) => c.send({ type: MsgType.PRESENCE, payload: Uint8Array.from([1, 2, 3, 0, 0x80]) }), 'ERR_BAD_VALUE'],
+  ['chat with a control character', (c) => c.send({ type: MsgType.CHAT, payload: Uint8Array.from([3, 0, 0x61, 0x1b, 0x62]) }), 'ERR_BAD_PAYLOAD'],
+  ['chat over the length limit', (c) => c.send({ type: MsgType.CHAT, payload: Uint8Array.from([0xf5, 0x01, ...new Array(501).fill(0x61)]) }), 'ERR_BAD_PAYLOAD'],
+  ['empty chat', (c) => c.send({ type: MsgType.CHAT, payload: Uint8Array.from([0, 0]) }), 'ERR_BAD_PAYLOAD'],
+  ['reaction out of range', (c) => c.send({ type: MsgType.REACTION, payload: Uint8Array.from([200]) }), 'ERR_BAD_VALUE'],
 ];
 
 for (const [what, send, code] of violations) {

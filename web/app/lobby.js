@@ -1,9 +1,15 @@
 import { normaliseName, isValidRoomName, DEFAULT_LIMITS } from '../../protocol/wire.js';
 import { mountProfilePicker } from '../fit/lobby-picker.js';
 import { STORAGE_KEYS, passcodeKey } from '../../protocol/storage-keys.js';
+import { mountLookPicker } from './lobby-look.js';
 
 // Returning users pick their saved profile (face, customisations); the room sends its id in JOIN.
 mountProfilePicker(document.getElementById('profile-picker')).catch((err) => console.warn(`profiles: ${err.message}`));
+
+// The avatar's balloon colour and face style, with a live preview; kept as soon as it changes.
+const storage = (() => { try { return window.localStorage; } catch { return null; } })();
+const lookPicker = mountLookPicker(document.getElementById('look-picker'), storage);
+window.cyberspace = { ...(window.cyberspace ?? {}), lobby: { look: () => lookPicker.look(), previewReady: () => lookPicker.preview.then((p) => Boolean(p)) } };
 
 const form = document.getElementById('join-form');
 const nameInput = document.getElementById('name');

@@ -19,6 +19,8 @@ import { bindRoomInput } from './room-input.js';
 import { startFrameLoop } from './room-frame-loop.js';
 import { installTestApi } from './room-test-api.js';
 import { loadViewChoices, saveViewChoices } from './view-choices.js';
+import { loadLook } from './look-choice.js';
+import { createChatPanel } from '../ui/chat-panel.js';
 
 /**
  * What the room page's modules share; each reads and sets only the fields named for it.
@@ -39,6 +41,8 @@ import { loadViewChoices, saveViewChoices } from './view-choices.js';
  *   model is loaded (set by loadFaces)
  * @property {import('../voice-chat/voice-session.js').VoiceSession|null} voice once the mouth
  *   model is loaded (set by startVoice)
+ * @property {ReturnType<typeof createChatPanel>} chat the chat panel
+ * @property {(emoji: string) => boolean} react sends a quick reaction (chat panel, test API)
  */
 
 /**
@@ -62,15 +66,18 @@ export async function startRoomApp() {
   const world = new WorldState();
   world.self.name = name;
   placeSelf(world.self, params);
+  // Web Storage may be unavailable (a sandboxed frame): then nothing is kept.
+  const storage = (() => { try { return window.localStorage; } catch { return null; } })();
+  // The look chosen in the lobby (a starter look on a first visit), the same after every reload.
+  world.self.look = loadLook(storage);
 
   /** @type {RoomContext} */
   const ctx = {
     room, name, canvas, renderer, world, hud: null, mode: 'walk', setMode, refreshPeople,
-    conn: null, loadProfile: null, emotionSet: null, voice: null,
+    conn: null, loadProfile: null, emotionSet: null, voice: null, chat: null, react: null,
   };
   const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
   // Walk or Fly Mode and the self-view are kept across reloads (web/app/view-choices.js).
-  const storage = (() => { try { return window.localStorage; } catch { return null; } })();
   const view = loadViewChoices(storage);
   const onSelfView = (on) => {
     renderer.setSelfView(on);
@@ -78,6 +85,22 @@ export async function startRoomApp() {
     saveViewChoices(storage, view);
   };
   ctx.hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode, onSelfView });
+  ctx.chat = createChatPanel({
+    root: document.getElementById('hud'),
+    onSend: (text) => {
+      if (!ctx.conn?.sendChat(text)) throw new Error('Not connected to the room just now: the message was not sent. Try again in a moment.');
+      world.addChat(world.self.id, text, performance.now());
+      ctx.chat.add({ name, text, self: true });
+    },
+    onReact: (emoji) => react(emoji),
+  });
+  /** Sends a quick reaction and shows it above this user's balloon; false when not connected. */
+  function react(emoji) {
+    if (!ctx.conn?.sendReaction(emoji)) return false;
+    world.addReaction(world.self.id, emoji, performance.now());
+    return true;
+  }
+  ctx.react = react;
   function setMode(m) {
     ctx.mode = m === 'fly' ? 'fly' : 'walk';
     renderer.setMode(ctx.mode);
@@ -87,8 +110,8 @@ export async function startRoomApp() {
   }
   function refreshPeople() {
     ctx.hud.setPeople([
-      { name, self: true, emotion: world.self.expression.emotion },
-      ...[...world.peers.values()].map((p) => ({ name: p.name, self: false, emotion: p.expression.emotion })),
+      { name, self: true, emotion: world.self.expression.emotion, muted: world.self.muted },
+      ...[...world.peers.values()].map((p) => ({ name: p.name, self: false, emotion: p.expression.emotion, muted: p.muted })),
     ]);
   }
 

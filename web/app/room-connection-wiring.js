@@ -30,15 +30,18 @@ export async function openRoomConnection(ctx) {
       position: world.self.position,
       heading: world.self.heading,
       expression: { emotion: world.self.expression.emotion, intensity: world.self.expression.intensity },
+      look: world.self.look,
+      muted: world.self.muted,
     }),
   });
   return ctx.conn;
 }
 
 /**
- * Listens to `ctx.conn` (welcome, peers joining and leaving, their states and expressions, the
- * connection status), connects, and closes the connection when the page goes.
- * @param {import('./room-app.js').RoomContext} ctx reads conn, name, world, renderer, hud,
+ * Listens to `ctx.conn` (welcome, peers joining and leaving, their states, expressions, looks
+ * and mute states, chat and reactions, the connection status), connects, and closes the
+ * connection when the page goes.
+ * @param {import('./room-app.js').RoomContext} ctx reads conn, name, world, renderer, hud, chat,
  *   refreshPeople, and (when the events come) loadProfile and voice
  */
 export function wireRoomConnection(ctx) {
@@ -48,19 +51,19 @@ export function wireRoomConnection(ctx) {
     const { removed } = world.applySnapshot(w.selfId, w.users, now);
     for (const id of removed) renderer.removeAvatar(id);
     for (const id of [...renderer.avatars.keys()]) if (id !== w.selfId) renderer.removeAvatar(id);
-    renderer.addAvatar(w.selfId, name, true);
+    renderer.addAvatar(w.selfId, name, true, world.self.look);
     ctx.voice?.retainSpeakers(new Set(world.peers.keys()));
     ctx.loadProfile(w.selfId, conn.profileId);
     for (const p of world.peers.values()) {
-      renderer.addAvatar(p.id, p.name, false);
+      renderer.addAvatar(p.id, p.name, false, p.look);
       ctx.loadProfile(p.id, w.users.find((u) => u.id === p.id)?.profileId);
     }
     ctx.refreshPeople();
   });
   conn.on('peerJoined', (u) => {
     if (u.id === world.self.id) return;
-    world.addPeer(u, performance.now());
-    renderer.addAvatar(u.id, u.name, false);
+    const peer = world.addPeer(u, performance.now());
+    renderer.addAvatar(u.id, u.name, false, peer.look);
     ctx.loadProfile(u.id, u.profileId);
     ctx.refreshPeople();
   });
@@ -74,6 +77,16 @@ export function wireRoomConnection(ctx) {
     world.applyExpression(e, performance.now());
     ctx.refreshPeople();
   });
+  conn.on('presence', (p) => {
+    if (!world.applyPresence(p)) return;
+    renderer.setLook(p.id, world.peers.get(p.id).look);
+    ctx.refreshPeople();
+  });
+  conn.on('chat', (c) => {
+    const m = world.addChat(c.id, c.text, performance.now());
+    if (m) ctx.chat.add({ name: m.name, text: m.text, self: false });
+  });
+  conn.on('reaction', (r) => world.addReaction(r.id, r.emoji, performance.now()));
   conn.on('status', (s) => hud.setStatus(s));
   conn.on('error', (e) => console.warn(`server: ${e.message}`));
   conn.connect();

@@ -7,6 +7,7 @@
  */
 import { step } from '../world/movement.js';
 import { AVATAR_RADIUS_M } from '../world/scenery.js';
+import { shownBubble, shownReaction } from '../world/world-state.js';
 
 /** State is sent at this rate while moving (the issue asks 10-20 Hz). */
 const STATE_SEND_HZ = 15;
@@ -71,7 +72,11 @@ export function startFrameLoop(ctx, controls) {
     }
     const nowS = nowMs / 1000;
     const selfMouth = voice?.localFrame && voice.transmitting ? { mouth: voice.localFrame.mouth, speaking: voice.localSpeaking } : null;
-    const list = [{ id: world.self.id, state: world.self, pose: world.self.animator.pose(nowS), emotion: world.self.expression.emotion, aus: world.self.expression.aus, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking }];
+    const self = world.self;
+    const list = [{
+      id: self.id, state: self, pose: self.animator.pose(nowS), emotion: self.expression.emotion, aus: self.expression.aus, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking,
+      muted: self.muted, reaction: shownReaction(self, nowMs), bubble: shownBubble(self, nowMs),
+    }];
     const shown = new Map();
     const heard = voice ? displayedHeardTime() : 0;
     lastDrawn = { frameMs: nowMs, heardS: heard };
@@ -79,7 +84,10 @@ export function startFrameLoop(ctx, controls) {
       const state = p.buffer.sample(nowMs);
       shown.set(p.id, state);
       const v = voice?.peerVoice(p.id, heard);
-      list.push({ id: p.id, state, pose: p.animator.pose(nowS), emotion: p.expression.emotion, aus: p.expression.aus, mouth: v?.mouth, speaking: v?.speaking });
+      list.push({
+        id: p.id, state, pose: p.animator.pose(nowS), emotion: p.expression.emotion, aus: p.expression.aus, mouth: v?.mouth, speaking: v?.speaking,
+        muted: p.muted, reaction: shownReaction(p, nowMs), bubble: shownBubble(p, nowMs),
+      });
     }
     voice?.update(world.self, shown);
     renderer.render(list);

@@ -42,11 +42,25 @@ export function installTestApi(ctx, loop) {
         p.face = renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
         if (shown) p.mouthShown = Array.from(shown.mouth);
         p.labelOpacity = renderer.labelOpacity(p.id);
+        p.shown = renderer.shownPresence(p.id);
       }
+      r.self.shown = renderer.shownPresence(world.self.id);
       r.self.selfView = renderer.selfViewRect();
       return { ...r, room, connected: conn.connected, mode: ctx.mode, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
     },
     setMode: ctx.setMode,
+    /**
+     * Sends a chat message as the chat panel does.
+     * @param {string} text
+     * @returns {{ok: true}|{ok: false, error: string}} a refused message is not sent; the page shows why
+     */
+    chat: (text) => ctx.chat.send(text),
+    /**
+     * Sends a quick reaction (one of protocol/wire.js REACTIONS).
+     * @param {string} emoji
+     * @returns {boolean} whether it was sent
+     */
+    react: (emoji) => ctx.react(emoji),
     /** Internals for benchmarks only (bench/voice-chat/): the voice session, or null. */
     debug: { renderer: () => renderer, voice: () => ctx.voice, lastDrawn: () => loop.lastDrawn(), avatarsInView: () => renderer.avatarsInView(), frameStats: () => renderer.frameStats() },
   };

@@ -24,7 +24,15 @@ export function startVoice(ctx) {
       mouthModel,
       onEnrolled: (result) => { voice.voiceLabel = result.label; },
     });
-    voice.addEventListener('change', () => hud.setVoice(voiceUi()));
+    voice.addEventListener('change', () => {
+      hud.setVoice(voiceUi());
+      // The others see a mic-off badge while this user is muted (PRESENCE).
+      if (world.self.muted !== voice.muted) {
+        world.self.muted = voice.muted;
+        conn.sendPresence({ look: world.self.look, muted: voice.muted });
+        ctx.refreshPeople();
+      }
+    });
     hud.setVoice(voiceUi());
     return voice.start();
   }).catch((err) => {

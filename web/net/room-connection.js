@@ -1,8 +1,8 @@
 import {
   MsgType, ErrorCodeByStatus, EmotionId, HEARING_RADIUS_M,
   decodeFrame, decodeWelcome, decodePeerJoined, decodePeerLeft, decodeRelayed, decodeState,
-  decodeExpression, decodeError, decodePong,
-  encodeFrame, encodeMessage, encodeJoin, encodeState, encodeExpression, encodePing,
+  decodeExpression, decodeError, decodePong, decodePresence, decodeChat, decodeReaction,
+  encodeFrame, encodeMessage, encodeJoin, encodeState, encodeExpression, encodePing, encodePresence, encodeChat, encodeReaction,
 } from '../../protocol/wire.js';
 
 /** Close codes after which reconnecting cannot help: the same JOIN would fail the same way. */
@@ -17,8 +17,8 @@ const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_
  *
  * Events (listen with `on(name, fn)`): 'welcome' {selfId, users, hearingRadiusM, ...}, 'peerJoined' user,
  * 'peerLeft' id, 'state' {id, position, heading}, 'expression' {id, emotion, intensity, aus},
- * 'mouth' {id, payload}, 'audio' {id, payload}, 'status' {connected, reconnectInMs, error},
- * 'error' {code, message}.
+ * 'mouth' {id, payload}, 'audio' {id, payload}, 'presence' {id, look, muted}, 'chat' {id, text},
+ * 'reaction' {id, emoji}, 'status' {connected, reconnectInMs, error}, 'error' {code, message}.
  */
 export class RoomConnection {
   /**
@@ -28,8 +28,9 @@ export class RoomConnection {
    *   connection attempt fails
    * @param {string} opts.room
    * @param {string} opts.name
-   * @param {() => {position:number[], heading:number, expression:object}} opts.currentState
-   *   called at every (re)join so the room sees where this user is now
+   * @param {() => {position:number[], heading:number, expression:object, look?:object, muted?:boolean}} opts.currentState
+   *   called at every (re)join so the room sees where this user is now, how they look and
+   *   whether they are muted
    * @param {string} [opts.passcode=''] for a private room
    * @param {string} [opts.profileId='']
    * @param {string} [opts.profileProof=''] that this browser may wear profileId (protocol/profile-proof.js)
@@ -148,6 +149,18 @@ export class RoomConnection {
         const { senderId, payload: p } = decodeRelayed(payload);
         return this.emit('audio', { id: senderId, payload: p });
       }
+      case MsgType.PRESENCE: {
+        const { senderId, payload: p } = decodeRelayed(payload);
+        return this.emit('presence', { id: senderId, ...decodePresence(p) });
+      }
+      case MsgType.CHAT: {
+        const { senderId, payload: p } = decodeRelayed(payload);
+        return this.emit('chat', { id: senderId, text: decodeChat(p) });
+      }
+      case MsgType.REACTION: {
+        const { senderId, payload: p } = decodeRelayed(payload);
+        return this.emit('reaction', { id: senderId, emoji: decodeReaction(p) });
+      }
       case MsgType.ERROR: {
         const e = decodeError(payload);
         this.lastError = e;
@@ -218,6 +231,24 @@ export class RoomConnection {
   /** @param {{emotion:string|number, intensity:number, aus?:object}} e */
   sendExpression(e) {
     return this.sendMessages([encodeMessage(MsgType.EXPRESSION, encodeExpression(toWireExpression(e)))]);
+  }
+
+  /** @param {{look: import('../../protocol/look.js').Look, muted: boolean}} p */
+  sendPresence(p) {
+    return this.sendMessages([encodeMessage(MsgType.PRESENCE, encodePresence(p))]);
+  }
+
+  /**
+   * @param {string} text checked by protocol/wire.js checkChatText
+   * @throws {RangeError} text that may not be sent (its message says why, in plain words)
+   */
+  sendChat(text) {
+    return this.sendMessages([encodeMessage(MsgType.CHAT, encodeChat(text))]);
+  }
+
+  /** @param {string} emoji one of REACTIONS */
+  sendReaction(emoji) {
+    return this.sendMessages([encodeMessage(MsgType.REACTION, encodeReaction(emoji))]);
   }
 
   /** Closes for good (no reconnect). */

@@ -3,9 +3,8 @@ import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import { defaultFaceTexture } from './default-face.js';
 import { AvatarFace } from './face/avatar-face.js';
 import { mouthOpeningMm, mouthWidthMm } from '../../protocol/mouth-layout.js';
-
-/** Cartoon styles handed out by user id to avatars without a photo (web/render/face/face-texture.js). */
-const FACE_STYLES = ['neutral', 'cartoon', 'cartoon-blue', 'cartoon-clown'];
+import { DEFAULT_LOOK } from '../../protocol/look.js';
+import { CANVAS_FONT_FAMILIES, textSprite } from './canvas-text.js';
 
 /** Balloon radius and the height of its centre above the ground, metres. */
 export const BALLOON_RADIUS = 0.55;
@@ -65,11 +64,50 @@ export function paintedMouth(mouth, rest) {
   return { visible: openMm > 0.6, scaleX: mouthWidthMm(mouth) / mouthWidthMm(rest), scaleY: Math.min(1.6, openMm / 12) };
 }
 
-/** A pleasant body colour from a user id. @param {number} id */
-export function bodyColour(id) {
-  const hue = ((id * 0.618033988749895) % 1 + 1) % 1;
-  return new THREE.Color().setHSL(hue, 0.55, 0.62);
+let mutedMaterial = null;
+
+/** The mic-off badge: a red disc with a struck-through microphone, shared by every avatar. */
+function getMutedMaterial() {
+  if (mutedMaterial) return mutedMaterial;
+  const canvas = document.createElement('canvas');
+  canvas.width = canvas.height = 64;
+  const g = canvas.getContext('2d');
+  g.fillStyle = '#d64545';
+  g.beginPath();
+  g.arc(32, 32, 30, 0, 2 * Math.PI);
+  g.fill();
+  g.strokeStyle = '#fff';
+  g.fillStyle = '#fff';
+  g.lineWidth = 4;
+  g.lineCap = 'round';
+  g.beginPath();
+  g.roundRect(25, 13, 14, 24, 7);
+  g.fill();
+  g.beginPath();
+  g.arc(32, 31, 12, 0.15 * Math.PI, 0.85 * Math.PI);
+  g.moveTo(32, 43);
+  g.lineTo(32, 50);
+  g.moveTo(24, 51);
+  g.lineTo(40, 51);
+  g.stroke();
+  g.strokeStyle = '#d64545';
+  g.lineWidth = 9;
+  g.beginPath();
+  g.moveTo(16, 14);
+  g.lineTo(48, 50);
+  g.stroke();
+  g.strokeStyle = '#fff';
+  g.lineWidth = 4;
+  g.stroke();
+  const texture = new THREE.CanvasTexture(canvas);
+  texture.colorSpace = THREE.SRGBColorSpace;
+  mutedMaterial = new THREE.SpriteMaterial({ map: texture, depthWrite: false, transparent: true });
+  return mutedMaterial;
 }
+
+/** The glow a speaking avatar's balloon gets (emissive colour). */
+const SPEAKING_GLOW = new THREE.Color(0x1f6b3a);
+const NO_GLOW = new THREE.Color(0x000000);
 
 /**
  * One user's avatar: a shaded balloon body with a face on its front and a name label. It draws a
@@ -83,6 +121,9 @@ export function bodyColour(id) {
  * @property {string} emotion
  * @property {ArrayLike<number>} [mouth] the 13 mouth values (mm) to show, when the user has a voice
  * @property {boolean} [speaking]
+ * @property {boolean} [muted] the user's microphone is muted (a mic-off badge)
+ * @property {string|null} [reaction] a quick reaction shown above the balloon
+ * @property {string|null} [bubble] a chat message shown above the balloon
  * @property {Record<string, number>|null} [aus] a custom emotion's AU weights
  */
 
@@ -125,8 +166,9 @@ export class AvatarView {
    * @param {number} opts.id
    * @param {string} opts.name
    * @param {boolean} [opts.isSelf=false]
+   * @param {import('../../protocol/look.js').Look} [opts.look] balloon colour and face style
    */
-  constructor({ id, name, isSelf = false }) {
+  constructor({ id, name, isSelf = false, look = DEFAULT_LOOK }) {
     this.id = id;
     this.root = new THREE.Group();
     this.root.name = `avatar-${id}`;
@@ -134,7 +176,8 @@ export class AvatarView {
     this.body.position.y = BALLOON_CENTRE_Y;
     this.root.add(this.body);
 
-    this.baseColour = bodyColour(id);
+    this.look = { ...look };
+    this.baseColour = new THREE.Color(look.balloonColor);
     this.balloonMaterial = new THREE.MeshPhongMaterial({ color: this.baseColour.clone(), shininess: 80, specular: 0x444444 });
     this.balloon = new THREE.Mesh(balloonGeometry, this.balloonMaterial);
     this.balloon.scale.set(0.92, 1.08, 0.92);
@@ -169,6 +212,15 @@ export class AvatarView {
     this.speaking.position.y = BALLOON_CENTRE_Y + 1.2;
     this.speaking.visible = false;
     this.root.add(this.speaking);
+    this.mutedBadge = new THREE.Sprite(getMutedMaterial());
+    this.mutedBadge.scale.set(0.24, 0.24, 1);
+    this.mutedBadge.position.y = BALLOON_CENTRE_Y + 1.3;
+    this.mutedBadge.visible = false;
+    this.root.add(this.mutedBadge);
+    /** The reaction and the chat bubble above the balloon, redrawn only when they change. */
+    this.overhead = { reaction: null, bubble: null };
+    this.reactionSprite = null;
+    this.bubbleSprite = null;
     this.emotion = 'neutral';
     /** The custom AU weights last applied to the face model (null: the emotion's own). */
     this.aus = null;
@@ -181,8 +233,11 @@ export class AvatarView {
    * @param {number} [nowS] seconds (performance.now clock)
    */
   update(frame, nowS = performance.now() / 1000) {
-    const { state: s, pose, emotion, mouth, speaking = false, aus = null } = frame;
-    this.speaking.visible = speaking;
+    const { state: s, pose, emotion, mouth, speaking = false, muted = false, aus = null } = frame;
+    this.speaking.visible = speaking && !muted;
+    this.mutedBadge.visible = muted;
+    this.balloonMaterial.emissive.copy(speaking && !muted ? SPEAKING_GLOW : NO_GLOW);
+    this.showOverhead(frame.reaction ?? null, frame.bubble ?? null);
     if (this.faceModel) {
       // Custom or redefined emotions come with their own AU weights (compared by value, without
       // building a string per avatar per frame).
@@ -222,6 +277,34 @@ export class AvatarView {
   }
 
   /**
+   * Changes the balloon colour and the standard face's painted style (a profile's own face keeps
+   * its own).
+   * @param {import('../../protocol/look.js').Look} look
+   */
+  setLook(look) {
+    const styleChanged = look.faceStyle !== this.look.faceStyle;
+    this.look = { ...look };
+    this.baseColour.set(look.balloonColor);
+    if (styleChanged && this.faceArgs && !this.faceArgs.parts) this.attachFace(this.faceArgs.face, this.faceArgs.renderer);
+  }
+
+  /**
+   * Shows a reaction and a chat bubble above the balloon (null: none); sprites are redrawn only
+   * when what they show changes.
+   * @param {string|null} reaction @param {string|null} bubble
+   */
+  showOverhead(reaction, bubble) {
+    if (reaction !== this.overhead.reaction) {
+      this.overhead.reaction = reaction;
+      this.reactionSprite = replaceSprite(this.root, this.reactionSprite, reaction && makeReaction(reaction), BALLOON_CENTRE_Y + 1.55);
+    }
+    if (bubble !== this.overhead.bubble) {
+      this.overhead.bubble = bubble;
+      this.bubbleSprite = replaceSprite(this.root, this.bubbleSprite, bubble && makeBubble(bubble), BALLOON_CENTRE_Y + (reaction ? 2.0 : 1.65));
+    }
+  }
+
+  /**
    * Fades the name label with the avatar's distance from the viewer ({@link labelOpacity}).
    * @param {{x:number, z:number}} viewer the camera's position
    */
@@ -248,13 +331,15 @@ export class AvatarView {
    * @param {{texture?: THREE.Texture, style?: string, positions?: Float32Array, uvs?: Float32Array, fields?: object}} [o]
    *   a profile's face (web/fit/profile-avatar.js loadProfileFaceParts); else a painted style by id
    */
-  attachFace(face, renderer, { texture, style, positions, uvs, fields } = {}) {
+  attachFace(face, renderer, parts) {
+    const { texture, style, positions, uvs, fields } = parts ?? {};
+    this.faceArgs = { face, renderer, parts: parts ?? null };
     this.faceModel?.dispose();
     if (this.faceModel) this.body.remove(this.faceModel.object);
     this.faceModel = new AvatarFace({
       THREE, face: fields ? { ...face, fields } : face, renderer, texture, seed: this.id,
       positions: positions ?? undefined, uvs: uvs ?? undefined,
-      style: style ?? FACE_STYLES[this.id % FACE_STYLES.length],
+      style: style ?? this.look.faceStyle,
       balloon: { radiusM: BALLOON_RADIUS, scale: [0.92, 1.08, 0.92], front: '-z' },
     });
     this.body.add(this.faceModel.object);
@@ -268,31 +353,107 @@ export class AvatarView {
     this.faceMaterial.dispose();
     this.label.material.map.dispose();
     this.label.material.dispose();
+    this.reactionSprite = replaceSprite(this.root, this.reactionSprite, null, 0);
+    this.bubbleSprite = replaceSprite(this.root, this.bubbleSprite, null, 0);
   }
 }
 
+/** Swaps `old` (disposed) for `next` at height `y` under `root`; returns `next`. */
+function replaceSprite(root, old, next, y) {
+  if (old) {
+    root.remove(old);
+    old.material.map?.dispose();
+    old.material.dispose();
+  }
+  if (next) {
+    next.position.y = y;
+    root.add(next);
+  }
+  return next;
+}
+
+function makeReaction(emoji) {
+  const font = `60px ${CANVAS_FONT_FAMILIES}`;
+  return textSprite((canvas) => {
+    canvas.width = canvas.height = 96;
+    const g = canvas.getContext('2d');
+    // A white disc behind the emoji, so it reads against any scenery.
+    g.fillStyle = 'rgba(255, 255, 255, 0.92)';
+    g.beginPath();
+    g.arc(48, 48, 46, 0, 2 * Math.PI);
+    g.fill();
+    g.font = font;
+    g.fillStyle = '#1b2030';
+    g.textAlign = 'center';
+    g.textBaseline = 'middle';
+    g.fillText(emoji, 48, 52);
+    return 0.5;
+  }, font, emoji, 'reaction');
+}
+
+/** A speech bubble of at most three lines of about 28 characters (longer text ends in an ellipsis). */
+function makeBubble(text) {
+  const font = `600 30px ${CANVAS_FONT_FAMILIES}`;
+  const flat = text.replace(/\s+/g, ' ');
+  return textSprite((canvas) => {
+    const g = canvas.getContext('2d');
+    g.font = font;
+    const maxW = 520;
+    // Words, or for scripts without spaces single characters, fill lines up to maxW.
+    const units = /\s/.test(flat) ? flat.split(' ').map((w, k) => (k ? ` ${w}` : w)) : [...flat];
+    const lines = [];
+    let line = '';
+    let used = 0;
+    for (const u of units) {
+      if (line && g.measureText(line + u).width > maxW) {
+        lines.push(line);
+        line = u.trimStart();
+        if (lines.length === 3) break;
+      } else {
+        line += u;
+      }
+      used++;
+    }
+    if (lines.length < 3 && line) lines.push(line);
+    if (used < units.length) lines[lines.length - 1] = `${lines[lines.length - 1].replace(/.$/u, '')}…`;
+    const w = Math.min(maxW, Math.max(...lines.map((l) => g.measureText(l).width))) + 40;
+    const h = lines.length * 38 + 30;
+    canvas.width = Math.ceil(w);
+    canvas.height = h + 14;
+    g.font = font;
+    g.fillStyle = 'rgba(255, 255, 255, 0.94)';
+    g.beginPath();
+    g.roundRect(0, 0, canvas.width, h, 18);
+    g.moveTo(canvas.width / 2 - 12, h);
+    g.lineTo(canvas.width / 2, h + 14);
+    g.lineTo(canvas.width / 2 + 12, h);
+    g.fill();
+    g.fillStyle = '#1b2030';
+    g.textBaseline = 'middle';
+    g.textAlign = 'center';
+    // fillText draws text, never markup: a chat message cannot inject anything here.
+    lines.forEach((l, k) => g.fillText(l, canvas.width / 2, 15 + 19 + k * 38, maxW));
+    return (canvas.height / 64) * 0.3;
+  }, font, text, 'bubble');
+}
+
 function makeLabel(text) {
-  const canvas = document.createElement('canvas');
-  const g = canvas.getContext('2d');
-  const font = '600 40px system-ui, sans-serif';
-  g.font = font;
-  const w = Math.ceil(g.measureText(text).width) + 36;
-  canvas.width = w;
-  canvas.height = 64;
-  g.font = font;
-  g.fillStyle = 'rgba(20, 24, 40, 0.72)';
-  g.beginPath();
-  g.roundRect(0, 4, w, 56, 28);
-  g.fill();
-  g.fillStyle = '#fff';
-  g.textBaseline = 'middle';
-  g.textAlign = 'center';
-  // fillText draws text, never markup: names cannot inject anything here.
-  g.fillText(text, w / 2, 33);
-  const texture = new THREE.CanvasTexture(canvas);
-  texture.colorSpace = THREE.SRGBColorSpace;
-  const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: texture, depthWrite: false, transparent: true }));
-  sprite.scale.set((w / 64) * 0.32, 0.32, 1);
-  sprite.name = 'label';
-  return sprite;
+  const font = `600 40px ${CANVAS_FONT_FAMILIES}`;
+  return textSprite((canvas) => {
+    const g = canvas.getContext('2d');
+    g.font = font;
+    canvas.width = Math.ceil(g.measureText(text).width) + 36;
+    canvas.height = 64;
+    g.font = font;
+    g.fillStyle = 'rgba(20, 24, 40, 0.72)';
+    g.beginPath();
+    g.roundRect(0, 4, canvas.width, 56, 28);
+    g.fill();
+    g.fillStyle = '#fff';
+    g.textBaseline = 'middle';
+    g.textAlign = 'center';
+    // fillText draws text, never markup: names cannot inject anything here.
+    g.fillText(text, canvas.width / 2, 33);
+    return 0.32;
+  }, font, text, 'label');
 }

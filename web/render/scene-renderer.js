@@ -189,16 +189,43 @@ export class SceneRenderer {
     return this.avatars.get(id)?.labelOpacity ?? null;
   }
 
-  /** @param {number} id @param {string} name @param {boolean} isSelf */
-  addAvatar(id, name, isSelf) {
+  /**
+   * @param {number} id @param {string} name @param {boolean} isSelf
+   * @param {import('../../protocol/look.js').Look} [look] balloon colour and face style
+   */
+  addAvatar(id, name, isSelf, look) {
     this.removeAvatar(id);
-    const view = new AvatarView({ id, name, isSelf });
+    const view = new AvatarView({ id, name, isSelf, look });
     view.setMouthRest(this.mouthRest);
     if (this.faceModel) view.attachFace(this.faceModel, this.renderer, this.profileFaces.get(id));
     this.avatars.set(id, view);
     this.scene.add(view.root);
     if (isSelf) this.selfId = id;
     return view;
+  }
+
+  /** @param {number} id @param {import('../../protocol/look.js').Look} look */
+  setLook(id, look) {
+    this.avatars.get(id)?.setLook(look);
+  }
+
+  /**
+   * What an avatar shows of its user's presence, as last drawn: its balloon colour and face style,
+   * the mic-off badge, the speaking glow, and the reaction and chat bubble above it.
+   * @param {number} id
+   * @returns {{balloonColor:string, faceStyle:string, mutedBadge:boolean, speakingGlow:boolean, reaction:string|null, bubble:string|null}|null}
+   */
+  shownPresence(id) {
+    const v = this.avatars.get(id);
+    if (!v) return null;
+    return {
+      balloonColor: `#${v.baseColour.getHexString()}`,
+      faceStyle: v.faceModel ? v.faceModel.style : v.look.faceStyle,
+      mutedBadge: v.mutedBadge.visible,
+      speakingGlow: v.balloonMaterial.emissive.getHex() !== 0,
+      reaction: v.overhead.reaction,
+      bubble: v.overhead.bubble,
+    };
   }
 
   /** @param {number} id */

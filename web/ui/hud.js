@@ -91,10 +91,10 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
         ? 'Walk Mode: you see through your avatar\'s eyes.'
         : 'Fly Mode: a bird\'s-eye view; drag to orbit, wheel to zoom.';
     },
-    /** @param {{name:string, self:boolean, emotion:string}[]} list */
+    /** @param {{name:string, self:boolean, emotion:string, muted?:boolean}[]} list */
     setPeople(list) {
       peopleTitle.textContent = `People here (${list.length})`;
-      people.replaceChildren(...list.map((p) => el('li', { text: `${p.name}${p.self ? ' (you)' : ''} — ${p.emotion}` })));
+      people.replaceChildren(...list.map((p) => el('li', { text: `${p.name}${p.self ? ' (you)' : ''} — ${p.emotion}${p.muted ? ' · muted' : ''}` })));
     },
     /** @param {{connected:boolean, reconnectInMs:number, error:string|null}} s */
     setStatus(s) {

@@ -3,6 +3,14 @@ import { SnapshotBuffer } from './interpolation.js';
 import { BalloonAnimator } from './balloon-motion.js';
 import { wrapAngle } from './movement.js';
 import { AVATAR_RADIUS_M, SOLID_CIRCLES } from './scenery.js';
+import { DEFAULT_LOOK, normaliseLook } from '../../protocol/look.js';
+
+/** Chat messages kept (and reported by state().chat), oldest dropped first. */
+export const CHAT_KEPT = 50;
+/** A reaction shows above its sender's balloon this long, ms. */
+export const REACTION_SHOWN_MS = 4000;
+/** A chat message shows as a bubble above its sender's balloon this long, ms. */
+export const CHAT_BUBBLE_MS = 6000;
 
 /**
  * What this client knows about the room: itself and every peer, as plain data. The network layer
@@ -23,7 +31,15 @@ export class WorldState {
       heading: 0,
       expression: { emotion: 'neutral', intensity: 1, aus: {} },
       animator: this.newAnimator(),
+      look: { ...DEFAULT_LOOK },
+      muted: false,
+      /** @type {{emoji:string, untilMs:number}|null} */
+      reaction: null,
+      /** @type {{text:string, untilMs:number}|null} */
+      bubble: null,
     };
+    /** @type {{from:number, name:string, text:string, atMs:number}[]} the last CHAT_KEPT messages, oldest first */
+    this.chat = [];
     /** @type {Map<number, {id:number, name:string, buffer:SnapshotBuffer, expression:object, animator:BalloonAnimator}>} */
     this.peers = new Map();
   }
@@ -51,7 +67,10 @@ export class WorldState {
   addPeer(u, nowMs) {
     const buffer = new SnapshotBuffer({ delayMs: this.interpolationDelayMs });
     buffer.reset(nowMs, u.position, u.heading);
-    const peer = { id: u.id, name: u.name, buffer, expression: wireExpression(u.expression), animator: this.newAnimator() };
+    const peer = {
+      id: u.id, name: u.name, buffer, expression: wireExpression(u.expression), animator: this.newAnimator(),
+      look: normaliseLook(u.look) ?? { ...DEFAULT_LOOK }, muted: Boolean(u.muted), reaction: null, bubble: null,
+    };
     peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000, peer.expression.balloon);
     this.peers.set(u.id, peer);
     return peer;
@@ -73,6 +92,47 @@ export class WorldState {
     if (!peer) return;
     peer.expression = wireExpression(e);
     peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000, peer.expression.balloon);
+  }
+
+  /**
+   * A peer's new look or mute state (PRESENCE).
+   * @param {{id:number, look:import('../../protocol/look.js').Look, muted:boolean}} p
+   * @returns {boolean} whether the peer is known
+   */
+  applyPresence(p) {
+    const peer = this.peers.get(p.id);
+    if (!peer) return false;
+    peer.look = normaliseLook(p.look) ?? peer.look;
+    peer.muted = Boolean(p.muted);
+    return true;
+  }
+
+  /**
+   * A chat message from `from` (this user's own id for what it sent): kept in the log and shown
+   * as a bubble above the sender.
+   * @param {number} from @param {string} text @param {number} nowMs
+   * @returns {{from:number, name:string, text:string, atMs:number}|null} null for an unknown sender
+   */
+  addChat(from, text, nowMs) {
+    const who = from === this.self.id ? this.self : this.peers.get(from);
+    if (!who) return null;
+    const m = { from, name: who.name, text, atMs: Date.now() };
+    this.chat.push(m);
+    if (this.chat.length > CHAT_KEPT) this.chat.splice(0, this.chat.length - CHAT_KEPT);
+    who.bubble = { text, untilMs: nowMs + CHAT_BUBBLE_MS };
+    return m;
+  }
+
+  /**
+   * A reaction from `from` (this user's own id for its own), shown for REACTION_SHOWN_MS.
+   * @param {number} from @param {string} emoji @param {number} nowMs
+   * @returns {boolean} whether the sender is known
+   */
+  addReaction(from, emoji, nowMs) {
+    const who = from === this.self.id ? this.self : this.peers.get(from);
+    if (!who) return false;
+    who.reaction = { emoji, untilMs: nowMs + REACTION_SHOWN_MS };
+    return true;
   }
 
   /** @param {string} emotion @param {number} nowMs */
@@ -102,7 +162,10 @@ export class WorldState {
   report(nowMs) {
     const s = this.self;
     return {
-      self: { id: s.id, name: s.name, position: s.position.slice(), heading: s.heading, emotion: s.expression.emotion },
+      self: {
+        id: s.id, name: s.name, position: s.position.slice(), heading: s.heading, emotion: s.expression.emotion,
+        look: { ...s.look }, muted: s.muted, reaction: shownReaction(s, nowMs), bubble: shownBubble(s, nowMs),
+      },
       peers: [...this.peers.values()].map((p) => {
         const shown = p.buffer.sample(nowMs);
         const latest = p.buffer.latest();
@@ -115,10 +178,25 @@ export class WorldState {
           shownHeading: wrapAngle(shown.heading),
           emotion: p.expression.emotion,
           intensity: p.expression.intensity,
+          look: { ...p.look },
+          muted: p.muted,
+          reaction: shownReaction(p, nowMs),
+          bubble: shownBubble(p, nowMs),
         };
       }),
+      chat: this.chat.map(({ from, name, text }) => ({ from, name, text })),
     };
   }
+}
+
+/** The reaction a user shows at `nowMs`, or null. */
+export function shownReaction(who, nowMs) {
+  return who.reaction && nowMs < who.reaction.untilMs ? who.reaction.emoji : null;
+}
+
+/** The chat bubble a user shows at `nowMs`, or null. */
+export function shownBubble(who, nowMs) {
+  return who.bubble && nowMs < who.bubble.untilMs ? who.bubble.text : null;
 }
 
 /** Wire expression (numeric emotion id) to app expression (emotion name). */

@@ -27,6 +27,8 @@ export class AvatarFace {
    */
   constructor({ THREE, face, texture, style = 'neutral', renderer, deform, seed = 1, balloon, positions, uvs }) {
     this.face = face;
+    /** The painted style shown, or null for a given texture (a photo). */
+    this.style = texture ? null : style;
     this.ownTexture = texture ? null : createFaceTexture(THREE, face.model, { style });
     this.avatar = createFaceAvatar({
       model: face.model, fields: face.fields, mouth: face.mouth, texture: texture ?? this.ownTexture,

@@ -30,9 +30,14 @@ export class BalloonStage {
     const body = new THREE.Mesh(new THREE.SphereGeometry(BODY.radiusM, 40, 28), new THREE.MeshLambertMaterial({ color: 0xf0b070 }));
     body.scale.set(...BODY.scale);
     scene.add(body);
-    Object.assign(this, { renderer, scene, camera });
+    Object.assign(this, { renderer, scene, camera, body });
     /** The deformation path for faces drawn here (preferredDeform of this renderer). */
     this.deform = preferredDeform(renderer);
+  }
+
+  /** @param {string} colour the balloon body's colour, '#rrggbb' */
+  setBodyColour(colour) {
+    this.body.material.color.set(colour);
   }
 
   /**
