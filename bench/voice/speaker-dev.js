@@ -5,7 +5,9 @@
  * MBROLA development half and the KLettres development voices). Every design choice of the
  * model was made with this script; the evaluation half is scored only by `npm run eval:lipsync`.
  * Usage: node bench/voice/speaker-dev.js ['{"train":{...},"decoder":{...}}' ...]  (one JSON
- * configuration per argument; none = the defaults)
+ * configuration per argument; none = the defaults). FRONTEND=<spec> replaces the core's LPC
+ * cepstra with a research front end (bench/voice/frontend-alt.js; features then taken as they
+ * are: run it with "train":{"params":{"melAlpha":0}} unless the spec is `lpc`).
  * @module bench/voice/speaker-dev
  */
 import { existsSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
@@ -16,14 +18,18 @@ import { loadKeyShapes, loadMouthIndex } from '../../tools/lipsync/analysis.js';
 import { analyse, decodeFrames, enrol, loadSpeaker, noiseWords, train } from '../../tools/lipsync/speaker-model.js';
 import { segmentEnrolment } from '../../tools/lipsync/speaker-enrol.js';
 import { REAL_DEV_VOICES, klettresHeldOut } from './corpora.js';
+import { analyseWith, frontEnd } from './frontend-alt.js';
 import { frameLabels } from './eval.js';
 
 const configs = process.argv.slice(2).map((a) => JSON.parse(a));
 if (!configs.length) configs.push({});
 const VOWELS = ['a', 'i', 'u', 'e', 'o'];
-const CACHE = path.join(DEFAULT_DIR, '..', 'speaker-dev-cache.v8');
+const FRONTEND = process.env.FRONTEND ?? '';
+const tag = FRONTEND ? `-${FRONTEND.replace(/[^a-z0-9.]+/gi, '_')}` : '';
+const CACHE = path.join(DEFAULT_DIR, '..', `speaker-dev-cache${tag}.v8`);
 const WARPS = (process.env.WARPS ?? '1').split(',').map(Number);
-const SP_CACHE = path.join(DEFAULT_DIR, '..', `speaker-dev-train-${WARPS.join('_')}.v8`);
+const SP_CACHE = path.join(DEFAULT_DIR, '..', `speaker-dev-train-${WARPS.join('_')}${tag}.v8`);
+const analyseFn = FRONTEND ? ((fe) => (s, r) => analyseWith(fe, s, r))(frontEnd(FRONTEND)) : analyse;
 
 const t0 = Date.now();
 let cache = existsSync(CACHE) ? deserialize(readFileSync(CACHE)) : null;
@@ -38,7 +44,7 @@ if (!cache) {
   }
   items = items.map((it) => ({
     name: it.name, rateHz: it.rateHz, kind: it.kind, spans: it.spans, phones: it.phones,
-    enrolFrames: it.enroll ? analyse(it.enroll, it.rateHz) : null, testFrames: analyse(it.test, it.rateHz),
+    enrolFrames: it.enroll ? analyseFn(it.enroll, it.rateHz) : null, testFrames: analyseFn(it.test, it.rateHz),
   }));
   cache = { speakers, items };
   mkdirSync(path.dirname(CACHE), { recursive: true });
@@ -47,7 +53,7 @@ if (!cache) {
 const { items } = cache;
 let speakers = existsSync(SP_CACHE) ? deserialize(readFileSync(SP_CACHE)) : null;
 if (!speakers) {
-  speakers = WARPS.flatMap((w) => DIPHONE_VOICES.map((v) => loadSpeaker(path.join(DEFAULT_DIR, v.voice), path.join(ENROL_DIR, v.voice), w)));
+  speakers = WARPS.flatMap((w) => DIPHONE_VOICES.map((v) => loadSpeaker(path.join(DEFAULT_DIR, v.voice), path.join(ENROL_DIR, v.voice), w, analyseFn)));
   writeFileSync(SP_CACHE, serialize(speakers));
 }
 const { frameLabelsFromPhones } = await import('./mbrola.js');
@@ -58,7 +64,7 @@ const keys = loadKeyShapes();
 const pct = ([a, b]) => (b ? (100 * a / b).toFixed(1) : '-');
 
 for (const cfg of configs) {
-  const model = train(speakers, { ...cfg.train, noise: cfg.train?.noise ? noiseWords() : null });
+  const model = train(speakers, { ...cfg.train, noise: cfg.train?.noise ? noiseWords(analyseFn) : null });
   const rows = [];
   const tot = { en: [0, 0], no: [0, 0], sil: [0, 0], silEn: [0, 0], labEn: [0, 0], labNo: [0, 0] };
   const conf = Object.fromEntries(VOWELS.map((v) => [v, Object.fromEntries([...VOWELS, 'closed'].map((p) => [p, 0]))]));

@@ -174,20 +174,21 @@ function readF32(file) {
  * @param {string} wordDir directory of NNN.f32 + NNN.lab (16 kHz)
  * @param {string} [enrolDir] directory of the sustained vowels a i u e o (000..004)
  * @param {number} [warp=1] frequency scale; r x 16000 must be a rate the core accepts
+ * @param {typeof analyse} [analyseFn] the analysis (research front ends: bench/voice/frontend-alt.js)
  */
-export function loadSpeaker(wordDir, enrolDir, warp = 1) {
+export function loadSpeaker(wordDir, enrolDir, warp = 1, analyseFn = analyse) {
   const rate = Math.round(SAMPLE_RATE_HZ * warp);
   const lab = (file) => readLab(file).map((x) => ({ ...x, start: x.start / warp, end: x.end / warp }));
   const ids = readdirSync(wordDir).filter((f) => f.endsWith('.f32')).map((f) => f.slice(0, -4)).sort();
   const words = ids.map((id) => {
-    const frames = analyse(readF32(path.join(wordDir, `${id}.f32`)), rate);
+    const frames = analyseFn(readF32(path.join(wordDir, `${id}.f32`)), rate);
     return { frames, classes: frameClasses(lab(path.join(wordDir, `${id}.lab`)), frames) };
   });
   let enrol = null;
   if (enrolDir && existsSync(enrolDir)) {
     enrol = [0, 1, 2, 3, 4].map((v) => {
       const id = String(v).padStart(3, '0');
-      const frames = analyse(readF32(path.join(enrolDir, `${id}.f32`)), rate);
+      const frames = analyseFn(readF32(path.join(enrolDir, `${id}.f32`)), rate);
       const classes = frameClasses(lab(path.join(enrolDir, `${id}.lab`)), frames, 0.03);
       return frames.filter((f, i) => classes[i] === v && f.gate >= 0.9).map((f) => f.cep);
     });
@@ -200,9 +201,10 @@ export function loadSpeaker(wordDir, enrolDir, warp = 1) {
  * mains hum at several levels (3 s each, from the gate's starting state, so that the seconds
  * before its floor has climbed to the noise, when the gate is still open, are in them).
  * Deterministic.
+ * @param {typeof analyse} [analyseFn] the analysis (research front ends: bench/voice/frontend-alt.js)
  * @returns {{frames: ReturnType<typeof analyse>, classes: number[]}[]}
  */
-export function noiseWords() {
+export function noiseWords(analyseFn = analyse) {
   const rate = SAMPLE_RATE_HZ;
   let seed = 12345;
   const rand = () => { seed = (Math.imul(seed, 1664525) + 1013904223) >>> 0; return seed / 4294967296 * 2 - 1; };
@@ -220,7 +222,7 @@ export function noiseWords() {
       for (let i = 0; i < x.length; i++) { x[i] = gen(i); peak = Math.max(peak, Math.abs(x[i])); }
       const g = 10 ** (db / 20) / (peak || 1);
       for (let i = 0; i < x.length; i++) x[i] *= g;
-      const frames = analyse(x, rate);
+      const frames = analyseFn(x, rate);
       out.push({ frames, classes: frames.map(() => SIL) });
     }
   }
