@@ -53,14 +53,26 @@ const RELAYED = new Set(RELAYED_TYPES);
 /** Profile ids on the wire: '' or up to 64 of [A-Za-z0-9_-]. */
 const PROFILE_ID_WIRE_RE = /^[A-Za-z0-9_-]{0,64}$/;
 
-/** NATS subjects of a room (room names are [A-Za-z0-9_-], so they never contain a dot). */
+/**
+ * A room name as one NATS subject token: names of A-Z a-z 0-9 _ - as they are; any other (a
+ * name in another script, or with spaces) as "~" and the hex of its UTF-8 bytes, which no plain
+ * name can be (names never contain "~"), so two rooms never share a subject.
+ * @param {string} room a canonical room name (protocol/wire.js normaliseRoomName)
+ * @returns {string}
+ */
+export function roomSubjectToken(room) {
+  if (/^[A-Za-z0-9_-]+$/.test(room)) return room;
+  return `~${[...new TextEncoder().encode(room)].map((b) => b.toString(16).padStart(2, '0')).join('')}`;
+}
+
+/** NATS subjects of a room (each room one token, {@link roomSubjectToken}: never a dot or a space). */
 export const clusterSubjects = Object.freeze({
   /** Joins, leaves, heartbeats, hellos, settings, state, expression and mouth. */
-  room: (room) => `cs.${room}`,
+  room: (room) => `cs.${roomSubjectToken(room)}`,
   /** Requests for the room's settings (answered with ROOM by any relay holding the room). */
-  settings: (room) => `cs.${room}.settings`,
+  settings: (room) => `cs.${roomSubjectToken(room)}.settings`,
   /** Audio of speakers in grid cell (cx, cz) of hearingRadiusM metres. */
-  audio: (room, cx, cz) => `cs.${room}.a.${cx}.${cz}`,
+  audio: (room, cx, cz) => `cs.${roomSubjectToken(room)}.a.${cx}.${cz}`,
 });
 
 function header(kind, relayId, capacity = 64) {

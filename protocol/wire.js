@@ -208,7 +208,7 @@ export const ErrorCode = Object.freeze({
   ERR_ROOM_FULL: { id: 8, status: 4008, text: 'room has reached maxUsersPerRoom' },
   ERR_RATE_LIMITED: { id: 9, status: 4009, text: 'more messages than maxMessagesPerSecond' },
   ERR_NAME_INVALID: { id: 10, status: 4010, text: 'name is empty, too long or has control characters' },
-  ERR_ROOM_INVALID: { id: 11, status: 4011, text: 'room name is empty, too long or has characters other than A-Z a-z 0-9 _ -' },
+  ERR_ROOM_INVALID: { id: 11, status: 4011, text: 'room name is empty, too long, not NFC-normalised or has characters other than letters, marks and digits of any script, spaces inside, _ and -' },
   ERR_TEXT_FRAME: { id: 12, status: 4012, text: 'text frames are not accepted; the protocol is binary' },
   ERR_JOIN_TIMEOUT: { id: 13, status: 4013, text: 'no JOIN within joinTimeoutMs' },
   ERR_SLOW_CLIENT: { id: 14, status: 4014, text: 'client reads too slowly; outbound buffer over hardBufferedBytes' },
@@ -443,7 +443,12 @@ function readState(r, what) {
  * @property {Object<string, number>} [aus] AU weights 0..1 keyed 'AU12'; carried for custom emotions
  * @property {object|null} [balloon] the user's own balloon reaction (emotions.json `balloon`
  *   fields), carried when it differs from the standard one
+ * @property {string} [label] a custom emotion's name as its user gave it ('' for the standard
+ *   ones), so that the others see "giggle", not an id; at most MAX_EMOTION_LABEL characters
  */
+
+/** Longest custom emotion name on the wire, characters. */
+export const MAX_EMOTION_LABEL = 32;
 
 /**
  * The balloon reaction parameters on the wire, in order, with their allowed ranges (the fields of
@@ -490,6 +495,7 @@ function writeExpression(w, e) {
     w.u8(n).u8(quantUnit(weight));
   }
   writeBalloon(w, e.balloon);
+  w.str8([...String(e.label ?? '')].slice(0, MAX_EMOTION_LABEL).join(''));
 }
 function readExpression(r) {
   const emotion = r.u8('emotion');
@@ -505,7 +511,12 @@ function readExpression(r) {
     aus[key] = r.u8('AU weight') / 255;
   }
   const balloon = readBalloon(r);
-  return { emotion, intensity, aus, balloon };
+  const label = r.str8('emotion label');
+  // eslint-disable-next-line no-control-regex
+  if ([...label].length > MAX_EMOTION_LABEL || /[\u0000-\u001f\u007f-\u009f]/.test(label)) {
+    throw new ProtocolError('ERR_BAD_VALUE', `emotion label of ${[...label].length} characters or with control characters (at most ${MAX_EMOTION_LABEL}, none)`);
+  }
+  return { emotion, intensity, aus, balloon, label };
 }
 
 /**
@@ -861,7 +872,40 @@ export function normaliseName(name, maxNameLength = DEFAULT_LIMITS.maxNameLength
   return n;
 }
 
-/** Room names: 1..maxRoomNameLength of A-Z a-z 0-9 _ -. */
+/** Longest room name in UTF-8 bytes (it travels as a str8 and names NATS subjects). */
+export const MAX_ROOM_NAME_BYTES = 200;
+const ROOM_CHARS_RE = /^[\p{L}\p{M}\p{N}_ -]+$/u;
+
+/**
+ * A room name as typed or linked, made canonical: NFC-normalised, trimmed, inner runs of spaces
+ * made one; names are letters, marks and digits of any script ("日本語の部屋" and "café" work),
+ * spaces inside, _ and -, at most maxRoomNameLength characters and MAX_ROOM_NAME_BYTES bytes.
+ * A name that is too long is shortened (and says so); one with other characters is refused,
+ * with the characters named.
+ * @param {unknown} raw
+ * @param {number} [maxRoomNameLength]
+ * @returns {{room: string, shortened: boolean}|{error: string}} the error in plain words
+ */
+export function normaliseRoomName(raw, maxRoomNameLength = DEFAULT_LIMITS.maxRoomNameLength) {
+  const n = String(raw ?? '').normalize('NFC').trim().replace(/ {2,}/g, ' ');
+  if (!n) return { error: 'Please enter a room name.' };
+  if (!ROOM_CHARS_RE.test(n)) {
+    const bad = [...new Set([...n].filter((c) => !ROOM_CHARS_RE.test(c)))].slice(0, 5);
+    const shown = bad.map((c) => (/[\p{L}\p{N}\p{P}\p{S}]/u.test(c) ? `"${c}"` : `U+${c.codePointAt(0).toString(16).toUpperCase().padStart(4, '0')}`));
+    return { error: `Room names can use letters and digits of any script, spaces, _ and -, but not ${shown.join(' ')}.` };
+  }
+  let chars = [...n];
+  let shortened = false;
+  if (chars.length > maxRoomNameLength) { chars = chars.slice(0, maxRoomNameLength); shortened = true; }
+  while (textEncoder.encode(chars.join('')).length > MAX_ROOM_NAME_BYTES) { chars.pop(); shortened = true; }
+  // A name cut inside a word may end in a space or a lone combining mark: trim and normalise again.
+  const room = chars.join('').trim().normalize('NFC');
+  return { room, shortened };
+}
+
+/** Whether `room` is a canonical room name (what {@link normaliseRoomName} gives, unshortened). */
 export function isValidRoomName(room, maxRoomNameLength = DEFAULT_LIMITS.maxRoomNameLength) {
-  return typeof room === 'string' && room.length >= 1 && room.length <= maxRoomNameLength && /^[A-Za-z0-9_-]+$/.test(room);
+  if (typeof room !== 'string') return false;
+  const r = normaliseRoomName(room, maxRoomNameLength);
+  return 'room' in r && !r.shortened && r.room === room;
 }

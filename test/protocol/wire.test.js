@@ -7,17 +7,19 @@ import {
   encodeError, decodeError, encodePeerLeft, decodePeerLeft, normaliseName, isValidRoomName,
   encodePresence, decodePresence, encodeChat, decodeChat, encodeReaction, decodeReaction, checkChatText,
   encodePeerJoined, decodePeerJoined, PresenceFlag, REACTIONS, MAX_CHAT_CHARS, ByteWriter,
+  normaliseRoomName, MAX_ROOM_NAME_BYTES,
 } from '../../protocol/wire.js';
+import { clusterSubjects, roomSubjectToken } from '../../protocol/cluster.js';
 import { DEFAULT_LOOK, FACE_STYLES, normaliseLook, starterLook } from '../../protocol/look.js';
 
 const user = (id, name) => ({ id, name, position: [1.5, 0, -2.25], heading: 0.5, expression: { emotion: 3, intensity: 1, aus: {} } });
 
 test('JOIN round-trips, byte layout as documented', () => {
   const p = encodeJoin({ room: 'r1', name: 'Aiko', position: [1, 2, 3], heading: -1, expression: { emotion: 1, intensity: 0.5 }, profileId: 'p7' });
-  // str8 "r1" (3) + str8 "Aiko" (5) + 16 state + emotion, intensity, AU count, balloon count (4)
-  // + profileId "p7" (3) + passcode "" (1) + resumeToken "" (1) + profileProof "" (1)
+  // str8 "r1" (3) + str8 "Aiko" (5) + 16 state + emotion, intensity, AU count, balloon count,
+  // label "" (5) + profileId "p7" (3) + passcode "" (1) + resumeToken "" (1) + profileProof "" (1)
   // + look and presence flags (5)
-  assert.equal(p.length, 3 + 5 + 16 + 4 + 3 + 1 + 1 + 1 + 5);
+  assert.equal(p.length, 3 + 5 + 16 + 5 + 3 + 1 + 1 + 1 + 5);
   assert.deepEqual([...p.subarray(0, 3)], [2, 0x72, 0x31]);
   const j = decodeJoin(p);
   assert.equal(j.room, 'r1');
@@ -137,9 +139,31 @@ test('names and room names are validated', () => {
   assert.equal(normaliseName('🎈'.repeat(32)), '🎈'.repeat(32));
   assert.equal(normaliseName('bad\u0007bell'), null);
   assert.equal(isValidRoomName('team-1_a'), true);
-  assert.equal(isValidRoomName('a b'), false);
   assert.equal(isValidRoomName('x'.repeat(65)), false);
   assert.equal(isValidRoomName('<script>'), false);
+});
+
+test('room names in any script: NFC, trimmed, spaces inside, shortened with a notice, other characters named', () => {
+  for (const ok of ['日本語の部屋', 'café', 'Δωμάτιο', 'комната 2', 'a b', 'team-1_a']) assert.equal(isValidRoomName(ok), true, ok);
+  assert.deepEqual(normaliseRoomName('  e\u0301te\u0301   en  plein air '), { room: '\u00e9t\u00e9 en plein air', shortened: false });
+  assert.equal(isValidRoomName('e\u0301te\u0301'), false, 'not in NFC: the canonical form is what travels');
+  const long = normaliseRoomName('部'.repeat(80));
+  assert.equal(long.shortened, true);
+  assert.equal([...long.room].length, 64, 'at most 64 characters');
+  assert.ok(new TextEncoder().encode(normaliseRoomName('𠀋'.repeat(64)).room).length <= MAX_ROOM_NAME_BYTES, 'and at most MAX_ROOM_NAME_BYTES bytes');
+  assert.match(normaliseRoomName('a/b').error, /not "\/"/);
+  assert.match(normaliseRoomName('tab\there').error, /U\+0009/);
+  assert.match(normaliseRoomName('   ').error, /enter a room name/);
+  for (const bad of ['a.b', 'a?b', 'x#1', '100%', 'a\\b']) assert.equal(isValidRoomName(bad), false, bad);
+});
+
+test('cluster subjects: one token per room, plain names as they are, others hex-coded, never two rooms on one subject', () => {
+  assert.equal(clusterSubjects.room('team-1'), 'cs.team-1');
+  assert.equal(roomSubjectToken('日本'), '~e697a5e69cac');
+  const names = ['a b', 'a_b', 'ab', '~61', 'é', 'e\u0301'.normalize('NFC')];
+  const tokens = names.map(roomSubjectToken);
+  for (const t of tokens) assert.match(t, /^[A-Za-z0-9_~-]+$/, 'no dot, space or wildcard');
+  assert.equal(new Set(tokens).size, new Set(names).size);
 });
 
 test('MOUTH and AUDIO layouts', async () => {
@@ -169,6 +193,15 @@ test('EXPRESSION carries a custom balloon reaction, range-checked', async () => 
 });
 
 // Issue 16 item 10: 255 copies of AU12 in one EXPRESSION were accepted.
+test('a custom emotion travels with its name (at most 32 characters, no control characters)', () => {
+  const e = decodeExpression(encodeExpression({ emotion: 9, intensity: 1, aus: { AU12: 1 }, label: 'くすくす笑い' }));
+  assert.equal(e.label, 'くすくす笑い');
+  assert.equal(decodeExpression(encodeExpression({ emotion: 1, intensity: 1 })).label, '');
+  assert.equal([...decodeExpression(encodeExpression({ emotion: 9, intensity: 1, label: 'x'.repeat(40) })).label].length, 32, 'the sender cuts it to 32');
+  const forged = Uint8Array.from([9, 255, 0, 0, 2, 0x61, 0x07]);
+  assert.throws(() => decodeExpression(forged), (err) => err.code === 'ERR_BAD_VALUE');
+});
+
 test('an EXPRESSION naming one AU twice is ERR_BAD_PAYLOAD', () => {
   const once = encodeExpression({ emotion: 7, intensity: 1, aus: { AU12: 1, AU6: 0.5 } });
   assert.deepEqual(Object.keys(decodeExpression(once).aus), ['AU12', 'AU6']);

@@ -151,7 +151,8 @@ test('join validation: bad names, bad rooms, full rooms', async () => {
     };
     await bad('ok', '', 'ERR_NAME_INVALID');
     await bad('ok', 'ninechars', 'ERR_NAME_INVALID');
-    await bad('no spaces', 'A', 'ERR_ROOM_INVALID');
+    await bad('no/slash', 'A', 'ERR_ROOM_INVALID');
+    await bad(' untrimmed', 'A', 'ERR_ROOM_INVALID');
     const [a, b] = await calmPair(server);
     await bad('calm', 'Third', 'ERR_ROOM_FULL');
     await assertPairHealthy(a, b);

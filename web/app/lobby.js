@@ -1,4 +1,4 @@
-import { normaliseName, isValidRoomName, DEFAULT_LIMITS } from '../../protocol/wire.js';
+import { normaliseName, normaliseRoomName, DEFAULT_LIMITS } from '../../protocol/wire.js';
 import { mountProfilePicker } from '../fit/lobby-picker.js';
 import { STORAGE_KEYS, passcodeKey } from '../../protocol/storage-keys.js';
 import { mountLookPicker } from './lobby-look.js';
@@ -20,13 +20,30 @@ const params = new URLSearchParams(location.search);
 nameInput.value = localStorage.getItem(STORAGE_KEYS.NAME) ?? '';
 if (params.get('room')) roomInput.value = params.get('room');
 (nameInput.value ? roomInput : nameInput).focus();
+// A link that led nowhere (a room name the room page could not use) comes back here with the
+// name kept and the reason shown.
+if (params.get('room') !== null && params.get('problem') === 'room') {
+  const r = normaliseRoomName(params.get('room'));
+  showError('error' in r ? `That link's room name cannot be used. ${r.error}` : 'That link\'s room name cannot be used.');
+}
+const notice = document.getElementById('join-notice');
+roomInput.addEventListener('input', () => { notice.hidden = true; });
 
 form.addEventListener('submit', (ev) => {
   ev.preventDefault();
   const name = normaliseName(nameInput.value);
-  const room = roomInput.value.trim();
   if (name === null) return showError(`Please enter a name of 1 to ${DEFAULT_LIMITS.maxNameLength} characters.`);
-  if (!isValidRoomName(room)) return showError('Room names use letters, digits, _ and - (up to 64).');
+  const checked = normaliseRoomName(roomInput.value);
+  if ('error' in checked) return showError(checked.error);
+  const { room } = checked;
+  if (checked.shortened) {
+    // Say so before going in: the room joined is the shortened name.
+    roomInput.value = room;
+    notice.textContent = `Room names are at most ${DEFAULT_LIMITS.maxRoomNameLength} characters: shortened to "${room}". Press Join again to go in.`;
+    notice.hidden = false;
+    error.hidden = true;
+    return;
+  }
   const passcode = document.getElementById('passcode').value;
   if (passcode && DEFAULT_LIMITS.publicRooms.includes(room)) return showError(`The room "${room}" is always public: leave the passcode empty, or choose another room name for a private room.`);
   localStorage.setItem(STORAGE_KEYS.NAME, name);

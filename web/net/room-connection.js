@@ -263,10 +263,10 @@ export class RoomConnection {
 
 /**
  * App expression (emotion by name) to wire expression (emotion by id).
- * @param {{emotion:string|number, intensity?:number, aus?:object}} [e]
+ * @param {{emotion:string|number, intensity?:number, aus?:object, balloon?:object|null, label?:string}} [e]
  */
 export function toWireExpression(e = { emotion: 'neutral' }) {
   const emotion = typeof e.emotion === 'string' ? EmotionId[e.emotion] : e.emotion;
   if (!Number.isInteger(emotion)) throw new RangeError(`unknown emotion ${e.emotion}`);
-  return { emotion, intensity: e.intensity ?? 1, aus: e.aus ?? {}, balloon: e.balloon ?? null };
+  return { emotion, intensity: e.intensity ?? 1, aus: e.aus ?? {}, balloon: e.balloon ?? null, label: e.label ?? '' };
 }

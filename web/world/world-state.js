@@ -177,6 +177,7 @@ export class WorldState {
           shownPosition: shown.position,
           shownHeading: wrapAngle(shown.heading),
           emotion: p.expression.emotion,
+          emotionLabel: p.expression.label,
           intensity: p.expression.intensity,
           look: { ...p.look },
           muted: p.muted,
@@ -199,7 +200,11 @@ export function shownBubble(who, nowMs) {
   return who.bubble && nowMs < who.bubble.untilMs ? who.bubble.text : null;
 }
 
-/** Wire expression (numeric emotion id) to app expression (emotion name). */
+/**
+ * Wire expression (numeric emotion id) to app expression (emotion name; a custom emotion is
+ * `customN` inside the app and shows by the name its user gave it, `label`).
+ */
 function wireExpression(e) {
-  return { emotion: EMOTIONS[e.emotion] ?? `custom${e.emotion}`, intensity: e.intensity, aus: e.aus ?? {}, balloon: e.balloon ?? null };
+  const emotion = EMOTIONS[e.emotion] ?? `custom${e.emotion}`;
+  return { emotion, label: e.label || (EMOTIONS[e.emotion] ? emotion : 'own emotion'), intensity: e.intensity, aus: e.aus ?? {}, balloon: e.balloon ?? null };
 }
