@@ -43,7 +43,7 @@ test('a look picked in the lobby is drawn for everyone and kept after a reload; 
   const again = await waitForState(bob.page, (id) => window.cyberspace.state().peers.find((x) => x.id === id)?.look, { arg: a1.self.id, what: 'Alice back' });
   assert.deepEqual(again, picked);
 
-  // Bob mutes: Alice sees the badge on his avatar and "muted" in the list of people.
+  // Bob mutes: Alice sees the badge on his avatar and "muted" in the people panel.
   const bobId = (await bob.page.evaluate(() => window.cyberspace.state().self.id));
   await waitForState(bob.page, () => window.cyberspace.state().audio !== null);
   await bob.page.click('#toggle-mute');
@@ -52,7 +52,8 @@ test('a look picked in the lobby is drawn for everyone and kept after a reload; 
     return p?.muted && p.shown.mutedBadge && p;
   }, { arg: bobId, what: 'Bob muted, with a badge' });
   assert.equal(muted.shown.speakingGlow, false, 'a muted avatar does not glow');
-  assert.match(await alice.page.textContent('#help .people'), /Bob — neutral · muted/);
+  await alice.page.locator(`#people .person[data-id="${bobId}"] .person-muted`).waitFor({ state: 'visible' });
+  assert.match(await alice.page.textContent(`#people .person[data-id="${bobId}"]`), /Bob.*neutral.*muted/);
   await bob.page.click('#toggle-mute');
   await waitForState(alice.page, (id) => window.cyberspace.state().peers.find((x) => x.id === id)?.muted === false, { arg: bobId, what: 'Bob unmuted' });
 
@@ -78,9 +79,12 @@ test('a look picked in the lobby is drawn for everyone and kept after a reload; 
   const bobLog = await bob.page.evaluate(() => window.cyberspace.state().chat.map((m) => m.text));
   assert.ok(!bobLog.some((m) => m.startsWith('xxx')), 'the refused message never reached Bob');
   assert.equal(await alice.page.isVisible('#chat-error'), false, 'the error goes with a good message');
-  await alice.page.evaluate(() => window.cyberspace.react('👋'));
+  // Bob goes up first: a reaction shows for 4 s, and on a loaded machine the click alone can take
+  // that long.
   await bob.page.click('#mode-fly');
-  await waitForState(bob.page, (id) => window.cyberspace.state().mode === 'fly' && window.cyberspace.state().peers.find((x) => x.id === id)?.shown.reaction === '👋', { arg: a1.self.id, what: 'the wave, seen from above' });
+  await waitForState(bob.page, () => window.cyberspace.state().mode === 'fly', { what: 'Bob in Fly Mode' });
+  await alice.page.evaluate(() => window.cyberspace.react('👋'));
+  await waitForState(bob.page, (id) => window.cyberspace.state().peers.find((x) => x.id === id)?.shown.reaction === '👋', { arg: a1.self.id, what: 'the wave, seen from above' });
   await framesDrawn(bob.page, 10);
   await screenshot(bob.page, '44-chat-bubble-and-reaction');
 });

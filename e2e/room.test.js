@@ -103,7 +103,7 @@ test('lobby: name and room lead into the room; bad input gets a clear message', 
   await u.page.getByLabel('Your name').fill('Dana');
   await u.page.getByLabel('Room', { exact: true }).fill('bad room!');
   await u.page.getByRole('button', { name: 'Join' }).click();
-  assert.match(await u.page.getByRole('alert').textContent(), /Room names use letters/);
+  assert.match(await u.page.getByRole('alert').textContent(), /Room names (can )?use letters/);
   await u.page.getByLabel('Room', { exact: true }).fill('lobby-test');
   await u.page.getByRole('button', { name: 'Join' }).click();
   await u.page.waitForURL(/\/r\/lobby-test\?name=Dana$/);
@@ -129,7 +129,7 @@ test('connection lost: banner shown, reconnects and restores state', { timeout: 
   const before = await u.page.evaluate(() => window.cyberspace.state().self);
   await server.close();
   await waitForState(u.page, () => !window.cyberspace.state().connected);
-  const banner = u.page.getByRole('status');
+  const banner = u.page.getByRole('status').filter({ hasText: 'Connection lost' }); // the join and leave notices are a status region too
   await banner.waitFor({ state: 'visible' });
   assert.match(await banner.textContent(), /Connection lost.*Reconnecting in/);
   await screenshot(u.page, '08-connection-lost');

@@ -21,6 +21,9 @@ import { installTestApi } from './room-test-api.js';
 import { loadViewChoices, saveViewChoices } from './view-choices.js';
 import { loadLook } from './look-choice.js';
 import { createChatPanel } from '../ui/chat-panel.js';
+import { startPeople } from './room-people.js';
+import { createEmotionBar } from '../ui/emotion-bar.js';
+import { keepHudLayout } from '../ui/hud-layout.js';
 
 /**
  * What the room page's modules share; each reads and sets only the fields named for it.
@@ -33,7 +36,13 @@ import { createChatPanel } from '../ui/chat-panel.js';
  * @property {ReturnType<typeof createHud>} hud
  * @property {'walk'|'fly'} mode the view mode
  * @property {(mode:string) => void} setMode switches the view mode (menu, test API)
- * @property {() => void} refreshPeople redraws the HUD's list of the people present
+ * @property {() => void} refreshPeople redraws the people panel (set by startPeople)
+ * @property {import('./room-people.js').RoomPeople} people the people panel, this listener's
+ *   volumes, "go to", join and leave notices, Leave (set by startPeople)
+ * @property {ReturnType<typeof createEmotionBar>} emotionBar the emotion buttons
+ * @property {(name:string) => boolean} chooseEmotionNamed shows and sends an emotion of this
+ *   user's set by name, as its key does (set by bindRoomInput)
+ * @property {() => void} layoutHud lays the panels out again (web/ui/hud-layout.js)
  * @property {import('../net/room-connection.js').RoomConnection|null} conn set by openRoomConnection
  * @property {(id:number, profileId:string|undefined) => void} loadProfile shows a user's own
  *   face (set by loadFaces)
@@ -73,8 +82,9 @@ export async function startRoomApp() {
 
   /** @type {RoomContext} */
   const ctx = {
-    room, name, canvas, renderer, world, hud: null, mode: 'walk', setMode, refreshPeople,
+    room, name, canvas, renderer, world, hud: null, mode: 'walk', setMode, refreshPeople: () => {},
     conn: null, loadProfile: null, emotionSet: null, voice: null, chat: null, react: null,
+    people: null, emotionBar: null, chooseEmotionNamed: () => false, layoutHud: () => {},
   };
   const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
   // Walk or Fly Mode and the self-view are kept across reloads (web/app/view-choices.js).
@@ -83,6 +93,7 @@ export async function startRoomApp() {
     renderer.setSelfView(on);
     view.selfView = on;
     saveViewChoices(storage, view);
+    ctx.layoutHud();
   };
   ctx.hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode, onSelfView });
   ctx.chat = createChatPanel({
@@ -101,18 +112,23 @@ export async function startRoomApp() {
     return true;
   }
   ctx.react = react;
+  const hudRoot = document.getElementById('hud');
+  startPeople(ctx);
+  ctx.emotionBar = createEmotionBar({ root: hudRoot, onChoose: (emotion) => ctx.chooseEmotionNamed(emotion) });
+  ctx.layoutHud = keepHudLayout({
+    root: hudRoot,
+    menubar: hudRoot.querySelector('.menubar'),
+    panel: ctx.people.panel.element,
+    below: [document.getElementById('chat'), ctx.emotionBar.element, document.getElementById('help')],
+    chat: document.getElementById('chat'),
+    renderer,
+  });
   function setMode(m) {
     ctx.mode = m === 'fly' ? 'fly' : 'walk';
     renderer.setMode(ctx.mode);
     ctx.hud.setMode(ctx.mode);
     view.mode = ctx.mode;
     saveViewChoices(storage, view);
-  }
-  function refreshPeople() {
-    ctx.hud.setPeople([
-      { name, self: true, emotion: world.self.expression.emotion, muted: world.self.muted },
-      ...[...world.peers.values()].map((p) => ({ name: p.name, self: false, emotion: p.expression.emotion, muted: p.muted })),
-    ]);
   }
 
   await openRoomConnection(ctx);
@@ -125,7 +141,7 @@ export async function startRoomApp() {
   const { mode: savedMode, selfView: savedSelfView } = view;
   setMode(savedMode);
   if (!savedSelfView) ctx.hud.toggleSelfView(false);
-  refreshPeople();
+  ctx.refreshPeople();
 }
 
 /**

@@ -42,7 +42,7 @@ export async function openRoomConnection(ctx) {
  * and mute states, chat and reactions, the connection status), connects, and closes the
  * connection when the page goes.
  * @param {import('./room-app.js').RoomContext} ctx reads conn, name, world, renderer, hud, chat,
- *   refreshPeople, and (when the events come) loadProfile and voice
+ *   people, refreshPeople, and (when the events come) loadProfile and voice
  */
 export function wireRoomConnection(ctx) {
   const { conn, name, world, renderer, hud } = ctx;
@@ -65,9 +65,11 @@ export function wireRoomConnection(ctx) {
     const peer = world.addPeer(u, performance.now());
     renderer.addAvatar(u.id, u.name, false, peer.look);
     ctx.loadProfile(u.id, u.profileId);
-    ctx.refreshPeople();
+    ctx.people.joined(peer);
   });
   conn.on('peerLeft', (id) => {
+    const gone = world.peers.get(id);
+    if (gone) ctx.people.left(gone);
     world.removePeer(id);
     renderer.removeAvatar(id);
     ctx.refreshPeople();

@@ -8,11 +8,12 @@
 import { loadStandardFace } from '../render/face/face-fields.js';
 import { loadProfileFaceParts } from '../fit/profile-avatar.js';
 import { loadEmotionSet, standardSet } from '../world/emotion-set.js';
+import { emotionChoices } from '../ui/emotion-bar.js';
 
 /**
  * Starts loading the standard face and sets `ctx.loadProfile` at once, `ctx.emotionSet` and the
  * world's balloon reactions once the face model and AU list are loaded.
- * @param {import('./room-app.js').RoomContext} ctx reads renderer, world
+ * @param {import('./room-app.js').RoomContext} ctx reads renderer, world, emotionBar
  */
 export function loadFaces(ctx) {
   const { renderer, world } = ctx;
@@ -31,5 +32,7 @@ export function loadFaces(ctx) {
     const loaded = loadEmotionSet(localStorage, face.emotions, auJson);
     if (loaded.warning) console.warn(loaded.warning);
     ctx.emotionSet = { set: loaded.set, standard: standardSet(face.emotions) };
+    // The emotion bar gains the user's own emotions (and the keys the set binds).
+    ctx.emotionBar?.setChoices(emotionChoices(loaded.set));
   }).catch((err) => console.error(`face model unavailable: ${err.message}`));
 }

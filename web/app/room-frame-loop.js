@@ -26,7 +26,7 @@ const IDLE_STATE_INTERVAL_MS = 1000;
 
 /**
  * Starts drawing (requestAnimationFrame) until the page goes.
- * @param {import('./room-app.js').RoomContext} ctx reads world, conn, renderer, voice
+ * @param {import('./room-app.js').RoomContext} ctx reads world, conn, renderer, voice, people
  * @param {{intent: () => object}} controls
  * @returns {FrameLoop}
  */
@@ -55,7 +55,8 @@ export function startFrameLoop(ctx, controls) {
     vsyncMs = Math.max(4, Math.min(...recentIntervalsMs));
     // Walking keeps out of the scenery and the others' footprints (web/world/scenery.js).
     const intent = controls.intent();
-    const next = step(world.self, intent, dtS, intent.forward ? world.solids() : [], AVATAR_RADIUS_M);
+    // A "go to" (people panel) glides the avatar until it arrives or the keys take over.
+    const next = ctx.people?.goToFrame(nowMs, intent) ?? step(world.self, intent, dtS, intent.forward ? world.solids() : [], AVATAR_RADIUS_M);
     if (next.moved) {
       world.self.position = next.position;
       world.self.heading = next.heading;

@@ -1,6 +1,7 @@
 /**
  * The room page's input: the controls (movement intents read by the frame loop, Fly Mode orbit,
- * emotion keys sent as this user's expression) and the key C for the self-view.
+ * emotion keys sent as this user's expression), the emotion bar's buttons (the same function as
+ * the keys: chooseEmotion) and the key C for the self-view.
  * @module web/app/room-input
  */
 import { createControls } from '../input/controls.js';
@@ -10,28 +11,40 @@ import { EmotionId } from '../../protocol/wire.js';
 const CUSTOM_EMOTION_ID = 7;
 
 /**
- * Binds the keys and pointer of the room page.
+ * Binds the keys and pointer of the room page, and the emotion bar's buttons.
  * @param {import('./room-app.js').RoomContext} ctx reads canvas, renderer, world, conn, hud,
- *   refreshPeople, and (as the user acts) mode and emotionSet
+ *   emotionBar, refreshPeople, and (as the user acts) mode and emotionSet
  * @returns {ReturnType<typeof createControls>} the controls, whose intent() the frame loop reads
  */
 export function bindRoomInput(ctx) {
-  const { canvas, renderer, world, conn, hud } = ctx;
+  const { canvas, renderer, hud } = ctx;
   window.addEventListener('keydown', (ev) => {
     if (ev.code === 'KeyC' && !ev.repeat && ev.target?.tagName !== 'INPUT' && !ev.ctrlKey && !ev.metaKey) hud.toggleSelfView();
   });
+  ctx.chooseEmotionNamed = (name) => chooseEmotion(ctx, resolveEmotionNamed(name, ctx.emotionSet));
   return createControls({
     surface: canvas,
     mode: () => ctx.mode,
     onOrbit: (dy, dp, z) => renderer.adjustOrbit(dy, dp, z),
-    onEmotion: (standardEmotion, keyCode) => {
-      const e = resolveEmotion(standardEmotion, keyCode, ctx.emotionSet);
-      if (!e) return;
-      world.setSelfEmotion(e.name, performance.now(), 1, e.aus, e.balloon);
-      conn.sendExpression({ emotion: e.id, intensity: 1, aus: e.aus, balloon: e.balloon });
-      ctx.refreshPeople();
-    },
+    onEmotion: (standardEmotion, keyCode) => chooseEmotion(ctx, resolveEmotion(standardEmotion, keyCode, ctx.emotionSet)),
   });
+}
+
+/**
+ * Shows an emotion on this user's avatar and sends it to the room: what an emotion key and an
+ * emotion bar button both do.
+ * @param {import('./room-app.js').RoomContext} ctx reads world, conn, emotionBar, refreshPeople
+ * @param {ReturnType<typeof resolveEmotion>} e
+ * @returns {boolean} whether there was an emotion to show
+ */
+export function chooseEmotion(ctx, e) {
+  if (!e) return false;
+  ctx.world.setSelfEmotion(e.name, performance.now(), 1, e.aus, e.balloon);
+  // A custom emotion travels with its name (EXPRESSION label), so that the others see "wink".
+  ctx.conn.sendExpression({ emotion: e.id, intensity: 1, aus: e.aus, balloon: e.balloon, label: e.id === CUSTOM_EMOTION_ID ? e.choice : '' });
+  ctx.emotionBar?.setCurrent(e.choice);
+  ctx.refreshPeople();
+  return true;
 }
 
 /**
@@ -41,20 +54,40 @@ export function bindRoomInput(ctx) {
  * @param {string|null} standardEmotion the key's standard emotion (null for F8-F12)
  * @param {string} keyCode
  * @param {{set:object, standard:object}|null} emotionSet this user's set and the standard one
- * @returns {{name:string, id:number, aus:Record<string, number>}|null}
+ * @returns {{name:string, choice:string, id:number, aus:Record<string, number>, balloon:object|null}|null}
  */
 export function resolveEmotion(standardEmotion, keyCode, emotionSet) {
   const bound = emotionSet && Object.entries(emotionSet.set.emotions).find(([, d]) => d.key === keyCode);
-  const name = bound?.[0] ?? standardEmotion;
+  return emotionToSend(bound?.[0] ?? standardEmotion, bound?.[1], emotionSet);
+}
+
+/**
+ * The emotion of that name in this user's set (an emotion bar button): as its key would send it.
+ * @param {string} name 'neutral', a standard emotion or one of the user's own
+ * @param {{set:object, standard:object}|null} emotionSet
+ * @returns {ReturnType<typeof resolveEmotion>} null for a name the set does not have
+ */
+export function resolveEmotionNamed(name, emotionSet) {
+  const def = emotionSet?.set.emotions[name];
+  if (!def && name !== 'neutral' && !(name in EmotionId)) return null;
+  return emotionToSend(name, def, emotionSet);
+}
+
+/**
+ * What to show and send for the emotion `name` defined by `def` (the user's definition, or none
+ * for the standard one). `choice` is the name in the user's set (what the emotion bar marks),
+ * `name` the one the room sees (custom emotions are `custom7` on the wire).
+ */
+function emotionToSend(name, def, emotionSet) {
   if (!name) return null;
-  if (name === 'neutral') return { name, id: 0, aus: {} };
+  if (name === 'neutral') return { name, choice: name, id: 0, aus: {}, balloon: null };
   const id = EmotionId[name] ?? CUSTOM_EMOTION_ID;
-  const def = bound?.[1];
   const standard = emotionSet?.standard.emotions[name];
   const same = def && standard && JSON.stringify(def.aus) === JSON.stringify(standard.aus);
   const sameBalloon = def && standard && JSON.stringify(def.balloon) === JSON.stringify(standard.balloon);
   return {
     name: id === CUSTOM_EMOTION_ID ? `custom${id}` : name,
+    choice: name,
     id,
     aus: def && !same ? { ...def.aus } : {},
     balloon: def?.balloon && !sameBalloon ? { ...standard?.balloon, ...def.balloon } : null,

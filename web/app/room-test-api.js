@@ -8,7 +8,7 @@
 /**
  * Sets `window.cyberspace`.
  * @param {import('./room-app.js').RoomContext} ctx reads world, renderer, room, conn, mode,
- *   setMode and voice when called
+ *   setMode, people, emotionBar and voice when called
  * @param {import('./room-frame-loop.js').FrameLoop} loop
  */
 export function installTestApi(ctx, loop) {
@@ -18,11 +18,19 @@ export function installTestApi(ctx, loop) {
     state() {
       const { voice } = ctx;
       const r = world.report(performance.now());
+      const labels = ctx.people.labels();
+      for (const p of r.peers) {
+        const l = ctx.people.listening(p.id);
+        Object.assign(p, { label: labels.get(p.id) ?? p.name, userVolume: l.volume, mutedForMe: l.mutedForMe });
+      }
+      r.self.label = labels.get(world.self.id) ?? world.self.name;
+      r.self.goingTo = ctx.people.goingTo();
+      r.self.emotionChoice = ctx.emotionBar.current;
       if (voice) {
         const heard = loop.displayedHeardTime();
         for (const p of r.peers) {
           const v = voice.peerVoice(p.id, heard);
-          Object.assign(p, { audible: v.audible, gain: v.gain, mouth: v.mouth, vowel: v.vowel, playoutDelayMs: v.playoutDelayMs, speaking: v.speaking, audioStats: v.stats ?? null });
+          Object.assign(p, { audible: v.audible, gain: v.gain, distanceGain: v.distanceGain, mouth: v.mouth, vowel: v.vowel, playoutDelayMs: v.playoutDelayMs, speaking: v.speaking, audioStats: v.stats ?? null });
         }
         const f = voice.localFrame;
         Object.assign(r.self, { mouth: f ? Array.from(f.mouth) : voice.mouthModel.rest.slice(), vowel: f?.vowel ?? 'closed', speaking: voice.localSpeaking, muted: voice.muted });
@@ -46,7 +54,9 @@ export function installTestApi(ctx, loop) {
       }
       r.self.shown = renderer.shownPresence(world.self.id);
       r.self.selfView = renderer.selfViewRect();
-      return { ...r, room, connected: conn.connected, mode: ctx.mode, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
+      const people = ctx.people.panel.shown();
+      const emotionBar = { choices: [...ctx.emotionBar.element.children].map((b) => b.dataset.emotion), current: ctx.emotionBar.current };
+      return { ...r, people, emotionBar, room, connected: conn.connected, mode: ctx.mode, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
     },
     setMode: ctx.setMode,
     /**

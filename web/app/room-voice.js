@@ -16,7 +16,8 @@ export function startVoice(ctx) {
   let voiceSetup = null;
   loadMouthModel().then((mouthModel) => {
     renderer.setMouthModel(mouthModel);
-    const voice = new VoiceSession({ conn, mouthModel, isPeer: (id) => world.peers.has(id) });
+    // This listener's own volume for each speaker (people panel) multiplies the distance gain.
+    const voice = new VoiceSession({ conn, mouthModel, isPeer: (id) => world.peers.has(id), userGain: (id) => ctx.people?.userGain(id) ?? 1 });
     ctx.voice = voice;
     voiceSetup = createVoiceSetup({
       root: document.getElementById('hud'),

@@ -202,6 +202,8 @@ export class AvatarView {
     this.shadow.position.y = 0.01;
     this.root.add(this.shadow);
 
+    this.isSelf = isSelf;
+    this.labelText = name;
     this.label = makeLabel(isSelf ? `${name} (you)` : name);
     this.label.position.y = BALLOON_CENTRE_Y + 0.95;
     this.root.add(this.label);
@@ -345,6 +347,24 @@ export class AvatarView {
     this.body.add(this.faceModel.object);
     this.face.visible = false;
     this.faceModel.setEmotion(this.emotion, performance.now() / 1000);
+  }
+
+  /**
+   * Draws a new name label (a name shared by two people present gets a suffix: web/world/people.js).
+   * @param {string} name
+   */
+  setName(name) {
+    if (name === this.labelText) return;
+    this.labelText = name;
+    const old = this.label;
+    this.label = makeLabel(this.isSelf ? `${name} (you)` : name);
+    this.label.position.copy(old.position);
+    this.label.material.opacity = old.material.opacity;
+    this.label.visible = old.visible;
+    this.root.remove(old);
+    old.material.map.dispose();
+    old.material.dispose();
+    this.root.add(this.label);
   }
 
   dispose() {

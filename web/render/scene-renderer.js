@@ -72,12 +72,37 @@ export class SceneRenderer {
     const camera = new THREE.PerspectiveCamera(26, 1, 0.1, 20);
     camera.layers.set(SELF_LAYER);
     this.scene.traverse((o) => { if (o.isLight) o.layers.enable(SELF_LAYER); });
-    this.selfView = { on: true, camera, rect: null, centre: new THREE.Vector3() };
+    this.selfView = { on: true, camera, rect: null, centre: new THREE.Vector3(), insetRightPx: 0 };
   }
 
   /** @param {boolean} on show the self-view */
   setSelfView(on) {
     this.selfView.on = Boolean(on);
+  }
+
+  /**
+   * Moves the self-view left by `px` from the top-right corner (to keep it beside a panel on the
+   * right, web/ui/hud-layout.js).
+   * @param {number} px
+   */
+  setSelfViewInset(px) {
+    this.selfView.insetRightPx = Math.max(0, px) || 0;
+  }
+
+  /**
+   * Where the self-view goes on a canvas of this size (CSS pixels from the top left), whether or
+   * not it is shown.
+   * @returns {{x:number, y:number, width:number, height:number}}
+   */
+  selfViewPlacement(w = this.canvas.clientWidth || window.innerWidth, h = this.canvas.clientHeight || window.innerHeight) {
+    const size = Math.round(Math.min(220, Math.max(110, Math.min(w, h) * 0.24)));
+    const x = Math.max(12, w - size - 12 - this.selfView.insetRightPx);
+    return { x, y: 52, width: size, height: size };
+  }
+
+  /** Whether the self-view is switched on. */
+  get selfViewOn() {
+    return this.selfView.on;
   }
 
   /** Where the self-view is on the canvas (CSS pixels from the top left), or null when hidden. */
@@ -92,9 +117,7 @@ export class SceneRenderer {
     if (!sv.on || !view || !self) return;
     const w = this.canvas.clientWidth || window.innerWidth;
     const h = this.canvas.clientHeight || window.innerHeight;
-    const size = Math.round(Math.min(220, Math.max(110, Math.min(w, h) * 0.24)));
-    const x = w - size - 12;
-    const top = 52;
+    const { x, y: top, width: size } = this.selfViewPlacement(w, h);
     sv.rect = { x, y: top, width: size, height: size };
     const wasVisible = view.root.visible;
     view.root.visible = true;
@@ -207,6 +230,11 @@ export class SceneRenderer {
   /** @param {number} id @param {import('../../protocol/look.js').Look} look */
   setLook(id, look) {
     this.avatars.get(id)?.setLook(look);
+  }
+
+  /** Redraws an avatar's name label. @param {number} id @param {string} name */
+  setName(id, name) {
+    this.avatars.get(id)?.setName(name);
   }
 
   /**

@@ -1,7 +1,8 @@
 /**
  * The on-screen chrome of the room page: menu bar (view mode, help, room link), help panel (keys,
- * mode, people present) and the connection banner. Plain DOM; every user-supplied string goes
- * through textContent, never innerHTML.
+ * mode, the room's link) and the connection banner. The people present have their own panel
+ * (web/ui/people-panel.js), whose menu button goes into this menu bar (addMenuItem). Plain DOM;
+ * every user-supplied string goes through textContent, never innerHTML.
  */
 import { el } from './dom.js';
 
@@ -43,8 +44,6 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
     muteButton, pttButton, voiceSetupButton, scopeButton, selfViewButton, helpButton, copyButton);
 
   const modeLine = el('p', { class: 'mode-line', text: 'Walk Mode: you see through your avatar\'s eyes.' });
-  const people = el('ul', { class: 'people', 'aria-label': 'People present' });
-  const peopleTitle = el('h2', { text: 'People here (1)' });
   const link = el('a', { href: roomLink, class: 'room-link', text: roomLink });
   const keys = el('dl', { class: 'keys' },
     el('dt', { text: 'W S / ↑ ↓' }), el('dd', { text: 'forward, back' }),
@@ -52,19 +51,21 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
     el('dt', { text: 'drag' }), el('dd', { text: 'Walk: move and turn · Fly: orbit, wheel: zoom' }),
     el('dt', { text: 'M / hold V' }), el('dd', { text: 'mute, push-to-talk' }),
     el('dt', { text: 'C' }), el('dd', { text: 'self-view: your own face, as in a mirror' }),
-    el('dt', { text: 'F1-F7 / 1-6, 0' }), el('dd', { text: EMOTION_HELP.map(([k, e]) => `${k.split(' ')[0]} ${e}`).join(' · ') }));
+    el('dt', { text: 'F1-F7 / 1-6, 0' }), el('dd', { text: `${EMOTION_HELP.map(([k, e]) => `${k.split(' ')[0]} ${e}`).join(' · ')}, or the emotion buttons` }));
   const help = el('aside', { class: 'help', id: 'help', 'aria-label': 'Help' },
-    keys, modeLine, el('p', { class: 'share' }, 'Share: ', link), peopleTitle, people);
+    keys, modeLine, el('p', { class: 'share' }, 'Share: ', link));
 
   const banner = el('div', { class: 'banner', role: 'status', 'aria-live': 'polite', hidden: '' });
   const micNotice = el('div', { class: 'mic-notice', role: 'alert', hidden: '' });
   root.append(menu, help, banner, micNotice, enableAudio);
-  // On a small window the help starts folded away (the Help button brings it back).
-  if (window.innerHeight < 560) toggleHelp(false);
+  // On a small or narrow window the help starts folded away (the Help button brings it back): on
+  // a phone it would cover the chat and the emotion buttons.
+  if (window.innerHeight < 560 || window.innerWidth < 700) toggleHelp(false);
 
   function toggleHelp(show = help.hidden) {
     help.hidden = !show;
     helpButton.setAttribute('aria-checked', String(show));
+    root.dispatchEvent(new Event('hudlayout'));
   }
 
   function toggleSelfView(show = selfViewButton.getAttribute('aria-checked') !== 'true') {
@@ -91,10 +92,12 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
         ? 'Walk Mode: you see through your avatar\'s eyes.'
         : 'Fly Mode: a bird\'s-eye view; drag to orbit, wheel to zoom.';
     },
-    /** @param {{name:string, self:boolean, emotion:string, muted?:boolean}[]} list */
-    setPeople(list) {
-      peopleTitle.textContent = `People here (${list.length})`;
-      people.replaceChildren(...list.map((p) => el('li', { text: `${p.name}${p.self ? ' (you)' : ''} — ${p.emotion}${p.muted ? ' · muted' : ''}` })));
+    /**
+     * Puts a button into the menu bar, before Help.
+     * @param {HTMLElement} button
+     */
+    addMenuItem(button) {
+      menu.insertBefore(button, helpButton);
     },
     /** @param {{connected:boolean, reconnectInMs:number, error:string|null}} s */
     setStatus(s) {

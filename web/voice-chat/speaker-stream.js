@@ -40,6 +40,8 @@ export class SpeakerStream {
     this.decoderStats = { packets: 0, decoded: 0, decodeErrors: 0 };
     this.lastAudioArrivalS = -Infinity;
     this.distanceGain = 0;
+    /** The listener's own volume for this speaker (people panel: volume, "mute for me"), 0..1. */
+    this.userGain = 1;
   }
 
   /**
@@ -121,17 +123,25 @@ export class SpeakerStream {
   }
 
   /**
-   * Places the speaker and sets the distance gain, continuously (no clicks).
+   * Places the speaker and sets its gain, the distance gain times the listener's own volume for
+   * this speaker, continuously (no clicks).
    * @param {number[]} position speaker's mouth position, metres
    * @param {number} gain distance gain 0..1
+   * @param {number} [userGain=1] the listener's volume for this speaker, 0..1 (0: muted for me)
    */
-  setSpatial(position, gain) {
+  setSpatial(position, gain, userGain = 1) {
     const t = this.context.currentTime;
     this.panner.positionX.setTargetAtTime(position[0], t, 0.03);
     this.panner.positionY.setTargetAtTime(position[1], t, 0.03);
     this.panner.positionZ.setTargetAtTime(position[2], t, 0.03);
-    this.gain.gain.setTargetAtTime(gain, t, 0.05);
+    this.gain.gain.setTargetAtTime(gain * userGain, t, 0.05);
     this.distanceGain = gain;
+    this.userGain = userGain;
+  }
+
+  /** The gain applied now: distance gain times the listener's own volume for this speaker. */
+  get appliedGain() {
+    return this.distanceGain * this.userGain;
   }
 
   /** Whether audio from this speaker arrived recently. */

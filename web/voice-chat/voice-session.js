@@ -33,11 +33,15 @@ export class VoiceSession extends EventTarget {
    * @param {{rest:number[], keyShapes:object}} opts.mouthModel
    * @param {(id:number) => boolean} [opts.isPeer] whether an id is someone in the room now: media
    *   that arrives after its sender left is dropped instead of opening a new stream
+   * @param {(id:number) => number} [opts.userGain] the listener's own volume for a speaker, 0..1
+   *   (the people panel's slider and "mute for me"; 0 silences that speaker for this listener
+   *   only), multiplied into the distance gain every frame
    */
-  constructor({ conn, mouthModel, isPeer = () => true }) {
+  constructor({ conn, mouthModel, isPeer = () => true, userGain = () => 1 }) {
     super();
     this.conn = conn;
     this.isPeer = isPeer;
+    this.userGain = userGain;
     this.mouthModel = mouthModel;
     // Playback at the voice's own rate (16 kHz): the playout worklets write decoded samples as they
     // are, and the browser resamples once, for the device.
@@ -259,7 +263,7 @@ export class VoiceSession extends EventTarget {
 
   /**
    * Called every frame: the listener follows your avatar; each speaker is placed where its avatar
-   * is drawn, with its distance gain.
+   * is drawn, with its distance gain times the listener's own volume for it (opts.userGain).
    * @param {{position:number[], heading:number}} self
    * @param {Map<number, {position:number[]}>} shown peers' drawn positions by id
    */
@@ -282,7 +286,7 @@ export class VoiceSession extends EventTarget {
       const p = shown.get(id);
       if (!p) continue;
       const d = Math.hypot(p.position[0] - x, p.position[2] - z);
-      s.setSpatial([p.position[0], p.position[1] + MOUTH_HEIGHT_M, p.position[2]], distanceGain(d, { hearingRadiusM: this.hearingRadiusM }));
+      s.setSpatial([p.position[0], p.position[1] + MOUTH_HEIGHT_M, p.position[2]], distanceGain(d, { hearingRadiusM: this.hearingRadiusM }), this.userGain(id));
     }
   }
 
@@ -293,11 +297,12 @@ export class VoiceSession extends EventTarget {
    */
   peerVoice(id, heardS = this.heardTime()) {
     const s = this.speakers.get(id);
-    if (!s) return { audible: false, gain: 0, mouth: this.mouthModel.rest.slice(), vowel: 'closed', playoutDelayMs: null, speaking: false };
+    if (!s) return { audible: false, gain: 0, distanceGain: 0, mouth: this.mouthModel.rest.slice(), vowel: 'closed', playoutDelayMs: null, speaking: false };
     const m = s.mouthAt(heardS);
     return {
-      audible: s.receivingAudio && s.distanceGain > 0,
-      gain: s.distanceGain,
+      audible: s.receivingAudio && s.appliedGain > 0,
+      gain: s.appliedGain,
+      distanceGain: s.distanceGain,
       mouth: Array.from(m.mouth),
       vowel: m.vowel,
       playoutDelayMs: Number.isFinite(s.bufferDelayS) ? s.bufferDelayS * 1000 : null,
