@@ -139,7 +139,9 @@ export async function serveStatic(req, res, url = parseRequestTarget(req.url), {
     return sendText(res, 400, 'bad URL encoding');
   }
   if (pathname.includes('\0')) return sendText(res, 400, 'bad path');
-  const file = resolveFile(pathname);
+  // A room link is one path segment as sent (a room name may hold an encoded "/", which the room
+  // page sends back to the lobby with the reason), so the room route is matched before decoding.
+  const file = /^\/r\/[^/]+\/?$/.test(url.pathname) ? path.join(ROOT, 'web/room.html') : resolveFile(pathname);
   if (!file) return sendText(res, 404, `not found: ${pathname}`);
   let info;
   try {

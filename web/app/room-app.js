@@ -6,7 +6,7 @@
  * `window.cyberspace` (room-test-api.js, docs/testing.md).
  * @module web/app/room-app
  */
-import { normaliseName, isValidRoomName } from '../../protocol/wire.js';
+import { normaliseName, normaliseRoomName } from '../../protocol/wire.js';
 import { WorldState } from '../world/world-state.js';
 import { wrapAngle } from '../world/movement.js';
 import { SceneRenderer } from '../render/scene-renderer.js';
@@ -59,10 +59,22 @@ import { keepHudLayout } from '../ui/hud-layout.js';
  * exposes `window.cyberspace` for tests (docs/testing.md).
  */
 export async function startRoomApp() {
-  const room = decodeURIComponent(location.pathname.split('/')[2] ?? '');
   const params = new URLSearchParams(location.search);
+  const raw = (() => { try { return decodeURIComponent(location.pathname.split('/')[2] ?? ''); } catch { return location.pathname.split('/')[2] ?? ''; } })();
+  const checked = normaliseRoomName(raw);
+  if ('error' in checked || checked.shortened) {
+    // A link that leads nowhere goes to the lobby, which explains the name's problem with the
+    // fields kept (web/app/lobby.js), instead of a dead end.
+    location.replace(`/?room=${encodeURIComponent(raw)}&problem=room`);
+    return;
+  }
+  const { room } = checked;
+  if (room !== raw) {
+    // The same room under its canonical name (NFC, trimmed): one room, one link.
+    location.replace(`/r/${encodeURIComponent(room)}${location.search}`);
+    return;
+  }
   const name = normaliseName(params.get('name') ?? localStorage.getItem(STORAGE_KEYS.NAME) ?? '');
-  if (!isValidRoomName(room)) return showFatal(`"${room}" is not a valid room name: use letters, digits, _ and -.`);
   if (name === null) {
     location.replace(`/?room=${encodeURIComponent(room)}`);
     return;
@@ -159,12 +171,4 @@ function placeSelf(self, params) {
     self.position = [at[0], 0, at[1]];
     self.heading = Number.isFinite(at[2]) ? wrapAngle(at[2]) : 0;
   }
-}
-
-/** Replaces the page with one line of text (the page cannot run). */
-function showFatal(text) {
-  const p = document.createElement('p');
-  p.className = 'fatal';
-  p.textContent = text;
-  document.body.replaceChildren(p);
 }

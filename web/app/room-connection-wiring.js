@@ -8,6 +8,7 @@ import { RoomConnection } from '../net/room-connection.js';
 import { chosenProfile, tokenFor } from '../fit/profile-client.js';
 import { profileJoinProof } from '../../protocol/profile-proof.js';
 import { passcodeKey } from '../../protocol/storage-keys.js';
+import { askPasscode } from '../ui/passcode-prompt.js';
 
 /**
  * Creates the connection (not yet connected) and sets `ctx.conn`.
@@ -89,7 +90,23 @@ export function wireRoomConnection(ctx) {
     if (m) ctx.chat.add({ name: m.name, text: m.text, self: false });
   });
   conn.on('reaction', (r) => world.addReaction(r.id, r.emoji, performance.now()));
-  conn.on('status', (s) => hud.setStatus(s));
+  conn.on('status', (s) => {
+    // A private room's link without (or with a wrong) passcode asks for it instead of ending there.
+    if (s.code === 'ERR_PASSCODE') {
+      askPasscode({
+        root: document.getElementById('hud'),
+        room: ctx.room,
+        wrong: Boolean(conn.passcode),
+        onPasscode: (passcode) => {
+          sessionStorage.setItem(passcodeKey(ctx.room), passcode);
+          conn.passcode = passcode;
+          conn.connect();
+        },
+      });
+      return;
+    }
+    hud.setStatus(s);
+  });
   conn.on('error', (e) => console.warn(`server: ${e.message}`));
   conn.connect();
   // Leaving the page says goodbye, so the others see you go at once (a lost connection instead

@@ -18,7 +18,9 @@ const FATAL = new Set(['ERR_NAME_INVALID', 'ERR_ROOM_INVALID', 'ERR_UNSUPPORTED_
  * Events (listen with `on(name, fn)`): 'welcome' {selfId, users, hearingRadiusM, ...}, 'peerJoined' user,
  * 'peerLeft' id, 'state' {id, position, heading}, 'expression' {id, emotion, intensity, aus},
  * 'mouth' {id, payload}, 'audio' {id, payload}, 'presence' {id, look, muted}, 'chat' {id, text},
- * 'reaction' {id, emoji}, 'status' {connected, reconnectInMs, error}, 'error' {code, message}.
+ * 'reaction' {id, emoji}, 'status' {connected, reconnectInMs, error, code?}, 'error' {code, message}.
+ * A status with reconnectInMs -1 is final (it carries the error `code`): {@link RoomConnection#connect}
+ * again, e.g. with a passcode, to retry.
  */
 export class RoomConnection {
   /**
@@ -206,7 +208,7 @@ export class RoomConnection {
       this.profileProof = '';
     }
     if (FATAL.has(errorCode)) {
-      this.emit('status', { connected: false, reconnectInMs: -1, error: this.lastError?.message ?? errorCode });
+      this.emit('status', { connected: false, reconnectInMs: -1, error: this.lastError?.message ?? errorCode, code: errorCode });
       return;
     }
     const base = Math.min(this.maxBackoffMs, this.minBackoffMs * 2 ** this.attempt);
