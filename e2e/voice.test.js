@@ -5,50 +5,41 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, rmSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { launchUser, screenshot, waitForState } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
+import { startTakeOnCue, takeLoop } from './helpers/voice-take.js';
+import { encodeWav, parseWav } from '../tools/lipsync/wav.js';
 import { waitUntil } from '../test/helpers/wait.js';
 
 const VIEWPORT = { width: 480, height: 300 };
 const VOWELS = ['a', 'i', 'u', 'e', 'o'];
 
-/** a, i, u, e, o sustained ~2 s each with 0.7 s of silence between, then silence. */
+/**
+ * a, i, u, e, o sustained, laid out on the guided voice setup's timeline (e2e/helpers/voice-take.js:
+ * 4 s of silence, each vowel 1.7 s from its prompt, 2 s of silence; a loop of 14.9 s).
+ */
 function makeSpeech(dir) {
-  const parts = [];
-  const silence = path.join(dir, 'silence.wav');
-  execFileSync('sox', ['-n', '-r', '16000', '-c', '1', '-b', '16', silence, 'trim', '0', '0.7']);
-  parts.push(silence, silence);
-  for (const v of VOWELS) {
+  const vowels = VOWELS.map((v) => {
     const raw = path.join(dir, `${v}-raw.wav`);
     const wav = path.join(dir, `${v}.wav`);
-    // Phoneme input: one sustained vowel of about 2 s (plain letters are read as separate syllables).
+    // Phoneme input: one sustained vowel of about 2 s (plain letters are read as separate
+    // syllables); the silence before it is cut, so that the vowel starts with its prompt.
     execFileSync('espeak-ng', ['-v', 'ja', '-s', '80', '-w', raw, `[[${v}:${v}:${v}:]]`]);
-    execFileSync('sox', [raw, '-r', '16000', '-c', '1', '-b', '16', wav]);
-    parts.push(wav, silence);
-  }
-  for (let i = 0; i < 6; i++) parts.push(silence);
+    execFileSync('sox', [raw, '-r', '16000', '-c', '1', '-b', '16', wav, 'silence', '1', '0.02', '1%']);
+    return parseWav(new Uint8Array(readFileSync(wav))).samples;
+  });
   const out = path.join(dir, 'speech.wav');
-  execFileSync('sox', [...parts, out]);
+  const loop = takeLoop(vowels, 16000);
+  writeFileSync(out, encodeWav(loop.samples, 16000));
   const quiet = path.join(dir, 'quiet.wav');
   execFileSync('sox', ['-n', '-r', '16000', '-c', '1', '-b', '16', quiet, 'trim', '0', '30']);
-  return { speech: out, quiet };
+  return { speech: out, quiet, loopS: loop.loopS };
 }
 
 const micArgs = (file, loop = false) => ['--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream', `--use-file-for-fake-audio-capture=${file}${loop ? '' : '%noloop'}`];
-
-/** Waits until the user's own mouth has been closed for `ms` without a break. */
-async function waitForOwnSilence(page, ms) {
-  await page.evaluate(() => { window.quietSinceMs = null; });
-  return page.waitForFunction((quietMs) => {
-    const now = performance.now();
-    if (window.cyberspace.state().self.vowel !== 'closed') window.quietSinceMs = null;
-    else window.quietSinceMs ??= now;
-    return window.quietSinceMs !== null && now - window.quietSinceMs > quietMs;
-  }, ms, { timeout: 40000, polling: 50 });
-}
 
 /** Runs of the same non-closed vowel, at least `minSamples` long, in order of appearance. */
 export function vowelRuns(samples, minSamples = 3) {
@@ -82,38 +73,30 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   await A.page.goto(`${server.url}/r/voice-room?name=Alice`);
   await waitForState(B.page, () => window.cyberspace.state().peers.some((p) => p.name === 'Alice'));
 
-  // A teaches the avatar its voice first (the paper's five vowels, here in one take), as a new
-  // user would: Voice setup, record, Done after one pass of the recording.
-  await waitForState(A.page, () => window.cyberspace.state().audio?.sender);
+  // A teaches the avatar its voice first (the paper's five vowels, in the guided take), as a
+  // new user would: Voice setup, Start on the beat (the loop's "a" on the "a" prompt), the take
+  // finishes by itself, Finish. A user whose take is refused (the dialog says why) records it
+  // again: at most three takes.
+  await waitForState(A.page, () => window.cyberspace.state().audio?.sender && window.cyberspace.voiceSetup);
   await A.page.getByRole('menuitem', { name: 'Voice setup' }).click();
-  // Like a user who starts when ready: during the long silence before "a" (the recording loops;
-  // only the silence around the loop's end lasts over 2 s), not in the middle of a vowel.
-  // A user whose take is refused (the dialog says why) records it again: at most three takes.
   let label = null;
   for (let take = 1; take <= 3 && !label; take++) {
-    await waitForOwnSilence(A.page, 2500);
-    await A.page.getByRole('button', { name: 'Record all five in one take' }).click();
-    // Done once the five sustained vowels (~2 s each) have been heard: after most of a pass has
-    // been recorded (300 voiced frames of 16 ms), the first silence longer than the 0.7 s
-    // between the vowels is the end of "o".
-    await A.page.waitForFunction(() => Number(document.querySelector('.voice-take-status')?.textContent.match(/(\d+) voiced frames/)?.[1] ?? 0) >= 300, null, { timeout: 40000, polling: 100 });
-    await waitForOwnSilence(A.page, 1500);
-    await A.page.getByRole('button', { name: 'Done' }).click();
+    await startTakeOnCue(A.page, { loopS: wavs.loopS, selector: take === 1 ? '#voice-take-start' : '#voice-take-again' });
     const outcome = await waitForState(A.page, () => {
-      const s = window.cyberspace.state().audio.voiceLabel;
-      const text = document.querySelector('.voice-take-status')?.textContent ?? '';
-      return (s !== 'generic' && `label:${s}`) || (text.startsWith('Enrolment failed') && `failed:${text}`);
-    }, { timeoutMs: 20000 });
+      const s = window.cyberspace.voiceSetup.state();
+      return (s.step === 'preview' && `label:${s.result.label}`) || (s.step === 'refused' && `failed:${s.refusal.message}`);
+    }, { timeoutMs: 40000 });
     if (outcome.startsWith('label:')) label = outcome.slice(6);
     else t.diagnostic(`take ${take} refused: ${outcome.slice(7)}`);
   }
   assert.ok(label, 'A enrolled within three takes');
+  assert.equal(await A.page.evaluate(() => window.cyberspace.state().audio.voiceLabel), label);
   t.diagnostic(`A enrolled as ${label}`);
   await screenshot(A.page, '21-alice-enrolled');
-  await A.page.getByRole('button', { name: 'Close' }).click();
+  await A.page.getByRole('button', { name: 'Finish' }).click();
 
   // Follow A's mouth at B, and B's output level, until A's mouth went through a i u e o (the
-  // recording loops, ~16 s a pass: at most two and a half passes).
+  // recording loops, ~15 s a pass: at most two and a half passes).
   const vowels = [];
   let loudSamples = 0;
   const t0 = Date.now();

@@ -56,7 +56,7 @@ export const MEDIA_FROM_WORKER = Object.freeze({
 /** Message types. `TO_WORKLET` go main -> worklet, `FROM_WORKLET` worklet -> main. */
 export const MSG = Object.freeze({
   // main -> worklet
-  /** {type, vowel: 0..4 | -2 (one recording of all five) | -1 (stop)} */
+  /** {type, vowel: 0..4 | -2 (one recording of all five) | -1 (stop), at?: context time (s) to do it at} */
   ENROLL_BEGIN: 'voice:enroll-begin',
   /** {type, finetuneSteps} */
   ENROLL_FINISH: 'voice:enroll-finish',

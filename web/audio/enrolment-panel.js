@@ -11,10 +11,13 @@
  */
 import { ENROL_VOWELS, FINETUNE_STEPS_DEFAULT } from '../../protocol/voice-constants.js';
 import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
+import { createLevelMeter, showLevel } from './level-meter.js';
 
 /** Voiced frames (32 ms each) collected per vowel before moving on: about 1 s. */
 export const FRAMES_PER_VOWEL = 30;
-const HINTS = { a: '"a" as in "father"', i: '"i" as in "machine"', u: '"u" as in "rule"', e: '"e" as in "met"', o: '"o" as in "more"' };
+/** A word with each vowel as it is meant (the prompts say "a" as in "father"). */
+export const VOWEL_EXAMPLES = Object.freeze({ a: 'father', i: 'machine', u: 'rule', e: 'met', o: 'more' });
+const HINTS = Object.fromEntries(Object.entries(VOWEL_EXAMPLES).map(([v, w]) => [v, `"${v}" as in "${w}"`]));
 
 /**
  * Keeps an enrolled profile in localStorage (STORAGE_KEYS.VOICE_PROFILE, base64).
@@ -49,7 +52,7 @@ export function loadSavedProfile(storage = globalThis.localStorage) {
   }
 }
 
-/** The enrolment UI. Emits `enrolled` ({result, profile}) and `cancel`. */
+/** The enrolment UI. Emits `enrolled` ({result, profile}), `finish` (Done after that) and `cancel`. */
 export class EnrolmentPanel extends EventTarget {
   /**
    * @param {import('./voice-capture.js').VoiceCapture} capture a started capture
@@ -81,8 +84,7 @@ export class EnrolmentPanel extends EventTarget {
     };
     this.root = el('section', { className: 'voice-enrol', role: 'dialog', ariaLabel: 'Voice enrolment' });
     this.prompt = el('p', { className: 'voice-enrol-prompt', role: 'status' });
-    this.meter = el('meter', { min: -70, max: 0, low: -50, high: -10, value: -70, title: 'input level' });
-    this.meter.setAttribute('aria-label', 'input level');
+    this.meter = createLevelMeter(doc);
     this.list = el('ol', { className: 'voice-enrol-vowels' });
     this.rows = ENROL_VOWELS.map((v, i) => {
       const bar = el('progress', { max: this.framesPerVowel, value: 0 });
@@ -94,11 +96,13 @@ export class EnrolmentPanel extends EventTarget {
       return { bar, retry, li };
     });
     this.finish = el('button', { type: 'button', textContent: 'Finish', disabled: true });
-    this.finish.addEventListener('click', () => this.complete());
+    this.finish.addEventListener('click', () => {
+      if (this.learnt) { this.unmount(); this.dispatchEvent(new CustomEvent('finish')); } else this.complete();
+    });
     this.cancel = el('button', { type: 'button', textContent: 'Cancel' });
     this.cancel.addEventListener('click', () => { this.unmount(); this.dispatchEvent(new CustomEvent('cancel')); });
     this.result = el('p', { className: 'voice-enrol-result', role: 'status' });
-    this.root.append(el('h2', { textContent: 'Teach the avatar your voice' }), this.prompt, this.meter, this.list, this.finish, this.cancel, this.result);
+    this.root.append(el('h2', { textContent: 'Teach your avatar your voice' }), this.prompt, this.meter, this.list, this.finish, this.cancel, this.result);
     element.append(this.root);
     this.capture.addEventListener('frame', this.onFrame);
     this.capture.addEventListener('enrolprogress', this.onProgress);
@@ -117,6 +121,8 @@ export class EnrolmentPanel extends EventTarget {
   /** Starts (or restarts) the vowel at `index` (0..4). */
   beginVowel(index) {
     this.current = index;
+    this.learnt = false;
+    this.finish.textContent = 'Finish';
     this.counts[index] = 0;
     this.rows[index].bar.value = 0;
     const v = ENROL_VOWELS[index];
@@ -126,7 +132,7 @@ export class EnrolmentPanel extends EventTarget {
   }
 
   captureOnFrame(f) {
-    this.meter.value = Math.max(-70, Math.min(0, f.levelDb));
+    showLevel(this.meter, f);
   }
 
   captureOnProgress({ vowel, frames }) {
@@ -139,37 +145,43 @@ export class EnrolmentPanel extends EventTarget {
       else {
         this.capture.enrollBegin(-1);
         this.current = -1;
-        this.prompt.textContent = 'All five vowels recorded.';
+        this.prompt.textContent = 'All five vowels recorded. Press Finish to teach them to your avatar.';
         this.finish.disabled = false;
       }
     }
   }
 
-  /** Asks the worklet for the best voice; shows it; saves and emits the profile. */
+  /** Asks the worklet to learn the vowels; says so in plain words; saves and emits the profile. */
   async complete() {
     this.finish.disabled = true;
     this.result.textContent = 'Learning your vowels...';
     try {
       const { result, profile } = await this.capture.enrollFinish(this.finetuneSteps);
-      if (result.model === 'speaker') {
-        // How far each vowel lies from the nearest other, in pooled standard deviations.
-        const sep = result.perVowel.map((p) => `${p.vowel} ${p.separation.toFixed(1)}`).join(', ');
-        this.result.textContent = `Your five vowels are learnt. Distinctness per vowel: ${sep}.`;
-      } else {
-        const fit = result.perVowel.map((p) => `${p.vowel} ${p.rmsMm.toFixed(2)} mm`).join(', ');
-        this.result.textContent = `Chosen voice: ${result.label}. Fit per vowel: ${fit}.`;
-      }
+      // The figures (each vowel's separation, or the chosen set and its fit in mm) go to the
+      // console, not to the user.
+      console.info(`voice setup: enrolled (${result.model}, ${result.label})`, result.perVowel);
+      this.result.textContent = 'Your five vowels are learnt: your avatar\u2019s mouth now follows your voice. Press Done.';
       saveProfile(profile, result);
+      this.learnt = true;
+      this.finish.textContent = 'Done';
+      this.finish.disabled = false;
       this.dispatchEvent(new CustomEvent('enrolled', { detail: { result, profile } }));
     } catch (e) {
+      console.warn(`voice setup: enrolment refused: ${e.errorName ?? ''} ${e.message}`, e.detail ?? '');
       if (e.errorName === 'ERR_ENROL_CONFUSED' && e.detail) {
         // The core names the vowel to redo (expected) and the one it sounded like (got).
         const redo = e.detail.expected;
-        this.result.textContent = `Your "${ENROL_VOWELS[redo]}" sounded like your "${ENROL_VOWELS[e.detail.got]}": say ${HINTS[ENROL_VOWELS[redo]]} again, then Finish.`;
+        this.result.textContent = `Your "${ENROL_VOWELS[redo]}" sounded too much like your "${ENROL_VOWELS[e.detail.got]}": say ${HINTS[ENROL_VOWELS[redo]]} again, then press Finish.`;
         this.beginVowel(redo);
         return; // Finish comes back once that vowel is recorded again.
       }
-      this.result.textContent = `Enrolment failed: ${e.message}. Retry the vowels that were too short.`;
+      if (e.errorName === 'ERR_ENROL_FRAMES' && e.detail && e.detail.got < ENROL_VOWELS.length) {
+        const redo = e.detail.got;
+        this.result.textContent = `Your "${ENROL_VOWELS[redo]}" was too short: say ${HINTS[ENROL_VOWELS[redo]]} again and hold it, then press Finish.`;
+        this.beginVowel(redo);
+        return;
+      }
+      this.result.textContent = 'Something went wrong while learning your vowels. Press Retry next to each vowel and say it again, then Finish.';
       this.finish.disabled = false;
     }
   }

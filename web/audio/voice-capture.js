@@ -149,10 +149,13 @@ export class VoiceCapture extends EventTarget {
 
   /**
    * Starts capturing enrolment frames for one vowel (0..4 = a i u e o; restarting a vowel
-   * replaces its frames), -2 for one recording of all five, -1 to pause.
+   * replaces its frames), -2 for one recording of all five, -1 to pause. With `at` (a time of
+   * `context`, s) the worklet does it at that moment of the audio, however late this thread is;
+   * without it at once, and it drops those still planned.
    * @param {number} vowel
+   * @param {number} [at]
    */
-  enrollBegin(vowel) { this.post({ type: MSG.ENROLL_BEGIN, vowel }); }
+  enrollBegin(vowel, at) { this.post(at === undefined ? { type: MSG.ENROLL_BEGIN, vowel } : { type: MSG.ENROLL_BEGIN, vowel, at }); }
 
   /**
    * Ends enrolment in the worklet: chooses the best stored set, installs the enrolment mean.

@@ -17,6 +17,8 @@ class VoiceProcessor extends AudioWorkletProcessor {
     const o = options.processorOptions ?? {};
     this.hop = o.hop ?? HOP_DEFAULT;
     this.enrolVowel = -1;
+    /** Enrolment captures to begin at a context time ({vowel, at}, by time). */
+    this.enrolPlan = [];
     this.mono = new Float32Array(128);
     this.samplesIn = 0;
     this.startTime = -1;
@@ -33,6 +35,11 @@ class VoiceProcessor extends AudioWorkletProcessor {
     this.port.onmessage = (ev) => this.portOnMessage(ev.data);
   }
 
+  beginEnrol(vowel) {
+    this.core.enrollBegin(vowel);
+    this.enrolVowel = vowel;
+  }
+
   loadProfile(buffer) {
     this.core.loadWeights(new Uint8Array(buffer));
     this.core.setMeanWeight(ENROLLED_MEAN_WEIGHT);
@@ -43,10 +50,19 @@ class VoiceProcessor extends AudioWorkletProcessor {
     try {
       switch (m.type) {
         case MSG.ENROLL_BEGIN:
-          this.core.enrollBegin(m.vowel);
-          this.enrolVowel = m.vowel;
+          // With `at` (context time, s): at the first render quantum from then on (the guided
+          // take's windows, exact on the audio clock however late the main thread is). Without
+          // it: now, and any scheduled ones are dropped (a cancel wins over what was planned).
+          if (typeof m.at === 'number' && m.at > currentTime) {
+            this.enrolPlan.push({ vowel: m.vowel, at: m.at });
+            this.enrolPlan.sort((x, y) => x.at - y.at);
+          } else {
+            if (typeof m.at !== 'number') this.enrolPlan = [];
+            this.beginEnrol(m.vowel);
+          }
           break;
         case MSG.ENROLL_FINISH: {
+          this.enrolPlan = [];
           this.core.enrollBegin(-1);
           this.enrolVowel = -1;
           const result = this.core.enrollFinish(m.finetuneSteps ?? 0);
@@ -97,6 +113,7 @@ class VoiceProcessor extends AudioWorkletProcessor {
     this.startTime = currentTime - this.samplesIn / sampleRate;
     this.samplesIn += n;
     try {
+      while (this.enrolPlan.length && this.enrolPlan[0].at <= currentTime) this.beginEnrol(this.enrolPlan.shift().vowel);
       let produced = 0;
       this.core.push(x, (f) => {
         f.captureTime = this.startTime + f.t;
