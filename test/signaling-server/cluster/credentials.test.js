@@ -28,8 +28,15 @@ test('NATS with --user/--pass: relays need the credentials, strangers cannot con
   const wa = await a.join('shared', 'A');
   const b = await clientFor(servers[1]);
   await b.join('shared', 'B', { position: [2, 0, 0], heading: 0 });
-  a.send({ type: MsgType.STATE, payload: encodeState({ position: [1, 0, 1], heading: 0 }) });
-  await b.waitFor(() => b.states().some((s) => s.senderId === wa.selfId && s.position[0] === 1), 3000, 'state across authenticated relays');
+  // Sent again every 300 ms, as a browser sends its idle state every second: a state that reaches
+  // relay 2 before A's cluster JOIN is dropped there ("its JOIN is still on the way"), which
+  // failed this test once under load when it was sent only once.
+  const resend = setInterval(() => a.send({ type: MsgType.STATE, payload: encodeState({ position: [1, 0, 1], heading: 0 }) }), 300);
+  try {
+    await b.waitFor(() => b.states().some((s) => s.senderId === wa.selfId && s.position[0] === 1), 6000, 'state across authenticated relays');
+  } finally {
+    clearInterval(resend);
+  }
 });
 
 test('npm start with CYBERSPACE_NATS_TOKEN against nats-server --auth; a wrong token does not start', { timeout: 30000 }, async (t) => {
