@@ -62,7 +62,9 @@ test('the people panel lists everyone alike, tells who came and went, sets volum
   });
   await B.goto(`${server.url}/r/people?name=Bob`);
   const b0 = await waitForState(B, () => window.cyberspace?.state().connected && window.cyberspace.state(), LONG);
-  await A.locator('#toasts .toast[data-kind="join"]', { hasText: 'Bob joined' }).waitFor({ timeout: 30000 });
+  // The notice shows for 4 s: on a loaded machine Bob's page may report itself connected after it
+  // has gone again, so the observer's log, not the notice's visibility now, is what is waited for.
+  await waitForState(A, () => window.toastLog.some((x) => x.text === 'Bob joined' && x.kind === 'join'), { ...LONG, what: 'the join notice' });
   assert.equal(await A.getAttribute('#toasts', 'role'), 'status');
   const toast = await waitForState(A, () => {
     const e = window.toastLog.find((x) => x.text === 'Bob joined' && x.goneMs !== null);
