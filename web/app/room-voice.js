@@ -47,7 +47,7 @@ export function startVoice(ctx) {
       muted: voice.muted,
       pushToTalk: voice.pushToTalk,
       needsGesture: voice.needsGesture,
-      error: voice.micError,
+      error: voice.micError ? `Voice: ${voice.micError}` : null,
       onMute: (m) => voice.setMuted(m),
       onPushToTalk: (on) => voice.setPushToTalk(on),
       onEnableAudio: () => voice.resume(),

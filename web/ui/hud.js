@@ -56,7 +56,10 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
     keys, modeLine, el('p', { class: 'share' }, 'Share: ', link));
 
   const banner = el('div', { class: 'banner', role: 'status', 'aria-live': 'polite', hidden: '' });
-  const micNotice = el('div', { class: 'mic-notice', role: 'alert', hidden: '' });
+  // What went wrong with the microphone, in plain words, and a Retry where trying again can help.
+  const micNoticeText = el('span', { class: 'mic-notice-text' });
+  const micRetry = el('button', { type: 'button', class: 'mic-retry', id: 'mic-retry', text: 'Retry', hidden: '', onclick: () => voiceHandlers?.onRetry?.() });
+  const micNotice = el('div', { class: 'mic-notice', id: 'mic-notice', role: 'alert', hidden: '' }, micNoticeText, micRetry);
   root.append(menu, help, banner, micNotice, enableAudio);
   // On a small or narrow window the help starts folded away (the Help button brings it back): on
   // a phone it would cover the chat and the emotion buttons.
@@ -113,18 +116,21 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
         : `Connection lost${s.error ? ` (${s.error})` : ''}. Reconnecting in ${(s.reconnectInMs / 1000).toFixed(1)} s…`;
     },
     /**
-     * @param {{available:boolean, muted?:boolean, pushToTalk?:boolean, needsGesture?:boolean, error?:string|null,
-     *   onMute?:Function, onPushToTalk?:Function, onEnableAudio?:Function}} v
+     * @param {{available:boolean, micReady?:boolean, muted?:boolean, pushToTalk?:boolean, needsGesture?:boolean, error?:string|null,
+     *   onMute?:Function, onPushToTalk?:Function, onEnableAudio?:Function, onRetry?:Function}} v
+     *   micReady false (no working microphone) hides Mute, Push-to-talk, Voice setup and Scope;
+     *   error is shown as it is, with a Retry button when onRetry is given
      */
     setVoice(v) {
       voiceHandlers = v.available ? v : null;
-      muteButton.hidden = pttButton.hidden = voiceSetupButton.hidden = scopeButton.hidden = !v.available;
+      muteButton.hidden = pttButton.hidden = voiceSetupButton.hidden = scopeButton.hidden = !v.available || v.micReady === false;
       muteButton.setAttribute('aria-checked', String(Boolean(v.muted)));
       muteButton.textContent = v.muted ? 'Unmute (M)' : 'Mute (M)';
       pttButton.setAttribute('aria-checked', String(Boolean(v.pushToTalk)));
       enableAudio.hidden = !v.needsGesture;
       micNotice.hidden = !v.error;
-      micNotice.textContent = v.error ? `Voice: ${v.error}` : '';
+      micNoticeText.textContent = v.error ?? '';
+      micRetry.hidden = !v.error || !v.onRetry;
     },
     toggleHelp,
     toggleSelfView,
