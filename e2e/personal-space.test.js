@@ -1,6 +1,7 @@
 // Balloons do not pass through each other or the scenery, and far names do not pile up (issue 18
 // §4): walking straight into another avatar leaves the two centres at least 0.8 m apart, walking
-// into a pillar stops at it, a label 47 m away is not drawn.
+// into a pillar stops at it, a label 47 m away is not drawn; two people side by side do not draw
+// their names over each other, and the back of a balloon shows whose it is.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { launchUser, screenshot, waitForState } from './helpers/browser.js';
@@ -75,4 +76,40 @@ test('walking into another avatar or a pillar stops short of it', { timeout: 240
   assert.ok(distance(p, [14, 0, 0]) >= 0.8, `outside the pillar: ${p}`);
   assert.ok(p[2] > 0, `did not pass through it: z = ${p[2]}`);
   await screenshot(A.page, '41-alice-at-the-pillar');
+});
+
+const overlap = (a, b) => a[0] < b[2] && a[2] > b[0] && a[1] < b[3] && a[3] > b[1];
+
+test('names of people side by side do not cover each other; a back shows its name', { timeout: 240000 }, async (t) => {
+  const server = await startTestServer();
+  const users = [];
+  t.after(async () => {
+    for (const u of users) await u.close();
+    await server.close();
+  });
+  // Bob looks south (+z), past the ring of pillars; Alexandra and Konstantin stand side by side 12 m off, facing him: their labels
+  // would lie on the same spot. Eve stands 4 m off to his right, her back to him.
+  const join = async (query) => {
+    const u = await launchUser({ viewport: VIEWPORT });
+    users.push(u);
+    await u.page.goto(`${server.url}/r/name-labels?${query}`);
+    return u;
+  };
+  const B = await join('name=Bob&x=5&z=8&heading=3.14159');
+  await join('name=Alexandra&x=4.58&z=20&heading=0');
+  await join('name=Konstantin&x=5.42&z=20.2&heading=0');
+  await join('name=Eve&x=6.6&z=12&heading=3.14159');
+  const seen = await waitForState(B.page, () => {
+    const ps = window.cyberspace?.state().peers ?? [];
+    if (ps.length !== 3 || ps.some((p) => !p.shownPosition || Math.abs(p.shownPosition[2] - p.position[2]) > 0.01)) return null;
+    const by = Object.fromEntries(ps.map((p) => [p.name, p]));
+    // Wait for the labels to settle: both drawn, fully, in their places.
+    return by.Alexandra.labelBox && by.Konstantin.labelBox && by.Alexandra.labelOpacity === 1 && by.Konstantin.labelOpacity === 1
+      && Object.fromEntries(ps.map((p) => [p.name, { box: p.labelBox, place: p.labelPlace, opacity: p.labelOpacity, band: p.shown?.nameBand }]));
+  }, { what: 'Alexandra, Konstantin and Eve in place at Bob with their labels drawn' });
+  t.diagnostic(`labels at Bob: ${JSON.stringify(seen)}`);
+  await screenshot(B.page, '42-bob-sees-two-names-side-by-side-and-a-back');
+  assert.ok(!overlap(seen.Alexandra.box, seen.Konstantin.box), `the two labels do not overlap: ${seen.Alexandra.box} / ${seen.Konstantin.box}`);
+  assert.deepEqual([seen.Alexandra.place, seen.Konstantin.place].sort(), [0, 1], 'the nearer keeps its place, the other is lifted one label up');
+  assert.equal(seen.Eve.band, 'Eve', 'Eve\'s back, turned to Bob, shows her name');
 });

@@ -50,6 +50,7 @@ export function installTestApi(ctx, loop) {
         p.face = renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
         if (shown) p.mouthShown = Array.from(shown.mouth);
         p.labelOpacity = renderer.labelOpacity(p.id);
+        Object.assign(p, renderer.labelPlacement(p.id));
         p.shown = renderer.shownPresence(p.id);
       }
       r.self.shown = renderer.shownPresence(world.self.id);

@@ -1,10 +1,11 @@
 import * as THREE from 'three';
 import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import { defaultFaceTexture } from './default-face.js';
+import { paintedTexture, softShadowTexture } from './canvas-texture.js';
 import { AvatarFace } from './face/avatar-face.js';
 import { mouthOpeningMm, mouthWidthMm } from '../../protocol/mouth-layout.js';
 import { DEFAULT_LOOK } from '../../protocol/look.js';
-import { CANVAS_FONT_FAMILIES, textSprite } from './canvas-text.js';
+import { CANVAS_FONT_FAMILIES, textSprite, whenFontsLoad } from './canvas-text.js';
 
 /** Balloon radius and the height of its centre above the ground, metres. */
 export const BALLOON_RADIUS = 0.55;
@@ -38,15 +39,7 @@ let shadowMaterial = null;
 /** A soft round shadow on the ground, shared by every avatar. */
 function getShadowMaterial() {
   if (shadowMaterial) return shadowMaterial;
-  const canvas = document.createElement('canvas');
-  canvas.width = canvas.height = 64;
-  const g = canvas.getContext('2d');
-  const grad = g.createRadialGradient(32, 32, 2, 32, 32, 32);
-  grad.addColorStop(0, 'rgba(0,0,0,0.45)');
-  grad.addColorStop(1, 'rgba(0,0,0,0)');
-  g.fillStyle = grad;
-  g.fillRect(0, 0, 64, 64);
-  shadowMaterial = new THREE.MeshBasicMaterial({ map: new THREE.CanvasTexture(canvas), transparent: true, depthWrite: false });
+  shadowMaterial = new THREE.MeshBasicMaterial({ map: softShadowTexture([[0, 'rgba(0,0,0,0.45)'], [1, 'rgba(0,0,0,0)']], 2), transparent: true, depthWrite: false });
   return shadowMaterial;
 }
 
@@ -69,38 +62,35 @@ let mutedMaterial = null;
 /** The mic-off badge: a red disc with a struck-through microphone, shared by every avatar. */
 function getMutedMaterial() {
   if (mutedMaterial) return mutedMaterial;
-  const canvas = document.createElement('canvas');
-  canvas.width = canvas.height = 64;
-  const g = canvas.getContext('2d');
-  g.fillStyle = '#d64545';
-  g.beginPath();
-  g.arc(32, 32, 30, 0, 2 * Math.PI);
-  g.fill();
-  g.strokeStyle = '#fff';
-  g.fillStyle = '#fff';
-  g.lineWidth = 4;
-  g.lineCap = 'round';
-  g.beginPath();
-  g.roundRect(25, 13, 14, 24, 7);
-  g.fill();
-  g.beginPath();
-  g.arc(32, 31, 12, 0.15 * Math.PI, 0.85 * Math.PI);
-  g.moveTo(32, 43);
-  g.lineTo(32, 50);
-  g.moveTo(24, 51);
-  g.lineTo(40, 51);
-  g.stroke();
-  g.strokeStyle = '#d64545';
-  g.lineWidth = 9;
-  g.beginPath();
-  g.moveTo(16, 14);
-  g.lineTo(48, 50);
-  g.stroke();
-  g.strokeStyle = '#fff';
-  g.lineWidth = 4;
-  g.stroke();
-  const texture = new THREE.CanvasTexture(canvas);
-  texture.colorSpace = THREE.SRGBColorSpace;
+  const texture = paintedTexture(64, (g) => {
+    g.fillStyle = '#d64545';
+    g.beginPath();
+    g.arc(32, 32, 30, 0, 2 * Math.PI);
+    g.fill();
+    g.strokeStyle = '#fff';
+    g.fillStyle = '#fff';
+    g.lineWidth = 4;
+    g.lineCap = 'round';
+    g.beginPath();
+    g.roundRect(25, 13, 14, 24, 7);
+    g.fill();
+    g.beginPath();
+    g.arc(32, 31, 12, 0.15 * Math.PI, 0.85 * Math.PI);
+    g.moveTo(32, 43);
+    g.lineTo(32, 50);
+    g.moveTo(24, 51);
+    g.lineTo(40, 51);
+    g.stroke();
+    g.strokeStyle = '#d64545';
+    g.lineWidth = 9;
+    g.beginPath();
+    g.moveTo(16, 14);
+    g.lineTo(48, 50);
+    g.stroke();
+    g.strokeStyle = '#fff';
+    g.lineWidth = 4;
+    g.stroke();
+  });
   mutedMaterial = new THREE.SpriteMaterial({ map: texture, depthWrite: false, transparent: true });
   return mutedMaterial;
 }
@@ -126,6 +116,11 @@ const NO_GLOW = new THREE.Color(0x000000);
  * @property {string|null} [bubble] a chat message shown above the balloon
  * @property {Record<string, number>|null} [aus] a custom emotion's AU weights
  */
+
+/** Height of a name label above the ground (m), in its own place. */
+const LABEL_Y = BALLOON_CENTRE_Y + 0.95;
+/** A label that finds or loses a free place fades in or out over this long (s). */
+const LABEL_EASE_S = 0.2;
 
 /** Name labels are fully opaque up to this distance from the viewer (m)… */
 export const LABEL_FULL_M = 15;
@@ -205,10 +200,22 @@ export class AvatarView {
     this.isSelf = isSelf;
     this.labelText = name;
     this.label = makeLabel(isSelf ? `${name} (you)` : name);
-    this.label.position.y = BALLOON_CENTRE_Y + 0.95;
+    this.label.position.y = LABEL_Y;
+    /** The label's height above the avatar's feet in its own place (m). */
+    this.labelBaseY = LABEL_Y;
     this.root.add(this.label);
-    /** The label's opacity as last drawn (fadeLabel). */
+    /** The label's opacity as last drawn (fadeLabel × placeLabel). */
     this.labelOpacity = 1;
+    /** The label's opacity for its distance alone (fadeLabel). */
+    this.distanceOpacity = 1;
+    /** Where the label is drawn among the places above its own (web/render/label-declutter.js; -1: not drawn). */
+    this.labelPlace = 0;
+    /** Eases the label in and out as it finds or loses a free place (0..1). */
+    this.labelShown = 1;
+    /** Where the label is on the screen (CSS px, [left, top, right, bottom]) as last placed, or null. */
+    this.labelBox = null;
+    this.band = makeNameBand(name, look.balloonColor);
+    this.body.add(this.band);
     this.speaking = new THREE.Sprite(speakingMaterial);
     this.speaking.scale.set(0.14, 0.14, 1);
     this.speaking.position.y = BALLOON_CENTRE_Y + 1.2;
@@ -285,7 +292,9 @@ export class AvatarView {
    */
   setLook(look) {
     const styleChanged = look.faceStyle !== this.look.faceStyle;
+    const colourChanged = look.balloonColor !== this.look.balloonColor;
     this.look = { ...look };
+    if (colourChanged) this.replaceBand();
     this.baseColour.set(look.balloonColor);
     if (styleChanged && this.faceArgs && !this.faceArgs.parts) this.attachFace(this.faceArgs.face, this.faceArgs.renderer);
   }
@@ -312,6 +321,31 @@ export class AvatarView {
    */
   fadeLabel(viewer) {
     const o = labelOpacity(Math.hypot(this.root.position.x - viewer.x, this.root.position.z - viewer.z));
+    this.distanceOpacity = o;
+    this.band.visible = o > 0;
+    this.showLabel();
+  }
+
+  /**
+   * Puts the label in the place the declutter chose for it (web/render/label-declutter.js) and
+   * eases it in or out over LABEL_EASE_S.
+   * @param {number} place 0 = its own, k = k label heights higher, -1 = not drawn
+   * @param {number[]|null} box where it is on the screen in that place (CSS px), null when not drawn
+   * @param {number} dtS seconds since the last frame
+   */
+  placeLabel(place, box, dtS) {
+    if (place >= 0) {
+      this.labelPlace = place;
+      this.label.position.y = LABEL_Y + place * this.label.scale.y;
+    }
+    this.labelBox = place >= 0 ? box : null;
+    const step = Math.min(1, Math.max(0, dtS) / LABEL_EASE_S);
+    this.labelShown = place >= 0 ? Math.min(1, this.labelShown + step) : Math.max(0, this.labelShown - step);
+    this.showLabel();
+  }
+
+  showLabel() {
+    const o = this.distanceOpacity * this.labelShown;
     this.labelOpacity = o;
     this.label.material.opacity = o;
     this.label.visible = o > 0;
@@ -356,6 +390,7 @@ export class AvatarView {
   setName(name) {
     if (name === this.labelText) return;
     this.labelText = name;
+    this.replaceBand();
     const old = this.label;
     this.label = makeLabel(this.isSelf ? `${name} (you)` : name);
     this.label.position.copy(old.position);
@@ -367,12 +402,25 @@ export class AvatarView {
     this.root.add(this.label);
   }
 
+  /** Draws the name band on the back again (a new name or balloon colour). */
+  replaceBand() {
+    const old = this.band;
+    this.band = makeNameBand(this.labelText, this.look.balloonColor);
+    this.band.visible = old.visible;
+    this.body.remove(old);
+    old.material.map.dispose();
+    old.material.dispose();
+    this.body.add(this.band);
+  }
+
   dispose() {
     this.faceModel?.dispose();
     this.balloonMaterial.dispose();
     this.faceMaterial.dispose();
     this.label.material.map.dispose();
     this.label.material.dispose();
+    this.band.material.map.dispose();
+    this.band.material.dispose();
     this.reactionSprite = replaceSprite(this.root, this.reactionSprite, null, 0);
     this.bubbleSprite = replaceSprite(this.root, this.bubbleSprite, null, 0);
   }
@@ -455,6 +503,45 @@ function makeBubble(text) {
     lines.forEach((l, k) => g.fillText(l, canvas.width / 2, 15 + 19 + k * 38, maxW));
     return (canvas.height / 64) * 0.3;
   }, font, text, 'bubble');
+}
+
+// The name band: a strip around the back of the balloon at its widest, just outside its surface,
+// so that someone seen from behind is known by name (the label above may be faded or far off).
+const BAND_ARC_RAD = 1.7;
+const BAND_HEIGHT_M = 0.15;
+const BAND_RADIUS_M = BALLOON_RADIUS * 0.92 * 1.012;
+const bandGeometry = new THREE.CylinderGeometry(BAND_RADIUS_M, BAND_RADIUS_M, BAND_HEIGHT_M, 20, 1, true, -BAND_ARC_RAD / 2, BAND_ARC_RAD);
+const BAND_CANVAS = { width: 512, height: Math.round(512 * BAND_HEIGHT_M / (BAND_RADIUS_M * BAND_ARC_RAD)) };
+
+/**
+ * @param {string} name
+ * @param {string} balloonColor "#rrggbb"
+ * @returns {THREE.Mesh} the band, in the balloon's frame (its back is +z)
+ */
+function makeNameBand(name, balloonColor) {
+  const font = `600 ${Math.round(BAND_CANVAS.height * 0.62)}px ${CANVAS_FONT_FAMILIES}`;
+  const shade = new THREE.Color(balloonColor).multiplyScalar(0.55);
+  const paint = (g, w, h) => {
+    g.clearRect(0, 0, w, h);
+    g.fillStyle = `#${shade.getHexString()}`;
+    g.beginPath();
+    g.roundRect(0, 0, w, h, h / 2);
+    g.fill();
+    g.font = font;
+    g.fillStyle = '#fff';
+    g.textBaseline = 'middle';
+    g.textAlign = 'center';
+    // fillText draws text, never markup: names cannot inject anything here.
+    g.fillText(name, w / 2, h * 0.54, w - h);
+  };
+  const texture = paintedTexture(BAND_CANVAS, paint);
+  whenFontsLoad(font, name, () => {
+    paint(texture.image.getContext('2d'), BAND_CANVAS.width, BAND_CANVAS.height);
+    texture.needsUpdate = true;
+  });
+  const band = new THREE.Mesh(bandGeometry, new THREE.MeshLambertMaterial({ map: texture, transparent: true }));
+  band.name = 'name-band';
+  return band;
 }
 
 function makeLabel(text) {

@@ -33,19 +33,28 @@ export function textSprite(draw, font, text, name) {
   };
   paint();
   // Fonts for characters the page has not shown yet load on demand: paint again once they are in.
-  if (typeof document !== 'undefined' && document.fonts?.load && /[^\u0000-\u024f]/.test(text)) {
-    document.fonts.load(font, text).then((faces) => {
-      if (faces.length && sprite.material.map === texture) {
-        // A new size needs a new texture: the old one's GPU storage has the old size.
-        const next = new THREE.CanvasTexture(canvas);
-        next.colorSpace = THREE.SRGBColorSpace;
-        sprite.material.map = next;
-        texture.dispose();
-        const heightM = draw(canvas);
-        sprite.scale.set((canvas.width / canvas.height) * heightM, heightM, 1);
-        sprite.material.needsUpdate = true;
-      }
-    }).catch(() => {});
-  }
+  whenFontsLoad(font, text, () => {
+    if (sprite.material.map !== texture) return;
+    // A new size needs a new texture: the old one's GPU storage has the old size.
+    const next = new THREE.CanvasTexture(canvas);
+    next.colorSpace = THREE.SRGBColorSpace;
+    sprite.material.map = next;
+    texture.dispose();
+    const heightM = draw(canvas);
+    sprite.scale.set((canvas.width / canvas.height) * heightM, heightM, 1);
+    sprite.material.needsUpdate = true;
+  });
   return sprite;
+}
+
+/**
+ * Calls `repaint` once `document.fonts` has loaded `font` for `text`, when the text needs more
+ * than the Latin fonts every page has (a Japanese name, an emoji); never for Latin-only text.
+ * @param {string} font a CSS font shorthand using CANVAS_FONT_FAMILIES
+ * @param {string} text
+ * @param {() => void} repaint
+ */
+export function whenFontsLoad(font, text, repaint) {
+  if (typeof document === 'undefined' || !document.fonts?.load || !/[^\u0000-\u024f]/.test(text)) return;
+  document.fonts.load(font, text).then((faces) => { if (faces.length) repaint(); }).catch(() => {});
 }

@@ -1,4 +1,4 @@
-import * as THREE from 'three';
+import { paintedTexture } from './canvas-texture.js';
 
 /**
  * The default face drawn on a canvas, one texture per emotion (made once, shared by all avatars):
@@ -79,17 +79,13 @@ function drawFace(g, shape) {
 
 /**
  * @param {string} emotion
- * @returns {THREE.Texture} the shared default face texture for that emotion
+ * @returns {import('three').Texture} the shared default face texture for that emotion
  */
 export function defaultFaceTexture(emotion) {
   const key = FACE_SHAPES[emotion] ? emotion : 'neutral';
   let texture = cache.get(key);
   if (!texture) {
-    const canvas = document.createElement('canvas');
-    canvas.width = canvas.height = SIZE;
-    drawFace(canvas.getContext('2d'), FACE_SHAPES[key]);
-    texture = new THREE.CanvasTexture(canvas);
-    texture.colorSpace = THREE.SRGBColorSpace;
+    texture = paintedTexture(SIZE, (g) => drawFace(g, FACE_SHAPES[key]));
     cache.set(key, texture);
   }
   return texture;

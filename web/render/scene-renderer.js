@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import { createWorldScene } from './world-scene.js';
 import { AvatarView, EYE_HEIGHT } from './avatar-view.js';
 import { ResolutionGovernor } from './resolution-governor.js';
+import { LABEL_PLACES, placeLabels } from './label-declutter.js';
 
 /** Layer of your own avatar and the lights, for the self-view camera. */
 const SELF_LAYER = 1;
@@ -150,6 +151,55 @@ export class SceneRenderer {
     view.label.visible = true;
   }
 
+  /**
+   * Keeps name labels from piling up on the screen (web/render/label-declutter.js): each label in
+   * view gets its box in CSS pixels, nearest first takes the lowest free place above its own.
+   * @param {number} dtS seconds since the last frame
+   */
+  declutterLabels(dtS) {
+    const cam = this.camera;
+    cam.updateMatrixWorld();
+    const w = this.canvas.clientWidth || window.innerWidth;
+    const h = this.canvas.clientHeight || window.innerHeight;
+    const forward = cam.getWorldDirection(this.tmpForward ??= new THREE.Vector3());
+    const p = this.tmpLabel ??= new THREE.Vector3();
+    const tanHalfFov = Math.tan(THREE.MathUtils.degToRad(cam.fov) / 2);
+    const boxes = [];
+    const views = [];
+    for (const view of this.avatars.values()) {
+      if (!view.root.visible || view.distanceOpacity <= 0) {
+        view.labelBox = null;
+        continue;
+      }
+      p.set(view.root.position.x, view.root.position.y + view.labelBaseY, view.root.position.z);
+      const c = cam.position;
+      const depth = (p.x - c.x) * forward.x + (p.y - c.y) * forward.y + (p.z - c.z) * forward.z;
+      if (depth < cam.near) {
+        view.labelBox = null;
+        continue;
+      }
+      p.project(cam);
+      const cx = ((p.x + 1) / 2) * w;
+      const cy = ((1 - p.y) / 2) * h;
+      const pxPerM = h / 2 / (depth * tanHalfFov);
+      const hw = (view.label.scale.x * pxPerM) / 2;
+      const hh = (view.label.scale.y * pxPerM) / 2;
+      if (cx + hw < 0 || cx - hw > w || cy + hh < -2 * hh * LABEL_PLACES || cy - hh > h) {
+        view.labelBox = null;
+        continue;
+      }
+      boxes.push({ key: view.id, distance: depth, x0: cx - hw, y0: cy - hh, x1: cx + hw, y1: cy + hh, drawn: view.labelShown > 0 });
+      views.push(view);
+    }
+    const places = placeLabels(boxes);
+    views.forEach((view, i) => {
+      const b = boxes[i];
+      const place = places.get(view.id);
+      const lift = Math.max(0, place) * (b.y1 - b.y0);
+      view.placeLabel(place, [b.x0, b.y0 - lift, b.x1, b.y1 - lift], dtS);
+    });
+  }
+
   resize() {
     this.renderer.setPixelRatio(this.basePixelRatio * this.governor.scale);
     const w = this.canvas.clientWidth || window.innerWidth;
@@ -213,6 +263,17 @@ export class SceneRenderer {
   }
 
   /**
+   * @param {number} id
+   * @returns {{labelBox:number[]|null, labelPlace:number}} where its name label is on the screen
+   *   (CSS px, [left, top, right, bottom]; null when out of view, not drawn or unknown) and in which
+   *   place above its own (web/render/label-declutter.js)
+   */
+  labelPlacement(id) {
+    const v = this.avatars.get(id);
+    return { labelBox: v?.labelBox ? v.labelBox.map((x) => Math.round(x)) : null, labelPlace: v?.labelPlace ?? 0 };
+  }
+
+  /**
    * @param {number} id @param {string} name @param {boolean} isSelf
    * @param {import('../../protocol/look.js').Look} [look] balloon colour and face style
    */
@@ -239,9 +300,10 @@ export class SceneRenderer {
 
   /**
    * What an avatar shows of its user's presence, as last drawn: its balloon colour and face style,
-   * the mic-off badge, the speaking glow, and the reaction and chat bubble above it.
+   * the mic-off badge, the speaking glow, the reaction and chat bubble above it, and the name on
+   * the band round its back (null while the band is not drawn).
    * @param {number} id
-   * @returns {{balloonColor:string, faceStyle:string, mutedBadge:boolean, speakingGlow:boolean, reaction:string|null, bubble:string|null}|null}
+   * @returns {{balloonColor:string, faceStyle:string, mutedBadge:boolean, speakingGlow:boolean, reaction:string|null, bubble:string|null, nameBand:string|null}|null}
    */
   shownPresence(id) {
     const v = this.avatars.get(id);
@@ -253,6 +315,7 @@ export class SceneRenderer {
       speakingGlow: v.balloonMaterial.emissive.getHex() !== 0,
       reaction: v.overhead.reaction,
       bubble: v.overhead.bubble,
+      nameBand: v.band.visible ? v.labelText : null,
     };
   }
 
@@ -301,6 +364,8 @@ export class SceneRenderer {
     if (selfView) selfView.root.visible = this.mode === ViewMode.FLY;
     if (self) this.placeCamera(self);
     for (const view of this.avatars.values()) view.fadeLabel(this.camera.position);
+    this.declutterLabels(nowS - (this.lastRenderS ?? nowS));
+    this.lastRenderS = nowS;
     this.renderer.render(this.scene, this.camera);
     const info = this.renderer.info.render;
     this.lastFrameInfo = { drawCalls: info.calls, triangles: info.triangles };

@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import { FOUNTAIN, PILLARS, TOWER, TREES } from '../world/scenery.js';
 import { seededRandom } from '../../protocol/seeded-random.js';
+import { paintedTexture, softShadowTexture } from './canvas-texture.js';
 
 /** Radius of the paved square around the fountain, metres (the pillars stand on its edge). */
 export const PLAZA_RADIUS_M = 15.5;
@@ -98,23 +99,10 @@ function createHills() {
   return hills;
 }
 
-/** A canvas texture, repeating, in sRGB. */
-function canvasTexture(size, paint, anisotropy, repeat) {
-  const canvas = document.createElement('canvas');
-  canvas.width = canvas.height = size;
-  paint(canvas.getContext('2d'), size);
-  const texture = new THREE.CanvasTexture(canvas);
-  texture.wrapS = texture.wrapT = THREE.RepeatWrapping;
-  texture.repeat.set(repeat, repeat);
-  texture.anisotropy = anisotropy;
-  texture.colorSpace = THREE.SRGBColorSpace;
-  return texture;
-}
-
 function createGround(anisotropy) {
   // Grass: mottled greens with short blades, tiling every 4 m; faint darker bands every 4 m still
   // make movement readable at a glance.
-  const texture = canvasTexture(256, (g, size) => {
+  const texture = paintedTexture(256, (g, size) => {
     const rand = seededRandom(3);
     g.fillStyle = '#78a84f';
     g.fillRect(0, 0, size, size);
@@ -144,7 +132,7 @@ function createGround(anisotropy) {
     g.strokeStyle = 'rgba(40,80,30,0.12)';
     g.lineWidth = 4;
     g.strokeRect(0, 0, size, size);
-  }, anisotropy, 60);
+  }, { anisotropy, repeat: 60 });
   // Pushed back in depth, so that the paving and the shadows on it never fight with it.
   const ground = new THREE.Mesh(new THREE.PlaneGeometry(240, 240), new THREE.MeshLambertMaterial({ map: texture, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
   ground.rotation.x = -Math.PI / 2;
@@ -154,7 +142,7 @@ function createGround(anisotropy) {
 
 /** The paved square around the fountain and four paths out of it (north to the tower). */
 function createPlaza(anisotropy) {
-  const stones = canvasTexture(256, (g, size) => {
+  const stones = paintedTexture(256, (g, size) => {
     const rand = seededRandom(11);
     g.fillStyle = '#cdbfa6';
     g.fillRect(0, 0, size, size);
@@ -168,7 +156,7 @@ function createPlaza(anisotropy) {
         for (const dx of [0, -size]) g.fillRect(col * cell + off + dx + 2, row * cell + 2, cell - 4, cell - 4);
       }
     }
-  }, anisotropy, 1);
+  }, { anisotropy, repeat: 1 });
   const material = new THREE.MeshLambertMaterial({ map: stones });
   const parts = [new THREE.CircleGeometry(PLAZA_RADIUS_M, 48).rotateX(-Math.PI / 2)];
   for (const [a, len] of [[0, 40], [Math.PI / 2, 60], [Math.PI, 60], [-Math.PI / 2, 60]]) {
@@ -265,19 +253,11 @@ function addLandmarks(scene, sunDirection) {
   scene.add(water);
 
   // Soft shadows as ground decals, offset away from the sun: one mesh, one texture.
-  const canvas = document.createElement('canvas');
-  canvas.width = canvas.height = 64;
-  const g = canvas.getContext('2d');
-  const grad = g.createRadialGradient(32, 32, 0, 32, 32, 32);
-  grad.addColorStop(0, 'rgba(25,30,15,0.5)');
-  grad.addColorStop(0.6, 'rgba(25,30,15,0.4)');
-  grad.addColorStop(1, 'rgba(25,30,15,0)');
-  g.fillStyle = grad;
-  g.fillRect(0, 0, 64, 64);
+  const shadowTexture = softShadowTexture([[0, 'rgba(25,30,15,0.5)'], [0.6, 'rgba(25,30,15,0.4)'], [1, 'rgba(25,30,15,0)']]);
   const away = new THREE.Vector2(-sunDirection.x, -sunDirection.z).normalize();
   const decals = shadows.map(([x, z, r]) => new THREE.PlaneGeometry(2 * r, 2 * r).rotateX(-Math.PI / 2).translate(x + away.x * r * 0.5, 0.012, z + away.y * r * 0.5));
   const shadowMesh = new THREE.Mesh(mergeGeometries(decals), new THREE.MeshBasicMaterial({
-    map: new THREE.CanvasTexture(canvas), transparent: true, depthWrite: false,
+    map: shadowTexture, transparent: true, depthWrite: false,
     // 8 mm above the paving is below the depth buffer's resolution a few metres away on
     // software WebGL: the offset keeps the decals in front of the ground they lie on.
     polygonOffset: true, polygonOffsetFactor: -4, polygonOffsetUnits: -16,
