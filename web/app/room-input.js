@@ -1,7 +1,8 @@
 /**
  * The room page's input: the controls (movement intents read by the frame loop, Fly Mode orbit,
- * emotion keys sent as this user's expression), the emotion bar's buttons (the same function as
- * the keys: chooseEmotion) and the key C for the self-view.
+ * emotion keys sent as this user's expression; on a touch screen the joystick, a finger to look
+ * round and a pinch to zoom), the emotion bar's buttons (the same function as the keys:
+ * chooseEmotion) and the key C for the self-view.
  * @module web/app/room-input
  */
 import { createControls } from '../input/controls.js';
@@ -13,7 +14,7 @@ const CUSTOM_EMOTION_ID = 7;
 /**
  * Binds the keys and pointer of the room page, and the emotion bar's buttons.
  * @param {import('./room-app.js').RoomContext} ctx reads canvas, renderer, world, conn, hud,
- *   emotionBar, refreshPeople, and (as the user acts) mode and emotionSet
+ *   emotionBar, joystick, refreshPeople, and (as the user acts) mode and emotionSet
  * @returns {ReturnType<typeof createControls>} the controls, whose intent() the frame loop reads
  */
 export function bindRoomInput(ctx) {
@@ -21,11 +22,14 @@ export function bindRoomInput(ctx) {
   window.addEventListener('keydown', (ev) => {
     if (ev.code === 'KeyC' && !ev.repeat && ev.target?.tagName !== 'INPUT' && !ev.ctrlKey && !ev.metaKey) hud.toggleSelfView();
   });
+  // A touch screen that did not say so (a laptop's) gets the joystick from its first touch.
+  window.addEventListener('pointerdown', (ev) => { if (ev.pointerType === 'touch') ctx.joystick?.show(); });
   ctx.chooseEmotionNamed = (name) => chooseEmotion(ctx, resolveEmotionNamed(name, ctx.emotionSet));
   return createControls({
     surface: canvas,
     mode: () => ctx.mode,
     onOrbit: (dy, dp, z) => renderer.adjustOrbit(dy, dp, z),
+    stick: () => ctx.joystick?.vector() ?? { x: 0, y: 0 },
     onEmotion: (standardEmotion, keyCode) => chooseEmotion(ctx, resolveEmotion(standardEmotion, keyCode, ctx.emotionSet)),
   });
 }

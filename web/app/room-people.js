@@ -27,7 +27,7 @@ const SPEAKING_POLL_MS = 200;
  * @property {(id:number) => {volume:number, mutedForMe:boolean}} listening
  * @property {() => Map<number, string>} labels everyone's display label by id
  * @property {(id:number) => boolean} goTo starts gliding next to that peer
- * @property {(nowMs:number, intent:{forward:number, turn:number}) => ({position:number[], heading:number, moved:boolean}|null)} goToFrame
+ * @property {(nowMs:number, intent:import('../world/movement.js').MoveIntent) => ({position:number[], heading:number, moved:boolean}|null)} goToFrame
  *   the frame loop's step while a "go to" runs (null when none does; movement keys cancel it)
  * @property {() => number|null} goingTo the id being gone to, or null
  * @property {() => void} leave closes the connection and goes back to the lobby
@@ -94,8 +94,8 @@ export function startPeople(ctx) {
     if (!plan) return null;
     const target = world.peers.get(plan.targetId)?.buffer.latestPosition();
     const solids = world.solids();
-    if (!target || intent.forward || intent.turn) {
-      // Taken over by the keys (or the other left): land where the glide got to.
+    if (!target || intent.forward || intent.turn || intent.yaw) {
+      // Taken over by the keys, the joystick or a finger (or the other left): land where the glide got to.
       plan = null;
       const [x, , z] = world.self.position;
       return { position: keepOutside([x, 0, z], solids, AVATAR_RADIUS_M), heading: world.self.heading, moved: true };

@@ -14,6 +14,8 @@ export const WORLD_HALF_SIZE = 60;
  * @typedef {object} MoveIntent
  * @property {number} forward -1 (back) .. 1 (forward)
  * @property {number} turn -1 (right) .. 1 (left)
+ * @property {number} [yaw] a heading change to make now, radians (positive: left), besides the
+ *   turn: what a finger looking round turned by since the last step
  */
 
 /**
@@ -39,7 +41,7 @@ export function facing(heading) {
  */
 export function step(s, intent, dtS, solids = [], radiusM = 0) {
   const dt = Math.min(Math.max(dtS, 0), 0.1); // a stalled tab must not teleport
-  const heading = s.heading + clamp(intent.turn, -1, 1) * TURN_SPEED * dt;
+  const heading = s.heading + (intent.yaw ?? 0) + clamp(intent.turn, -1, 1) * TURN_SPEED * dt;
   const [fx, fz] = facing(heading);
   const v = clamp(intent.forward, -1, 1) * WALK_SPEED * dt;
   let position = [

@@ -22,6 +22,16 @@ test('turn left is counter-clockwise seen from above: from -z towards -x', () =>
   close(fz, 0, 1e-12);
 });
 
+test('a yaw (a finger looking round) turns by exactly that much at once, besides the turn rate', () => {
+  const s = { position: [2, 0, 3], heading: 0.5 };
+  const looked = step(s, { forward: 0, turn: 0, yaw: -0.3 }, 0.016);
+  close(looked.heading, 0.2);
+  assert.deepEqual(looked.position, [2, 0, 3], 'looking round does not walk');
+  assert.equal(looked.moved, true);
+  close(step(s, { forward: 0, turn: 1, yaw: 0.1 }, 0.1).heading, 0.6 + TURN_SPEED * 0.1);
+  close(step({ position: [0, 0, 0], heading: 3 }, { forward: 0, turn: 0, yaw: 0.5 }, 0.016).heading, 3.5 - 2 * Math.PI, 1e-12);
+});
+
 test('no intent, no movement; long stalls are clamped', () => {
   const s = { position: [1, 0, 1], heading: 1 };
   assert.equal(step(s, { forward: 0, turn: 0 }, 0.016).moved, false);
