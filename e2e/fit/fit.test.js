@@ -216,8 +216,11 @@ test('bad uploads get their errors: in the tool and at the API, and nothing is s
       await page.setInputFiles('#file', file);
       const s = await waitForState(page, (c) => { const s = window.cyberspace.fit.state(); return s.error?.code === c && s; }, { arg: code });
       assert.equal(s.photo, null, `${code}: no photo was taken`);
+      // The person reads plain words and what to do; the code stays in the test API and data-code.
       const alert = await page.getByRole('alert').textContent();
-      assert.match(alert, new RegExp(code));
+      assert.doesNotMatch(alert, /ERR_/, `${code}: no code in the message`);
+      assert.match(alert, /choose/i, `${code}: the message says what to do: ${alert}`);
+      assert.equal(await page.getByRole('alert').getAttribute('data-code'), code);
       return s;
     };
     await tryFile({ name: 'notes.txt', mimeType: 'text/plain', buffer: Buffer.from('hello, not a photo') }, 'ERR_IMAGE_TYPE');

@@ -87,7 +87,7 @@ for (const rate of [48000, 0]) test(`AudioWorklet runs the wasm core on a fake m
     const spoken = new Set(frames.map((f) => f.vowel));
     assert.ok(spoken.has('closed'));
     assert.ok(['a', 'i', 'u', 'e', 'o'].filter((v) => spoken.has(v)).length >= 3, `vowels heard: ${[...spoken]}`);
-    assert.ok(await page.evaluate(() => document.querySelectorAll('.voice-scope div[title^="c"]').length >= 20));
+    assert.ok(await page.evaluate(() => document.querySelectorAll('.voice-scope-spectrum > div').length >= 20));
     assert.deepEqual(errors, []);
     if (rate) {
       // Enrolment inside the worklet, from a 44.1 kHz AudioBufferSource, and the panel's DOM.

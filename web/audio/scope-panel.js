@@ -1,7 +1,8 @@
 /**
- * Live scope panel (plain DOM, no three.js): input level, the 20 cepstrum coefficients as bars,
- * the 13 mouth parameters as bars around their rest values, the current vowel and gate — what
- * the analysis hears. Toggle it from the menu with {@link ScopePanel#toggle}.
+ * Live scope panel (plain DOM, no three.js): what the voice analysis hears, in plain words —
+ * the vowel it reads and how sure it is that you are speaking, your level, the shape of your
+ * voice's spectrum (the 20 cepstrum coefficients as bars; their technical names in the bars'
+ * tooltips) and the 13 mouth measures as bars around their rest values. Toggle it from the menu with {@link ScopePanel#toggle}.
  *
  *   const scope = new ScopePanel(capture, { parameterNames, rest });
  *   scope.mount(document.querySelector('#scope'));
@@ -41,13 +42,13 @@ export class ScopePanel {
       Object.assign(n.style, style);
       return n;
     };
-    this.root = el('section', { className: 'voice-scope', ariaLabel: 'Voice scope' }, { font: '12px monospace', display: 'grid', gap: '6px' });
+    this.root = el('section', { className: 'voice-scope', ariaLabel: 'What the voice analysis hears' }, { font: '12px system-ui, sans-serif', display: 'grid', gap: '6px' });
     this.vowel = el('div', { className: 'voice-scope-vowel', role: 'status' }, { fontSize: '28px' });
     this.level = el('meter', { min: -80, max: 0, value: -80 }, { width: '100%' });
     this.level.setAttribute('aria-label', 'input level');
     this.levelText = el('div');
-    const bars = (n, labels, title) => {
-      const box = el('div', { title }, { display: 'flex', alignItems: 'center', height: '80px', gap: '2px', borderBottom: '1px solid #888' });
+    const bars = (n, labels, title, className) => {
+      const box = el('div', { title, className }, { display: 'flex', alignItems: 'center', height: '80px', gap: '2px', borderBottom: '1px solid #888' });
       const list = [];
       for (let i = 0; i < n; i++) {
         const col = el('div', { title: labels[i] }, { flex: '1', height: '100%', position: 'relative' });
@@ -58,9 +59,11 @@ export class ScopePanel {
       }
       return { box, list };
     };
-    this.cep = bars(CEPSTRUM_LEN, Array.from({ length: CEPSTRUM_LEN }, (_, i) => `c${i + 1}`), 'LPC cepstrum c1..c20');
-    this.mouth = bars(MOUTH_LEN, this.names, 'mouth parameters (offset from rest)');
-    this.root.append(this.vowel, this.level, this.levelText, el('div', { textContent: 'cepstrum c1..c20' }), this.cep.box, el('div', { textContent: 'mouth parameters' }), this.mouth.box);
+    this.cep = bars(CEPSTRUM_LEN, Array.from({ length: CEPSTRUM_LEN }, (_, i) => `c${i + 1} (LPC cepstrum coefficient)`), 'The shape of your voice\'s spectrum: it changes with each vowel', 'voice-scope-spectrum');
+    this.mouth = bars(MOUTH_LEN, this.names, 'How far each point of the lips and jaw is from rest', 'voice-scope-mouth');
+    this.root.append(this.vowel, this.level, this.levelText,
+      el('div', { textContent: 'Your voice\'s sound (changes with each vowel)' }), this.cep.box,
+      el('div', { textContent: 'Your mouth: lips and jaw, against rest' }), this.mouth.box);
     element.append(this.root);
     this.capture.addEventListener('frame', this.onFrame);
   }
@@ -86,9 +89,11 @@ export class ScopePanel {
   /** Draws one frame (called for every `frame` event). @param {import('./voice-capture.js').VoiceFrameEvent} f */
   update(f) {
     if (!this.visible || !this.root) return;
-    this.vowel.textContent = `${f.vowel}  gate ${f.gate.toFixed(2)}`;
+    this.vowel.textContent = f.vowel === 'closed' ? 'Mouth closed' : `Vowel ${f.vowel}`;
+    this.vowel.title = `speaking: ${Math.round(f.gate * 100)} % sure (voice gate ${f.gate.toFixed(2)})`;
     this.level.value = Math.max(-80, f.levelDb);
-    this.levelText.textContent = `${f.levelDb.toFixed(1)} dBFS  rms ${f.rms.toFixed(4)}`;
+    this.levelText.textContent = `Level ${Math.round(f.levelDb)} dB`;
+    this.levelText.title = `${f.levelDb.toFixed(1)} dBFS, rms ${f.rms.toFixed(4)}`;
     for (let i = 0; i < CEPSTRUM_LEN; i++) ScopePanel.setBar(this.cep.list[i], f.cepstrum[i] / this.cepRange);
     for (let i = 0; i < MOUTH_LEN; i++) ScopePanel.setBar(this.mouth.list[i], (f.mouth[i] - this.rest[i]) / this.mouthRange);
   }

@@ -70,7 +70,7 @@ async function mountPreview({ preview, showError }) {
       $('vowels').append(b);
     }
   } catch (e) {
-    showError('ERR_PREVIEW', `3D preview unavailable: ${e.message}`);
+    showError('ERR_PREVIEW', `the 3D preview cannot be shown in this browser (${e.message}); fitting and saving still work`);
   }
 }
 

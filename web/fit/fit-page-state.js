@@ -15,9 +15,17 @@ export const $ = (id) => document.getElementById(id);
  * @property {object} st photo, faceFound, saved, profileId, method, busy, error, autoFitMs,
  *   detectMs, loadModelMs, savedMs, textureBytes, photoLoadedAt, texture (docs/testing.md)
  * @property {(msg:string) => void} status shows one line of progress
- * @property {(code:string|null, message?:string) => void} showError shows an error (with its
- *   code) and records it in `st.error`; a null code clears it
+ * @property {(code:string|null, message?:string) => void} showError shows an error in plain
+ *   words (what happened and what to do) and records it with its code in `st.error`; a null code
+ *   clears it
  */
+
+/** The message as a sentence: a capital first letter and a full stop. */
+function sentence(message = '') {
+  const m = String(message).trim();
+  if (!m) return 'Something went wrong. Reload the page and try again.';
+  return m[0].toUpperCase() + m.slice(1) + (/[.!?]$/.test(m) ? '' : '.');
+}
 
 /** @returns {FitPage} */
 export function createFitPage() {
@@ -30,7 +38,11 @@ export function createFitPage() {
   const showError = (code, message) => {
     st.error = code ? { code, message } : null;
     $('error').hidden = !code;
-    $('error').textContent = code ? `${message} (${code})` : '';
+    // Plain words for the person; the code stays in the test API, the element's data-code and the
+    // console.
+    $('error').textContent = code ? sentence(message) : '';
+    $('error').dataset.code = code ?? '';
+    if (code) console.info(`fit tool: ${code}: ${message}`);
   };
   return { st, status, showError };
 }

@@ -54,7 +54,7 @@ export function wirePhotoInput(ctx) {
       status(`Face found in ${Math.round(st.autoFitMs)} ms. Refine: move/scale/rotate the mesh, then regions, then single vertices.`);
       changed();
     } catch (e) {
-      showError('ERR_LANDMARKS', `the landmark model failed: ${e.message}`);
+      showError('ERR_LANDMARKS', `the face could not be found automatically (${e.message}): click the centres of the eyes to place the face by hand`);
       askForEyes('');
     } finally {
       st.busy = null;

@@ -53,7 +53,8 @@ export function wireSaveLoad(ctx, photo) {
       history.replaceState(null, '', `?profile=${res.id}`);
       st.saved = true;
       st.savedMs = performance.now() - t0;
-      $('profile-info').textContent = `Profile ${res.id} (version ${res.version}) is chosen for joining rooms.${custom.notes.length ? ` Also saved: ${custom.notes.join('; ')}.` : ''}`;
+      $('profile-info').textContent = `Saved as "${name}": the rooms you join from this browser show this face.${custom.notes.length ? ` Also saved: ${custom.notes.join('; ')}.` : ''}`;
+      $('profile-info').dataset.profile = `${res.id} v${res.version}`;
       status(`Saved in ${Math.round(st.savedMs)} ms.`);
     } catch (e) {
       showError(e.code ?? 'ERR_SAVE', e.message);
@@ -88,10 +89,11 @@ export function wireSaveLoad(ctx, photo) {
         schedulePreview();
       }
       st.saved = true;
-      $('profile-info').textContent = `Editing profile ${id} (version ${profile.version}).`;
+      $('profile-info').textContent = `Editing your saved face "${profile.name}".`;
+      $('profile-info').dataset.profile = `${id} v${profile.version}`;
       status('Saved fit restored. Refine and save again, or open another photo.');
     } catch (e) {
-      showError(e.code ?? 'ERR_LOAD', `could not load profile ${id}: ${e.message}`);
+      showError(e.code ?? 'ERR_LOAD', `your saved face could not be loaded (${e.message}): open a photo to make a new one`);
       st.profileId = null;
     } finally {
       st.busy = null;

@@ -27,15 +27,15 @@ export class PhotoError extends Error {
  * @throws {PhotoError}
  */
 export async function photoFromFile(file) {
-  if (file.size > MAX_PHOTO_BYTES) throw new PhotoError('ERR_IMAGE_TOO_LARGE', `the photo is ${(file.size / 1048576).toFixed(1)} MB; the limit is ${MAX_PHOTO_BYTES / 1048576} MB`);
-  if (file.type && !file.type.startsWith('image/')) throw new PhotoError('ERR_IMAGE_TYPE', `"${file.name ?? 'file'}" is not an image (${file.type})`);
+  if (file.size > MAX_PHOTO_BYTES) throw new PhotoError('ERR_IMAGE_TOO_LARGE', `that photo is ${(file.size / 1048576).toFixed(1)} MB, more than the ${MAX_PHOTO_BYTES / 1048576} MB this tool takes: choose a smaller one, or save it smaller first`);
+  if (file.type && !file.type.startsWith('image/')) throw new PhotoError('ERR_IMAGE_TYPE', `"${file.name ?? 'that file'}" is not a photo: choose a JPEG, PNG or WebP picture of your face`);
   let bitmap;
   try {
     bitmap = await createImageBitmap(file, { imageOrientation: 'from-image' });
   } catch {
-    throw new PhotoError(file.type ? 'ERR_IMAGE_CORRUPT' : 'ERR_IMAGE_TYPE', `"${file.name ?? 'file'}" could not be decoded as an image`);
+    throw new PhotoError(file.type ? 'ERR_IMAGE_CORRUPT' : 'ERR_IMAGE_TYPE', `"${file.name ?? 'that file'}" could not be opened as a picture (it may be damaged): choose another photo`);
   }
-  if (bitmap.width < 64 || bitmap.height < 64) throw new PhotoError('ERR_IMAGE_DIMENSIONS', `the photo is ${bitmap.width}x${bitmap.height}; at least 64x64 is needed`);
+  if (bitmap.width < 64 || bitmap.height < 64) throw new PhotoError('ERR_IMAGE_DIMENSIONS', `that picture is only ${bitmap.width} by ${bitmap.height} pixels, too small to show a face: choose one at least 64 pixels each way`);
   const canvas = document.createElement('canvas');
   canvas.width = bitmap.width;
   canvas.height = bitmap.height;
@@ -71,7 +71,7 @@ export async function startCamera(video) {
   try {
     stream = await navigator.mediaDevices.getUserMedia({ video: { width: { ideal: 1280 }, height: { ideal: 960 }, facingMode: 'user' }, audio: false });
   } catch (e) {
-    throw new PhotoError('ERR_CAMERA', `no camera: ${e.message}`);
+    throw new PhotoError('ERR_CAMERA', `the camera could not be started (${e.message}): allow the camera for this site (the icon left of the address), or open a photo instead`);
   }
   video.srcObject = stream;
   await video.play();
@@ -130,7 +130,7 @@ export async function encodeTexture(photo, points, { margin = 0.35 } = {}) {
       }
     }
     side = Math.round(side * 0.75);
-    if (side < 128) throw new PhotoError('ERR_IMAGE_TOO_LARGE', 'the texture does not fit the byte budget');
+    if (side < 128) throw new PhotoError('ERR_IMAGE_TOO_LARGE', 'this photo cannot be made small enough to store: try another photo');
   }
 }
 

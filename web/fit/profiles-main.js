@@ -7,10 +7,10 @@ import { mountProfilePicker } from './lobby-picker.js';
 
 const status = document.getElementById('status');
 mountProfilePicker(document.getElementById('profile-picker'), {
-  onChange: (id) => { status.textContent = id ? `Rooms will show profile ${id}.` : 'Rooms will show the standard face.'; },
+  onChange: (id, name) => { status.textContent = id ? `Rooms will show your face "${name}".` : 'Rooms will show the standard face.'; },
 }).then(({ profiles }) => {
-  status.textContent = `${profiles.length} profile(s) of yours in this browser.`;
+  status.textContent = profiles.length === 1 ? 'One face of yours is saved in this browser.' : `${profiles.length || 'No'} faces of yours are saved in this browser.`;
   document.body.dataset.ready = 'true';
 }).catch((e) => {
-  status.textContent = `Could not list profiles: ${e.message}`;
+  status.textContent = `Your saved faces could not be listed (${e.message}): reload the page to try again.`;
 });
