@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { launchUser, screenshot, waitForState } from '../helpers/browser.js';
 import { startTestServer } from '../helpers/server.js';
 
-test('AU editor: compose, save, bind, reload, reset', { timeout: 120000 }, async (t) => {
+test('AU editor: compose, save, bind, reload, reset', { timeout: 200000 }, async (t) => {
   const server = await startTestServer();
   const user = await launchUser({ viewport: { width: 1200, height: 800 } });
   t.after(async () => { await user.close(); await server.close(); });
@@ -25,6 +25,27 @@ test('AU editor: compose, save, bind, reload, reset', { timeout: 120000 }, async
   await page.getByRole('button', { name: 'Save as new' }).click();
   await waitForState(page, () => document.getElementById('status').textContent === 'saved new emotion worried smile');
   await screenshot(page, 'face-editor-custom');
+  // "Save as new" with a key another emotion has (F3 is happiness's) asks first: saving without a
+  // key leaves F3 with happiness; moving it gives it to the new emotion.
+  await page.getByLabel('Key').selectOption('F3');
+  await page.getByLabel('New emotion name').fill('grin');
+  await page.getByRole('button', { name: 'Save as new' }).click();
+  const question = page.getByRole('alertdialog', { name: 'Shortcut already taken' });
+  await question.waitFor();
+  assert.match(await question.textContent(), /F3 already shows happiness/);
+  await screenshot(page, 'face-editor-key-question');
+  await page.getByRole('button', { name: 'Save grin without a key' }).click();
+  let kept = await page.evaluate(() => window.auEditor.state().saved.emotions);
+  assert.equal(kept.grin.key, null, 'grin was saved without a key');
+  assert.equal(kept.happiness.key, 'F3', 'happiness kept F3');
+  await page.getByLabel('Key').selectOption('F3');
+  await page.getByRole('button', { name: 'Save', exact: true }).click();
+  await question.waitFor();
+  await page.getByRole('button', { name: 'Move F3 to grin' }).click();
+  kept = await page.evaluate(() => window.auEditor.state().saved.emotions);
+  assert.equal(kept.grin.key, 'F3', 'after "Move", grin has F3');
+  assert.equal(kept.happiness.key, null, 'and happiness has none');
+  assert.equal(await question.isHidden(), true);
   await page.reload();
   await page.evaluate(() => window.auEditor.ready);
   const saved = await page.evaluate(() => window.auEditor.state().saved.emotions['worried smile']);

@@ -11,7 +11,7 @@ import { EditorViewport } from '../render/face/editor-viewport.js';
 import { loadProfileFaceParts } from '../fit/profile-avatar.js';
 import { envelope, mouthFromKeyShapes, blendWithSpeech, mouthOpenness, addAus, createBlinker } from '../render/face/expression.js';
 import { balloonPose } from '../world/balloon-reaction.js';
-import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, BINDABLE_KEYS } from '../world/emotion-set.js';
+import { loadEmotionSet, saveEmotionSet, defineEmotion, removeEmotion, standardSet, emotionForKey, validateEmotion, BINDABLE_KEYS } from '../world/emotion-set.js';
 import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 
@@ -88,12 +88,20 @@ async function main() {
     $('balloon').append(label);
   }
   for (const k of ['none', ...BINDABLE_KEYS]) $('key').append(new Option(k, k));
+  /** The key list says which emotion each key belongs to now ("F3 — happiness"). */
+  function refreshKeyList() {
+    for (const o of $('key').options) {
+      const owner = o.value !== 'none' && emotionForKey(set, o.value);
+      o.textContent = owner ? `${o.value} — ${owner}` : o.value;
+    }
+  }
   for (const s of FACE_TEXTURE_STYLES) $('style').append(new Option(s, s));
 
   function refreshEmotionList() {
     const sel = $('emotion');
     sel.replaceChildren(...Object.keys(set.emotions).map((n) => new Option(`${n}${set.emotions[n].key ? ` (${set.emotions[n].key})` : ''}`, n)));
     sel.value = current.emotion;
+    refreshKeyList();
   }
   function selectEmotion(name) {
     const def = set.emotions[name];
@@ -113,10 +121,45 @@ async function main() {
     refreshEmotionList();
   };
   const guard = (fn) => () => { try { fn(); } catch (e) { status(e.message); } };
+  // A key already bound to another emotion is never taken without asking: the question offers to
+  // move the key or to save without one.
+  const question = $('key-question');
+  function saveAsking(name, done) {
+    const owner = current.key && emotionForKey(set, current.key);
+    if (!owner || owner === name) {
+      commit(name);
+      done();
+      return;
+    }
+    const key = current.key;
+    question.replaceChildren();
+    const text = document.createElement('p');
+    text.textContent = `${key} already shows ${owner}. Give ${key} to ${name} instead?`;
+    const move = Object.assign(document.createElement('button'), { type: 'button', textContent: `Move ${key} to ${name}` });
+    const keep = Object.assign(document.createElement('button'), { type: 'button', textContent: `Save ${name} without a key` });
+    const close = () => { question.hidden = true; question.replaceChildren(); };
+    move.addEventListener('click', guard(() => { close(); commit(name); done(); }));
+    keep.addEventListener('click', guard(() => {
+      close();
+      current.key = null;
+      $('key').value = 'none';
+      commit(name);
+      done();
+    }));
+    question.append(text, move, keep);
+    question.hidden = false;
+    keep.focus();
+    status(`${key} is ${owner}'s key: choose below.`);
+  }
   $('emotion').addEventListener('change', () => selectEmotion($('emotion').value));
   $('key').addEventListener('change', () => { current.key = $('key').value === 'none' ? null : $('key').value; });
-  $('save').addEventListener('click', guard(() => { commit(current.emotion); status(`saved ${current.emotion}`); }));
-  $('save-as').addEventListener('click', guard(() => { const n = $('new-name').value.trim(); commit(n); status(`saved new emotion ${n}`); }));
+  $('save').addEventListener('click', guard(() => { const n = current.emotion; saveAsking(n, () => status(`saved ${n}`)); }));
+  $('save-as').addEventListener('click', guard(() => {
+    const n = $('new-name').value.trim();
+    // Validate the name before asking about the key (a bad name gets its own message first).
+    validateEmotion(n, { key: null, aus: current.aus, balloon: current.balloon }, au);
+    saveAsking(n, () => status(`saved new emotion ${n}`));
+  }));
   $('remove').addEventListener('click', guard(() => {
     set = removeEmotion(set, current.emotion, emotions);
     saveEmotionSet(localStorage, set);
