@@ -9,6 +9,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { framesDrawn, launchUser, screenshot, waitForState } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
+import { chooseMenuItem } from './helpers/room-menu.js';
 import { STORAGE_KEYS } from '../protocol/storage-keys.js';
 
 const WIDE = { width: 1280, height: 720 };
@@ -168,7 +169,7 @@ test('the people panel lists everyone alike, tells who came and went, sets volum
   assert.ok(seen >= 0.8 && seen <= 3, `at Bob, Aiko stands ${seen.toFixed(2)} m away`);
 
   // Bob opens his panel on the phone: it sits below his self-view and above the emotion bar.
-  await B.click('#toggle-people');
+  await chooseMenuItem(B, '#toggle-people');
   await B.locator('#people').waitFor({ state: 'visible' });
   const panelBox = await B.locator('#people').boundingBox();
   const barBox = await B.locator('#emotion-bar').boundingBox();

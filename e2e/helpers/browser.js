@@ -22,9 +22,12 @@ export const CHROMIUM_ARGS = [
  * @param {object} [opts]
  * @param {string[]} [opts.extraArgs] e.g. fake-microphone flags
  * @param {{width:number,height:number}} [opts.viewport={width:1280,height:720}]
+ * @param {boolean} [opts.mobile=false] a phone: a touch screen (hasTouch: pointer coarse, touch
+ *   points), a mobile viewport (isMobile: the page's meta viewport is honoured) and
+ *   deviceScaleFactor 2
  * @returns {Promise<{browser, context, page, consoleErrors:string[], close:() => Promise<void>}>}
  */
-export async function launchUser({ extraArgs = [], viewport = { width: 1280, height: 720 } } = {}) {
+export async function launchUser({ extraArgs = [], viewport = { width: 1280, height: 720 }, mobile = false } = {}) {
   if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: run npm test (it installs Debian's chromium)`);
   const userDataDir = await mkdtemp(path.join(os.tmpdir(), 'cyberspace-chromium-'));
   const context = await chromium.launchPersistentContext(userDataDir, {
@@ -33,6 +36,7 @@ export async function launchUser({ extraArgs = [], viewport = { width: 1280, hei
     args: [...CHROMIUM_ARGS, ...extraArgs],
     ignoreDefaultArgs: ['--mute-audio'],
     viewport,
+    ...(mobile ? { hasTouch: true, isMobile: true, deviceScaleFactor: 2 } : {}),
   });
   const page = context.pages()[0] ?? (await context.newPage());
   const consoleErrors = [];

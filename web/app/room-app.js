@@ -24,6 +24,8 @@ import { createChatPanel } from '../ui/chat-panel.js';
 import { startPeople } from './room-people.js';
 import { createEmotionBar } from '../ui/emotion-bar.js';
 import { keepHudLayout } from '../ui/hud-layout.js';
+import { createJoystick } from '../ui/joystick.js';
+import { hasTouchScreen } from '../input/controls.js';
 
 /**
  * What the room page's modules share; each reads and sets only the fields named for it.
@@ -40,6 +42,8 @@ import { keepHudLayout } from '../ui/hud-layout.js';
  * @property {import('./room-people.js').RoomPeople} people the people panel, this listener's
  *   volumes, "go to", join and leave notices, Leave (set by startPeople)
  * @property {ReturnType<typeof createEmotionBar>} emotionBar the emotion buttons
+ * @property {ReturnType<typeof createJoystick>} joystick the on-screen joystick (shown on a touch
+ *   screen, or from the first touch)
  * @property {(name:string) => boolean} chooseEmotionNamed shows and sends an emotion of this
  *   user's set by name, as its key does (set by bindRoomInput)
  * @property {() => void} layoutHud lays the panels out again (web/ui/hud-layout.js)
@@ -96,7 +100,7 @@ export async function startRoomApp() {
   const ctx = {
     room, name, canvas, renderer, world, hud: null, mode: 'walk', setMode, refreshPeople: () => {},
     conn: null, loadProfile: null, emotionSet: null, voice: null, chat: null, react: null,
-    people: null, emotionBar: null, chooseEmotionNamed: () => false, layoutHud: () => {},
+    people: null, emotionBar: null, joystick: null, chooseEmotionNamed: () => false, layoutHud: () => {},
   };
   const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
   // Walk or Fly Mode and the self-view are kept across reloads (web/app/view-choices.js).
@@ -107,7 +111,8 @@ export async function startRoomApp() {
     saveViewChoices(storage, view);
     ctx.layoutHud();
   };
-  ctx.hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode, onSelfView });
+  const touch = hasTouchScreen();
+  ctx.hud = createHud({ root: document.getElementById('hud'), room, roomLink, onMode: setMode, onSelfView, touch });
   ctx.chat = createChatPanel({
     root: document.getElementById('hud'),
     onSend: (text) => {
@@ -127,11 +132,14 @@ export async function startRoomApp() {
   const hudRoot = document.getElementById('hud');
   startPeople(ctx);
   ctx.emotionBar = createEmotionBar({ root: hudRoot, onChoose: (emotion) => ctx.chooseEmotionNamed(emotion) });
+  ctx.joystick = createJoystick({ root: hudRoot, shown: touch });
   ctx.layoutHud = keepHudLayout({
     root: hudRoot,
     menubar: hudRoot.querySelector('.menubar'),
     panel: ctx.people.panel.element,
-    below: [document.getElementById('chat'), ctx.emotionBar.element, document.getElementById('help')],
+    below: [document.getElementById('chat'), ctx.emotionBar.element],
+    help: document.getElementById('help'),
+    joystick: ctx.joystick.element,
     chat: document.getElementById('chat'),
     renderer,
   });

@@ -8,7 +8,7 @@
 /**
  * Sets `window.cyberspace`.
  * @param {import('./room-app.js').RoomContext} ctx reads world, renderer, room, conn, mode,
- *   setMode, people, emotionBar and voice when called
+ *   setMode, people, emotionBar, joystick and voice when called
  * @param {import('./room-frame-loop.js').FrameLoop} loop
  */
 export function installTestApi(ctx, loop) {
@@ -57,7 +57,9 @@ export function installTestApi(ctx, loop) {
       r.self.selfView = renderer.selfViewRect();
       const people = ctx.people.panel.shown();
       const emotionBar = { choices: [...ctx.emotionBar.element.children].map((b) => b.dataset.emotion), current: ctx.emotionBar.current };
-      return { ...r, people, emotionBar, room, connected: conn.connected, mode: ctx.mode, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
+      const { yaw, pitch, distance } = renderer.orbit;
+      const joystick = { shown: !ctx.joystick.element.hidden, ...ctx.joystick.vector() };
+      return { ...r, people, emotionBar, room, connected: conn.connected, mode: ctx.mode, orbit: { yaw, pitch, distance }, joystick, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
     },
     setMode: ctx.setMode,
     /**

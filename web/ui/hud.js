@@ -1,10 +1,14 @@
 /**
  * The on-screen chrome of the room page: menu bar (view mode, help, room link), help panel (keys,
  * mode, the room's link) and the connection banner. The people present have their own panel
- * (web/ui/people-panel.js), whose menu button goes into this menu bar (addMenuItem). Plain DOM;
- * every user-supplied string goes through textContent, never innerHTML.
+ * (web/ui/people-panel.js), whose menu button goes into this menu bar (addMenuItem). On a narrow
+ * window the bar folds its items behind a Menu button, the microphone button staying on the bar
+ * (web/ui/compact-menu.js). Plain DOM; every user-supplied string goes through textContent, never
+ * innerHTML.
  */
 import { el } from './dom.js';
+import { createCompactMenu } from './compact-menu.js';
+import { WIDE_MIN_PX } from './hud-layout.js';
 
 const EMOTION_HELP = [
   ['F1 / 1', 'anger'], ['F2 / 2', 'sadness'], ['F3 / 3', 'happiness'], ['F4 / 4', 'disgust'],
@@ -19,17 +23,21 @@ const EMOTION_HELP = [
  * @param {string} opts.roomLink shareable URL
  * @param {(mode:'walk'|'fly') => void} opts.onMode
  * @param {(on:boolean) => void} [opts.onSelfView] the self-view (mirror of your face) toggled
+ * @param {boolean} [opts.touch=false] a touch screen: the help explains the joystick and fingers
  */
-export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} }) {
+export function createHud({ root, room, roomLink, onMode, onSelfView = () => {}, touch = false }) {
   const walkButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'true', id: 'mode-walk', text: 'Walk Mode', onclick: () => onMode('walk') });
   const flyButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'false', id: 'mode-fly', text: 'Fly Mode', onclick: () => onMode('fly') });
   const helpButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'true', id: 'toggle-help', text: 'Help', onclick: () => toggleHelp() });
-  const muteButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-mute', text: 'Mute (M)' });
-  const pttButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-ptt', text: 'Push-to-talk (V)' });
+  // The microphone button shows its state at a glance: a crossed-out microphone on red while muted.
+  const muteText = el('span', { class: 'mute-text', text: 'Mute' });
+  const muteButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-mute', class: 'mute-button' },
+    el('span', { class: 'mic-icon', 'aria-hidden': 'true', text: '🎤' }), muteText, keyHint('M'));
+  const pttButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-ptt' }, 'Push-to-talk', keyHint('V'));
   const enableAudio = el('button', { type: 'button', class: 'enable-audio', id: 'enable-audio', text: 'Click to enable audio', hidden: '' });
   const voiceSetupButton = el('button', { type: 'button', role: 'menuitem', id: 'voice-setup', text: 'Voice setup' });
   const scopeButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-scope', text: 'Scope' });
-  const selfViewButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'true', id: 'toggle-self-view', text: 'Self-view (C)', onclick: () => toggleSelfView() });
+  const selfViewButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'true', id: 'toggle-self-view', onclick: () => toggleSelfView() }, 'Self-view', keyHint('C'));
   let voiceHandlers = null;
   voiceSetupButton.addEventListener('click', () => voiceHandlers?.onVoiceSetup());
   scopeButton.addEventListener('click', () => scopeButton.setAttribute('aria-checked', String(Boolean(voiceHandlers?.onScope()))));
@@ -38,10 +46,11 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
   enableAudio.addEventListener('click', () => voiceHandlers?.onEnableAudio());
   const copyButton = el('button', { type: 'button', role: 'menuitem', id: 'copy-link', text: 'Copy room link', onclick: () => copyLink() });
   const roomLabel = el('span', { class: 'room-name', text: `Room: ${room}` });
-  const menu = el('nav', { class: 'menubar', role: 'menubar', 'aria-label': 'View' },
-    el('span', { class: 'brand', text: 'Cyberspace' }), roomLabel,
+  const items = el('div', { class: 'menu-items', id: 'menu-items' },
     el('span', { class: 'menu-group', role: 'group', 'aria-label': 'View mode' }, walkButton, flyButton),
     muteButton, pttButton, voiceSetupButton, scopeButton, selfViewButton, helpButton, copyButton);
+  const menu = el('nav', { class: 'menubar', role: 'menubar', 'aria-label': 'View' },
+    el('span', { class: 'brand', text: 'Cyberspace' }), roomLabel, items);
 
   const modeLine = el('p', { class: 'mode-line', text: 'Walk Mode: you see through your avatar\'s eyes.' });
   const link = el('a', { href: roomLink, class: 'room-link', text: roomLink });
@@ -52,8 +61,15 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
     el('dt', { text: 'M / hold V' }), el('dd', { text: 'mute, push-to-talk' }),
     el('dt', { text: 'C' }), el('dd', { text: 'self-view: your own face, as in a mirror' }),
     el('dt', { text: 'F1-F7 / 1-6, 0' }), el('dd', { text: `${EMOTION_HELP.map(([k, e]) => `${k.split(' ')[0]} ${e}`).join(' · ')}, or the emotion buttons` }));
+  if (touch) {
+    keys.prepend(
+      el('dt', { text: 'joystick' }), el('dd', { text: 'push up to walk, down to walk back, sideways to turn' }),
+      el('dt', { text: 'one finger' }), el('dd', { text: 'drag to look around (Fly Mode: to circle round)' }),
+      el('dt', { text: 'two fingers' }), el('dd', { text: 'pinch to zoom in Fly Mode' }));
+  }
+  const closeHelp = el('button', { type: 'button', class: 'help-close', text: 'Close', title: 'Close the help (the Help button brings it back)', onclick: () => toggleHelp(false) });
   const help = el('aside', { class: 'help', id: 'help', 'aria-label': 'Help' },
-    keys, modeLine, el('p', { class: 'share' }, 'Share: ', link));
+    el('div', { class: 'help-head' }, el('h2', { text: 'Help' }), closeHelp), keys, modeLine, el('p', { class: 'share' }, 'Share: ', link));
 
   const banner = el('div', { class: 'banner', role: 'status', 'aria-live': 'polite', hidden: '' });
   // What went wrong with the microphone, in plain words, and a Retry where trying again can help.
@@ -61,9 +77,10 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
   const micRetry = el('button', { type: 'button', class: 'mic-retry', id: 'mic-retry', text: 'Retry', hidden: '', onclick: () => voiceHandlers?.onRetry?.() });
   const micNotice = el('div', { class: 'mic-notice', id: 'mic-notice', role: 'alert', hidden: '' }, micNoticeText, micRetry);
   root.append(menu, help, banner, micNotice, enableAudio);
+  const compact = createCompactMenu({ root, bar: menu, items, pinned: muteButton });
   // On a small or narrow window the help starts folded away (the Help button brings it back): on
-  // a phone it would cover the chat and the emotion buttons.
-  if (window.innerHeight < 560 || window.innerWidth < 700) toggleHelp(false);
+  // a phone it would cover the scene, the chat and the emotion buttons.
+  if (window.innerHeight < 560 || window.innerWidth < WIDE_MIN_PX) toggleHelp(false);
 
   function toggleHelp(show = help.hidden) {
     help.hidden = !show;
@@ -100,8 +117,10 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
      * @param {HTMLElement} button
      */
     addMenuItem(button) {
-      menu.insertBefore(button, helpButton);
+      items.insertBefore(button, helpButton);
     },
+    /** The narrow window's Menu button and its list (web/ui/compact-menu.js). */
+    compactMenu: compact,
     /** @param {{connected:boolean, reconnectInMs:number, error:string|null}} s */
     setStatus(s) {
       if (s.connected) {
@@ -125,7 +144,7 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
       voiceHandlers = v.available ? v : null;
       muteButton.hidden = pttButton.hidden = voiceSetupButton.hidden = scopeButton.hidden = !v.available || v.micReady === false;
       muteButton.setAttribute('aria-checked', String(Boolean(v.muted)));
-      muteButton.textContent = v.muted ? 'Unmute (M)' : 'Mute (M)';
+      muteText.textContent = v.muted ? 'Unmute' : 'Mute';
       pttButton.setAttribute('aria-checked', String(Boolean(v.pushToTalk)));
       enableAudio.hidden = !v.needsGesture;
       micNotice.hidden = !v.error;
@@ -135,4 +154,9 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {} 
     toggleHelp,
     toggleSelfView,
   };
+}
+
+/** The key of a menu item, shown after its name where there is a keyboard (not on a narrow window). */
+function keyHint(key) {
+  return el('span', { class: 'key-hint', text: ` (${key})` });
 }
