@@ -39,7 +39,8 @@ export const STORAGE_KEYS = Object.freeze({
   VOICE_PROFILE: 'voice.profile.v1',
   /**
    * localStorage. The room page's view choices (web/app/view-choices.js): JSON
-   * `{mode: 'walk'|'fly', selfView: boolean}`.
+   * `{mode: 'walk'|'fly', selfView: boolean, ambience: boolean}` (ambience absent before it
+   * existed: off).
    */
   VIEW: 'cyberspace.view.v1',
   /**
@@ -47,6 +48,12 @@ export const STORAGE_KEYS = Object.freeze({
    * `{balloonColor: '#rrggbb', faceStyle}` (protocol/look.js), sent in JOIN.
    */
   LOOK: 'cyberspace.look.v1',
+  /**
+   * localStorage. The audio settings (web/audio/audio-choices.js): JSON `{microphoneId, speakerId,
+   * outputVolume}`, the two ids MediaDeviceInfo.deviceId strings or null for the system default,
+   * outputVolume 0..1 applied to every voice.
+   */
+  AUDIO: 'cyberspace.audio.v1',
   /**
    * sessionStorage, a prefix: `PASSCODE_PREFIX + room` holds the passcode typed in the lobby for
    * that room, a plain string (kept for the tab only, never put in the URL). Use {@link passcodeKey}.

@@ -13,6 +13,7 @@ test('the storage keys keep the values users\' saved data is under', () => {
     VOICE_PROFILE: 'voice.profile.v1',
     VIEW: 'cyberspace.view.v1',
     LOOK: 'cyberspace.look.v1',
+    AUDIO: 'cyberspace.audio.v1',
     PASSCODE_PREFIX: 'cyberspace.passcode.',
   });
   assert.ok(Object.isFrozen(STORAGE_KEYS));

@@ -1,16 +1,17 @@
 /**
- * The room page's view choices that outlive a reload: Walk or Fly Mode and whether the self-view
- * is shown, kept in localStorage (STORAGE_KEYS.VIEW). A missing, unreadable or foreign value
- * gives the defaults (Walk Mode, self-view on); storage that refuses to be written (private
+ * The room page's view choices that outlive a reload: Walk or Fly Mode, whether the self-view
+ * is shown and whether the room's quiet ambient sound plays (Audio settings), kept in localStorage
+ * (STORAGE_KEYS.VIEW). A missing, unreadable or foreign value gives the defaults (Walk Mode,
+ * self-view on, ambience off); storage that refuses to be written (private
  * browsing, quota) only means the choice is not kept.
  * @module web/app/view-choices
  */
 import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 
-/** @typedef {{mode: 'walk'|'fly', selfView: boolean}} ViewChoices */
+/** @typedef {{mode: 'walk'|'fly', selfView: boolean, ambience: boolean}} ViewChoices */
 
 /** @type {Readonly<ViewChoices>} */
-export const DEFAULT_VIEW = Object.freeze({ mode: 'walk', selfView: true });
+export const DEFAULT_VIEW = Object.freeze({ mode: 'walk', selfView: true, ambience: false });
 
 /**
  * @param {Storage|null|undefined} storage
@@ -27,6 +28,7 @@ export function loadViewChoices(storage) {
   return {
     mode: v.mode === 'fly' ? 'fly' : 'walk',
     selfView: typeof v.selfView === 'boolean' ? v.selfView : DEFAULT_VIEW.selfView,
+    ambience: typeof v.ambience === 'boolean' ? v.ambience : DEFAULT_VIEW.ambience,
   };
 }
 
@@ -37,7 +39,7 @@ export function loadViewChoices(storage) {
  */
 export function saveViewChoices(storage, choices) {
   try {
-    storage?.setItem(STORAGE_KEYS.VIEW, JSON.stringify({ mode: choices.mode, selfView: choices.selfView }));
+    storage?.setItem(STORAGE_KEYS.VIEW, JSON.stringify({ mode: choices.mode, selfView: choices.selfView, ambience: Boolean(choices.ambience) }));
     return Boolean(storage);
   } catch {
     return false;
