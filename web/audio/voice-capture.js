@@ -25,6 +25,22 @@ import { MSG, PROCESSOR_NAME } from '../../protocol/thread-messages.js';
  * @property {number} index frame number
  */
 
+/**
+ * What the analysis asks of the microphone: the raw signal, mono. Echo cancellation, noise
+ * suppression and auto gain would alter the vowels the core analyses (docs/voice.md).
+ * @type {Readonly<MediaTrackConstraints>}
+ */
+export const MIC_CONSTRAINTS = Object.freeze({ echoCancellation: false, noiseSuppression: false, autoGainControl: false, channelCount: 1 });
+
+/**
+ * getUserMedia constraints for one microphone.
+ * @param {string|null} [deviceId] MediaDeviceInfo.deviceId; null or absent: the system default
+ * @returns {MediaStreamConstraints}
+ */
+export function micConstraints(deviceId = null) {
+  return { audio: deviceId ? { ...MIC_CONSTRAINTS, deviceId: { exact: deviceId } } : { ...MIC_CONSTRAINTS } };
+}
+
 /** Microphone -> AudioWorklet -> voice core -> `frame` events. */
 export class VoiceCapture extends EventTarget {
   /**
@@ -49,8 +65,13 @@ export class VoiceCapture extends EventTarget {
     this.node = null;
     /** @type {MediaStream|null} the microphone stream (null when a sourceNode was given) */
     this.stream = null;
-    /** @type {AudioNode|null} the node feeding the analyser; other consumers may connect from it */
+    /**
+     * @type {AudioNode|null} the node feeding the analyser; other consumers may connect from it.
+     * With a microphone it is a gain node that stays when the microphone is changed (replaceStream).
+     */
     this.source = null;
+    /** @type {MediaStreamAudioSourceNode|null} the microphone's own node, into `source` */
+    this.streamSource = null;
     /** Labels of the weight sets, after `ready`. */
     this.labels = [];
     /** @type {VoiceFrameEvent|null} the latest frame */
@@ -67,9 +88,7 @@ export class VoiceCapture extends EventTarget {
    */
   async start({ stream, sourceNode } = {}) {
     if (!sourceNode) {
-      this.stream = stream ?? await navigator.mediaDevices.getUserMedia({
-        audio: { echoCancellation: false, noiseSuppression: false, autoGainControl: false, channelCount: 1 },
-      });
+      this.stream = stream ?? await navigator.mediaDevices.getUserMedia(micConstraints());
     }
     // A 16 kHz context lets the browser resample; the core then skips its own resampler
     // (2.6 us instead of 7.7 us per frame, bench/voice/speed.bench.js).
@@ -91,7 +110,12 @@ export class VoiceCapture extends EventTarget {
       this.readyReject = reject;
     });
     this.node.port.onmessage = (ev) => this.portOnMessage(ev.data);
-    this.source = sourceNode ?? this.context.createMediaStreamSource(this.stream);
+    if (sourceNode) this.source = sourceNode;
+    else {
+      this.source = this.context.createGain();
+      this.streamSource = this.context.createMediaStreamSource(this.stream);
+      this.streamSource.connect(this.source);
+    }
     this.source.connect(this.node);
     // A silent sink keeps the node pulled by the graph.
     this.sink = this.context.createGain();
@@ -184,10 +208,26 @@ export class VoiceCapture extends EventTarget {
   /** Smoothing coefficient (1 = none; default 0.65). @param {number} alpha */
   setSmoothing(alpha) { this.post({ type: MSG.SET_SMOOTHING, alpha }); }
 
+  /**
+   * Feeds the analysis (and whatever is connected to `source`) from another microphone stream, at
+   * once: the worklet, its weights and enrolled voice stay. The old stream's tracks are stopped.
+   * @param {MediaStream} stream
+   */
+  replaceStream(stream) {
+    if (!this.node || !this.streamSource) throw new Error('VoiceCapture not started on a microphone');
+    this.streamSource.disconnect();
+    if (this.stream !== stream) this.stream?.getTracks().forEach((t) => t.stop());
+    this.stream = stream;
+    this.streamSource = this.context.createMediaStreamSource(stream);
+    this.streamSource.connect(this.source);
+  }
+
   /** Stops analysis and releases the microphone. */
   async stop() {
-    if (this.stream) this.source?.disconnect();
-    else this.source?.disconnect(this.node);
+    if (this.streamSource) {
+      this.streamSource.disconnect();
+      this.source?.disconnect();
+    } else this.source?.disconnect(this.node);
     this.node?.disconnect();
     this.stream?.getTracks().forEach((t) => t.stop());
     this.node = null;
