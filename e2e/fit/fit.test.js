@@ -44,7 +44,14 @@ test('auto-fit the astronaut, drag a lip vertex, save, reload: the fit is restor
     assert.ok(v[61][0] < v[291][0], 'subject\'s right mouth corner on the viewer\'s left');
     const faceWidth = v[454][0] - v[234][0];
     assert.ok(faceWidth > 80 && faceWidth < 250, `face width ${faceWidth} px`);
+    // The astronaut smiles with her teeth showing: the tool says so, and offers the webcam.
+    assert.equal(fitted.photoMouth?.smiling, true, `smile read: ${JSON.stringify(fitted.photoMouth)}`);
+    const notice = page.locator('#mouth-notice');
+    assert.equal(await notice.isVisible(), true);
+    assert.match(await notice.textContent(), /shows a smile.*neutral face and lips closed/s);
+    assert.equal(await page.getByRole('button', { name: 'Take one with the webcam' }).isVisible(), true);
     await waitForState(page, () => window.cyberspace.fit.state().previewReady, { timeoutMs: 30000 });
+    assert.equal((await state(page)).lipsPainted, true, 'the preview draws closed lips over the smile');
     await screenshot(page, 'fit-01-autofit');
 
     // zoom in on the mouth, then drag one lip vertex 6 image pixels down
@@ -107,6 +114,7 @@ test('auto-fit the astronaut, drag a lip vertex, save, reload: the fit is restor
     const restored = await waitForState(page, () => { const s = window.cyberspace?.fit?.state(); return s && s.saved && !s.busy && s.vertices.length === 468 && s; }, { timeoutMs: 60000 });
     assert.equal(restored.profileId, saved.profileId);
     assert.equal(restored.faceFound, true);
+    assert.equal(restored.photoMouth?.smiling, true, 'the restored fit is checked too');
     assert.deepEqual(restored.photo, { width: saved.texture.width, height: saved.texture.height });
     for (let i = 0; i < 468; i++) {
       assert.ok(Math.abs(restored.vertices[i][0] - face.points[i][0]) < 1e-9 && Math.abs(restored.vertices[i][1] - face.points[i][1]) < 1e-9, `vertex ${i} restored`);

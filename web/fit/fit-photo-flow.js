@@ -6,6 +6,7 @@
 import { detectFace, loadLandmarker } from './landmarks.js';
 import { photoFromFile, acceptDrops, startCamera, PhotoError } from './photo-input.js';
 import { $ } from './fit-page-state.js';
+import { photoMouth } from '../render/face/personal-model.js';
 
 /**
  * The photo step's actions, which the buttons and other modules call.
@@ -51,6 +52,7 @@ export function wirePhotoInput(ctx) {
       st.faceFound = true;
       st.method = 'auto';
       doc.setPoints(points);
+      checkMouth();
       status(`Face found in ${Math.round(st.autoFitMs)} ms. Refine: move/scale/rotate the mesh, then regions, then single vertices.`);
       changed();
     } catch (e) {
@@ -62,7 +64,24 @@ export function wirePhotoInput(ctx) {
     }
   }
 
+  /**
+   * Says so when the photo's mouth is open or smiling (web/render/face/personal-model.js
+   * photoMouth): emotions start from a neutral, closed mouth, so the avatar gets one, and a
+   * neutral photo reads better still.
+   */
+  function checkMouth() {
+    const m = doc.points ? photoMouth(doc.vertices()) : null;
+    st.photoMouth = m && { open: m.open, smiling: m.smiling, openRatio: m.openRatio, smileRatio: m.smileRatio };
+    const shows = m && [m.smiling && 'a smile', m.open && 'an open mouth'].filter(Boolean).join(' and ');
+    $('mouth-notice').hidden = !shows;
+    if (shows) {
+      $('mouth-notice-text').textContent = `This photo shows ${shows}. Your avatar's emotions and speech start from a neutral face with closed lips, so it is given a closed, neutral mouth, and a smile in the photo can still show through anger or sadness. For the best result, use a photo with a neutral face and lips closed.`;
+    }
+  }
+
   async function usePhoto(canvas, { fit = true } = {}) {
+    $('mouth-notice').hidden = true;
+    st.photoMouth = null;
     st.photo = canvas;
     st.faceFound = false;
     st.saved = false;
@@ -95,10 +114,12 @@ export function wirePhotoInput(ctx) {
   $('camera-start').addEventListener('click', async () => {
     try {
       $('camera').hidden = false;
+      $('camera-guide').hidden = false;
       camSnap = await startCamera($('camera'));
       $('camera-snap').hidden = false;
     } catch (e) {
       $('camera').hidden = true;
+      $('camera-guide').hidden = true;
       showError(e.code ?? 'ERR_CAMERA', e.message);
     }
   });
@@ -107,11 +128,13 @@ export function wirePhotoInput(ctx) {
     const canvas = camSnap();
     camSnap = null;
     $('camera').hidden = true;
+    $('camera-guide').hidden = true;
     $('camera-snap').hidden = true;
     usePhoto(canvas);
   });
+  $('mouth-webcam').addEventListener('click', () => $('camera-start').click());
   $('autofit').addEventListener('click', autoFit);
   $('eyes').addEventListener('click', () => askForEyes(''));
 
-  return { askForEyes, autoFit, usePhoto };
+  return { askForEyes, autoFit, usePhoto, checkMouth };
 }

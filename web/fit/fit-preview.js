@@ -10,6 +10,7 @@ import { loadFaceWasm } from '../render/face/face-wasm.js';
 import { PhotoFaceView } from '../render/face/photo-face-view.js';
 import { ExpressionTimeline, mouthFromKeyShapes } from '../render/face/expression.js';
 import { buildProfileFace, personalModel } from './profile-face.js';
+import { paintNeutralLips } from '../render/face/photo-lips.js';
 import { ENROL_VOWELS } from '../../protocol/voice-constants.js';
 
 /** Vowels the preview can play (mouth.json key shapes). */
@@ -55,9 +56,12 @@ export class FitPreview {
     const t0 = performance.now();
     const { model, au, mouth } = this.face;
     const fitted = buildProfileFace({ model, points, texture: { width: photo.width, height: photo.height } });
-    const { positions, uvs } = personalModel(model, fitted);
+    const { positions, uvs, photoMouth } = personalModel(model, fitted);
     const fields = computeFaceFields({ wasm: this.wasm, model, au, positions });
-    this.avatar = this.view.showPhotoFace({ photo, model, fields, mouth, positions, uvs });
+    // An open or smiling mouth in the photo is drawn over with closed lips (web/render/face/photo-lips.js).
+    const shown = photoMouth.open || photoMouth.smiling ? paintNeutralLips(photo, points) : photo;
+    this.lipsPainted = shown !== photo;
+    this.avatar = this.view.showPhotoFace({ photo: shown, model, fields, mouth, positions, uvs });
     this.buildMs = performance.now() - t0;
   }
 

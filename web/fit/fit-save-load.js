@@ -82,6 +82,7 @@ export function wireSaveLoad(ctx, photo) {
         c.getContext('2d').drawImage(texture, 0, 0);
         await photo.usePhoto(c, { fit: false });
         doc.setPoints(face.points, { resetHistory: true });
+        photo.checkMouth();
         st.faceFound = face.fit?.faceFound ?? false;
         st.method = face.fit?.method ?? null;
         st.texture = { width: texture.width, height: texture.height };

@@ -18,6 +18,7 @@ export function installFitTestApi(ctx) {
       state: () => ({
         photo: st.photo ? { width: st.photo.width, height: st.photo.height } : null,
         faceFound: st.faceFound,
+        photoMouth: st.photoMouth ?? null,
         vertices: doc.vertices(),
         saved: st.saved,
         profileId: st.profileId,
@@ -33,6 +34,7 @@ export function installFitTestApi(ctx) {
         timings: { autoFitMs: st.autoFitMs, detectMs: st.detectMs, loadModelMs: st.loadModelMs, saveMs: st.savedMs, previewBuildMs: preview.buildMs },
         textureBytes: st.textureBytes,
         previewReady: !!preview.avatar,
+        lipsPainted: Boolean(preview.lipsPainted),
       }),
       /** Page (client) coordinates of a vertex, for tests that drag it. */
       clientPoint: (i) => view.toClient(doc.points[i * 2], doc.points[i * 2 + 1]),

@@ -12,6 +12,7 @@ import { computeFaceFields } from '../render/face/face-fields.js';
 import { loadFaceWasm } from '../render/face/face-wasm.js';
 import { createFaceAvatar } from '../render/face/face-avatar.js';
 import { createFaceTexture } from '../render/face/face-texture.js';
+import { paintNeutralLips } from '../render/face/photo-lips.js';
 
 let wasmPromise = null;
 
@@ -24,7 +25,8 @@ let wasmPromise = null;
  * @param {string} o.profileId
  * @returns {Promise<{kind: 'photo'|'cartoon', style: string|null, texture: import('three').Texture|null,
  *   positions: Float32Array|null, uvs: Float32Array|null, fields: object, profile: object,
- *   textureSize: {width: number, height: number}|null, normalisation: object|null}>}
+ *   textureSize: {width: number, height: number}|null, normalisation: object|null, lipsPainted?: boolean}>}
+ *   lipsPainted: the photo's open or smiling mouth is drawn over with closed lips
  * @throws {import('./profile-client.js').ProfileApiError} e.g. ERR_NOT_FOUND (draw the default face then)
  */
 export async function loadProfileFaceParts({ THREE, standard, profileId }) {
@@ -40,10 +42,12 @@ export async function loadProfileFaceParts({ THREE, standard, profileId }) {
   canvas.height = p.texture.height;
   canvas.getContext('2d').drawImage(p.texture, 0, 0);
   p.texture.close?.();
-  const texture = new THREE.CanvasTexture(canvas); // flipY on upload matches the uvs' v-up
+  // An open or smiling mouth in the photo is drawn over with closed lips (web/render/face/photo-lips.js).
+  const lipsPainted = p.photoMouth.open || p.photoMouth.smiling;
+  const texture = new THREE.CanvasTexture(lipsPainted ? paintNeutralLips(canvas, p.face.points) : canvas); // flipY on upload matches the uvs' v-up
   texture.colorSpace = THREE.SRGBColorSpace;
   const fields = computeFaceFields({ wasm, model, au, positions: p.positions });
-  return { kind: 'photo', style: null, texture, positions: p.positions, uvs: p.uvs, fields, profile: p.profile, textureSize: { width: canvas.width, height: canvas.height }, normalisation: p.normalisation };
+  return { kind: 'photo', style: null, texture, positions: p.positions, uvs: p.uvs, fields, profile: p.profile, textureSize: { width: canvas.width, height: canvas.height }, normalisation: p.normalisation, lipsPainted };
 }
 
 /**

@@ -112,7 +112,9 @@ export function buildProfileFace({ model, points, texture, source, fit }) {
  * parts keep the model's (0, 0)).
  * @param {object} model face-model.json
  * @param {object} face a validated profile face
- * @returns {{positions: Float32Array, uvs: Float32Array}}
+ * @returns {{positions: Float32Array, uvs: Float32Array, photoMouth: {open: boolean, smiling: boolean, openRatio: number, smileRatio: number}}}
+ *   photoMouth: what the photo's own mouth shows (an open or smiling one is drawn over:
+ *   web/render/face/photo-lips.js)
  */
 export function personalModel(model, face) {
   const fitted = fitPersonalModel(model, face.points, { imageWidth: face.texture.width, imageHeight: face.texture.height });
@@ -120,5 +122,5 @@ export function personalModel(model, face) {
   for (let i = 0; i < SKIN_VERTICES; i++) positions.set(face.positions[i], i * 3);
   const uvs = Float32Array.from(model.uvs);
   uvs.set(fitted.uvs.subarray(0, SKIN_VERTICES * 2));
-  return { positions, uvs };
+  return { positions, uvs, photoMouth: fitted.mouth };
 }
