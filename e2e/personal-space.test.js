@@ -78,7 +78,12 @@ test('walking into another avatar or a pillar stops short of it', { timeout: 240
   await screenshot(A.page, '41-alice-at-the-pillar');
 });
 
-const overlap = (a, b) => a[0] < b[2] && a[2] > b[0] && a[1] < b[3] && a[3] > b[1];
+// Two labels' plates overlap (each label's picture less its transparent 10 % above and below).
+const plate = (r) => [r[0], r[1] + 0.1 * (r[3] - r[1]), r[2], r[3] - 0.1 * (r[3] - r[1])];
+const overlap = (a, b) => {
+  const [p, q] = [plate(a), plate(b)];
+  return p[0] < q[2] && p[2] > q[0] && p[1] < q[3] && p[3] > q[1];
+};
 
 test('names of people side by side do not cover each other; a back shows its name', { timeout: 240000 }, async (t) => {
   const server = await startTestServer();

@@ -519,7 +519,7 @@ const BAND_CANVAS = { width: 512, height: Math.round(512 * BAND_HEIGHT_M / (BAND
  * @returns {THREE.Mesh} the band, in the balloon's frame (its back is +z)
  */
 function makeNameBand(name, balloonColor) {
-  const font = `600 ${Math.round(BAND_CANVAS.height * 0.62)}px ${CANVAS_FONT_FAMILIES}`;
+  const font = `700 ${Math.round(BAND_CANVAS.height * 0.7)}px ${CANVAS_FONT_FAMILIES}`;
   const shade = new THREE.Color(balloonColor).multiplyScalar(0.55);
   const paint = (g, w, h) => {
     g.clearRect(0, 0, w, h);

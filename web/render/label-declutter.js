@@ -11,6 +11,8 @@
 export const LABEL_PLACES = 3;
 /** How much nearer a label drawn last frame counts when the order is decided (m). */
 export const STICKY_M = 0.5;
+/** Share of a label's height at its top and at its bottom that may overlap another label. */
+const MARGIN = 0.1;
 /** Screen cells of the overlap grid (CSS px): a label is checked only against its cells' labels. */
 const CELL_PX = 96;
 
@@ -51,11 +53,14 @@ export function placeLabels(boxes, places = LABEL_PLACES) {
   for (const i of order) {
     const b = boxes[i];
     const h = b.y1 - b.y0;
+    // A label's picture has a transparent margin above and below its plate: boxes that touch
+    // within it do not count as overlapping.
+    const m = MARGIN * h;
     let place = -1;
-    for (let p = 0; place < 0 && p < places; p++) if (free(b.x0, b.y0 - p * h, b.x1, b.y1 - p * h)) place = p;
+    for (let p = 0; place < 0 && p < places; p++) if (free(b.x0, b.y0 - p * h + m, b.x1, b.y1 - p * h - m)) place = p;
     result.set(b.key, place);
     if (place < 0) continue;
-    const rect = [b.x0, b.y0 - place * h, b.x1, b.y1 - place * h];
+    const rect = [b.x0, b.y0 - place * h + m, b.x1, b.y1 - place * h - m];
     cells(rect[0], rect[1], rect[2], rect[3], (cell) => {
       if (!grid.has(cell)) grid.set(cell, []);
       grid.get(cell).push(rect);

@@ -33,19 +33,25 @@ test('a near tie does not swap who keeps the place: the label drawn last frame k
   assert.equal(q.get(1), 0);
 });
 
+test('labels that only touch within their transparent margins keep their places', () => {
+  const p = placeLabels([box(1, 5, 0, 100, 100, 20), box(2, 6, 50, 117, 100, 20)]);
+  assert.equal(p.get(2), 0);
+});
+
 test('a lifted label comes down when its own place frees', () => {
   const p = placeLabels([box(1, 5, 500, 100, 100, 20, true), box(2, 9, 0, 100, 100, 20, true)]);
   assert.equal(p.get(2), 0);
 });
 
-test('no two drawn labels overlap, across grid cells', () => {
+test('no two drawn labels\' plates overlap, across grid cells', () => {
   const boxes = [];
   for (let i = 0; i < 60; i++) boxes.push(box(i, (i * 7) % 13, (i * 37) % 400, 200 + ((i * 11) % 50), 90 + (i % 5) * 20, 18));
   const p = placeLabels(boxes);
   const drawn = boxes.filter((b) => p.get(b.key) >= 0).map((b) => {
     const h = b.y1 - b.y0;
     const k = p.get(b.key);
-    return [b.x0, b.y0 - k * h, b.x1, b.y1 - k * h];
+    // The plates (the picture less its transparent 10 % above and below) must not overlap.
+    return [b.x0, b.y0 - k * h + 0.1 * h, b.x1, b.y1 - k * h - 0.1 * h];
   });
   for (let i = 0; i < drawn.length; i++) {
     for (let j = i + 1; j < drawn.length; j++) {
