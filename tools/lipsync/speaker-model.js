@@ -87,27 +87,37 @@ export function melWarpMatrix(alpha) {
 /**
  * The mel-warped cepstrum of a frame from its LPC cepstrum c1..c20: the predictor recovered from
  * c1..c16 and the cepstrum extended to c64 in f64, then warped by `w` in f32, one input term at a
- * time (f32 multiply, then f32 add): the operations of the Rust core's `mel_cepstrum`.
+ * time (f32 multiply, then f32 add): the operations of the Rust core's `mel_cepstrum`, in its
+ * order (the recursions on d_n = n c_n, the predictor negated, each sum's newest term last and
+ * the extension's older terms in four partial sums by j mod 4), so that both give the same values.
  * @param {ArrayLike<number>} cep
  * @param {Float32Array} w from {@link melWarpMatrix}
  */
 export function melCepstrum(cep, w) {
-  const c = new Float64Array(MEL_TERMS + 1);
-  const a = new Float64Array(LPC_ORDER + 1);
-  for (let n = 1; n <= D; n++) c[n] = cep[n - 1];
+  const d = new Float64Array(MEL_TERMS + 1);
+  const na = new Float64Array(LPC_ORDER + 1);
+  const c = new Float32Array(MEL_TERMS);
+  for (let n = 1; n <= D; n++) {
+    d[n] = n * cep[n - 1];
+    c[n - 1] = cep[n - 1];
+  }
   for (let n = 1; n <= LPC_ORDER; n++) {
-    let s = 0;
-    for (let k = 1; k < n; k++) s += k * c[k] * a[n - k];
-    a[n] = -c[n] - s / n;
+    let s = d[n];
+    for (let j = 1; j < n; j++) s -= d[n - j] * na[j];
+    na[n] = s * (1 / n);
   }
   for (let n = D + 1; n <= MEL_TERMS; n++) {
-    let s = 0;
-    for (let k = n - LPC_ORDER; k < n; k++) s += k * c[k] * a[n - k];
-    c[n] = -s / n;
+    const t = (j) => na[j] * d[n - j];
+    const s0 = ((t(16) + t(12)) + t(8)) + t(4);
+    const s1 = ((t(15) + t(11)) + t(7)) + t(3);
+    const s2 = ((t(14) + t(10)) + t(6)) + t(2);
+    const s3 = (t(13) + t(9)) + t(5);
+    d[n] = ((s0 + s1) + (s2 + s3)) + t(1);
+    c[n - 1] = d[n] / n;
   }
   const out = new Float32Array(D);
   for (let u = 0; u < MEL_TERMS; u++) {
-    const cu = Math.fround(c[u + 1]);
+    const cu = c[u];
     for (let j = 0; j < D; j++) out[j] += Math.fround(w[u * D + j] * cu);
   }
   return out;

@@ -407,7 +407,11 @@ impl Analyzer {
             let tag = self.frames_total;
             self.pending[(tag % SLOTS) as usize] = (f, end, gate);
             self.frames_total += 1;
-            let (m, st) = self.speaker.as_mut().expect("speaker model loaded");
+            // Always loaded here (`push_observed` comes here only then); no `expect`, whose
+            // message formatting would pull `core::fmt`'s string padding into the module.
+            let Some((m, st)) = self.speaker.as_mut() else {
+                break;
+            };
             if let Some(d) = st.push(
                 m,
                 RingFrame {

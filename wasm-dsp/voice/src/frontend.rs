@@ -197,36 +197,61 @@ pub fn mel_warp_matrix(alpha: f64) -> alloc::vec::Vec<f32> {
 /// [`lpc_cepstrum`] (f64), then warped by `w` from [`mel_warp_matrix`] in f32, one input term
 /// at a time (four outputs per vector, multiply then add). `tools/lipsync/speaker-model.js`
 /// `melCepstrum` does the same operations in the same order, so both give the same values.
+///
+/// The recursions run on `d_n = n c_n` (exact for n <= 20: an f32 times a small integer), where
+/// they need no division: `n a_n = -d_n - sum_{j<n} d_{n-j} a_j` and, past the predictor's order,
+/// `d_n = -sum_{j=1..16} a_j d_{n-j}` (the predictor's own recursion). Each sum adds its newest
+/// term last, so that one step waits on the previous one for a multiply and an add only, and the
+/// extension keeps four partial sums (j mod 4) for the older terms; `c_n = d_n / n` is off that
+/// chain.
 pub fn mel_cepstrum(cep: &[f32; CEPSTRUM_LEN], w: &[f32]) -> [f32; CEPSTRUM_LEN] {
-    let mut c = [0.0f64; MEL_TERMS + 1];
-    let mut a = [0.0f64; LPC_ORDER + 1];
+    let mut d = [0.0f64; MEL_TERMS + 1];
+    // The predictor, negated (-a_j), so that the extension's sums need no negation.
+    let mut na = [0.0f64; LPC_ORDER + 1];
     for n in 1..=CEPSTRUM_LEN {
-        c[n] = cep[n - 1] as f64;
+        d[n] = n as f64 * cep[n - 1] as f64;
     }
     for n in 1..=LPC_ORDER {
-        let mut s = 0.0f64;
-        for k in 1..n {
-            s += k as f64 * c[k] * a[n - k];
+        let mut s = d[n];
+        for j in 1..n {
+            s -= d[n - j] * na[j];
         }
-        a[n] = -c[n] - s / n as f64;
+        na[n] = s * (1.0 / n as f64);
     }
+    let mut c = [0.0f32; MEL_TERMS];
+    c[..CEPSTRUM_LEN].copy_from_slice(cep);
     for n in CEPSTRUM_LEN + 1..=MEL_TERMS {
-        let mut s = 0.0f64;
-        for k in n - LPC_ORDER..n {
-            s += k as f64 * c[k] * a[n - k];
-        }
-        c[n] = -s / n as f64;
+        // Terms j = 16..2 in four partial sums (by j mod 4); the newest, j = 1, last.
+        let t = |j: usize| na[j] * d[n - j];
+        let s0 = ((t(16) + t(12)) + t(8)) + t(4);
+        let s1 = ((t(15) + t(11)) + t(7)) + t(3);
+        let s2 = ((t(14) + t(10)) + t(6)) + t(2);
+        let s3 = (t(13) + t(9)) + t(5);
+        d[n] = ((s0 + s1) + (s2 + s3)) + t(1);
+        c[n - 1] = (d[n] / n as f64) as f32;
     }
-    let w = &w[..MEL_TERMS * CEPSTRUM_LEN];
-    let mut acc = [F32x4::zero(); CEPSTRUM_LEN / 4];
+    let w: &[f32; MEL_TERMS * CEPSTRUM_LEN] = match w[..MEL_TERMS * CEPSTRUM_LEN].try_into() {
+        Ok(w) => w,
+        Err(_) => unreachable!(),
+    };
+    // Five named accumulators, not an array: at opt-level "s" a loop over an array of vectors
+    // is not unrolled, and the array then lives in memory (a load and a store per product).
+    let z = F32x4::zero();
+    let (mut a0, mut a1, mut a2, mut a3, mut a4) = (z, z, z, z, z);
     for u in 0..MEL_TERMS {
-        let cu = F32x4::splat(c[u + 1] as f32);
-        for (v, a) in acc.iter_mut().enumerate() {
-            *a = a.mul_add(F32x4::load(w, u * CEPSTRUM_LEN + 4 * v), cu);
+        let cu = F32x4::splat(c[u]);
+        let o = u * CEPSTRUM_LEN;
+        // SAFETY: o + 20 <= 64 * 20, the length of `w`.
+        unsafe {
+            a0 = a0.mul_add(F32x4::load_unchecked(w, o), cu);
+            a1 = a1.mul_add(F32x4::load_unchecked(w, o + 4), cu);
+            a2 = a2.mul_add(F32x4::load_unchecked(w, o + 8), cu);
+            a3 = a3.mul_add(F32x4::load_unchecked(w, o + 12), cu);
+            a4 = a4.mul_add(F32x4::load_unchecked(w, o + 16), cu);
         }
     }
     let mut out = [0.0f32; CEPSTRUM_LEN];
-    for (v, a) in acc.iter().enumerate() {
+    for (v, a) in [a0, a1, a2, a3, a4].into_iter().enumerate() {
         a.store(&mut out, 4 * v);
     }
     out
@@ -289,27 +314,25 @@ pub fn lpc_cepstrum(r: &[f64; LPC_ORDER + 1]) -> [f32; CEPSTRUM_LEN] {
         return c;
     }
     let a = levinson(r);
-    // c_n = -a_n - (1/n) sum_{k} k c_k a_{n-k}: one division per coefficient.
-    let mut cc = [0.0f64; CEPSTRUM_LEN + 1];
+    // On d_n = n c_n: d_n = -n a_n - sum_{k} d_k a_{n-k}, no division in the recursion. The
+    // older terms go into two partial sums, the newest (d_{n-1} a_1) last, so that one
+    // coefficient waits on the one before it for a multiply and a subtraction only.
+    let mut d = [0.0f64; CEPSTRUM_LEN + 1];
     for n in 1..=CEPSTRUM_LEN {
         let kmin = if n > LPC_ORDER { n - LPC_ORDER } else { 1 };
-        // Two accumulators, as in `levinson`.
         let (mut s0, mut s1) = (0.0, 0.0);
         let mut k = kmin;
-        while k + 1 < n {
-            s0 += k as f64 * cc[k] * a[n - k];
-            s1 += (k + 1) as f64 * cc[k + 1] * a[n - k - 1];
+        while k + 2 < n {
+            s0 += d[k] * a[n - k];
+            s1 += d[k + 1] * a[n - k - 1];
             k += 2;
         }
-        if k < n {
-            s0 += k as f64 * cc[k] * a[n - k];
+        if k + 1 < n {
+            s0 += d[k] * a[n - k];
         }
-        let sum = s0 + s1;
         let an = if n <= LPC_ORDER { a[n] } else { 0.0 };
-        cc[n] = -an - sum / n as f64;
-    }
-    for n in 0..CEPSTRUM_LEN {
-        c[n] = cc[n + 1] as f32;
+        d[n] = (-(n as f64) * an - (s0 + s1)) - d[n - 1] * a[1];
+        c[n - 1] = (d[n] / n as f64) as f32;
     }
     c
 }

@@ -511,16 +511,28 @@ impl SpeakerState {
             }
         }
         let w = &self.w[..CLASSES * X];
-        let mut acc = [F32x4::zero(); CLASSES];
-        for i in (0..X).step_by(4) {
+        // Eight named accumulators, not an array (which opt-level "s" would keep in memory).
+        let z = F32x4::zero();
+        let (mut a0, mut a1, mut a2, mut a3) = (z, z, z, z);
+        let (mut a4, mut a5, mut a6, mut a7) = (z, z, z, z);
+        let mut i = 0;
+        while i < X {
             let xv = F32x4::load(&x, i);
-            for (k, a) in acc.iter_mut().enumerate() {
-                // SAFETY: k * X + i + 4 <= CLASSES * X = w.len() (i < X, X % 4 == 0).
-                *a = a.mul_add(unsafe { F32x4::load_unchecked(w, k * X + i) }, xv);
+            // SAFETY: k * X + i + 4 <= CLASSES * X = w.len() for k < 8 (i < X, X % 4 == 0).
+            unsafe {
+                a0 = a0.mul_add(F32x4::load_unchecked(w, i), xv);
+                a1 = a1.mul_add(F32x4::load_unchecked(w, X + i), xv);
+                a2 = a2.mul_add(F32x4::load_unchecked(w, 2 * X + i), xv);
+                a3 = a3.mul_add(F32x4::load_unchecked(w, 3 * X + i), xv);
+                a4 = a4.mul_add(F32x4::load_unchecked(w, 4 * X + i), xv);
+                a5 = a5.mul_add(F32x4::load_unchecked(w, 5 * X + i), xv);
+                a6 = a6.mul_add(F32x4::load_unchecked(w, 6 * X + i), xv);
+                a7 = a7.mul_add(F32x4::load_unchecked(w, 7 * X + i), xv);
             }
+            i += 4;
         }
-        let lo = F32x4::sums4(acc[0], acc[1], acc[2], acc[3]).to_array();
-        let hi = F32x4::sums4(acc[4], acc[5], acc[6], acc[7]).to_array();
+        let lo = F32x4::sums4(a0, a1, a2, a3).to_array();
+        let hi = F32x4::sums4(a4, a5, a6, a7).to_array();
         let mut s = [0.0f32; CLASSES];
         for k in 0..CLASSES {
             s[k] = self.b[k] + if k < 4 { lo[k] } else { hi[k - 4] };
