@@ -5,6 +5,7 @@
  * @module protocol/profile-format
  */
 import { normaliseName } from './wire.js';
+import { FACE_STYLES, normaliseLook } from './look.js';
 
 /** Format tag and version of a fitted face (GET /api/profiles/<id>/face). */
 export const FACE_FORMAT = 'cyberspace.profile-face';
@@ -65,6 +66,7 @@ export const PROFILE_ERRORS = Object.freeze({
   ERR_IMAGE_CORRUPT: { status: 422, message: 'texture image data is corrupt or truncated' },
   ERR_TEXTURE_MISMATCH: { status: 422, message: 'face.texture width/height differ from the texture image' },
   ERR_CUSTOM: { status: 422, message: 'expressions/balloon/speaker must be JSON objects within the size limit' },
+  ERR_LOOK: { status: 422, message: 'look must be {balloonColor: "#rrggbb", faceStyle: one of the face styles}' },
   ERR_VERSION_CONFLICT: { status: 412, message: 'If-Match version is not the current version' },
   ERR_RATE_LIMITED: { status: 429, message: 'too many profiles created from this address; try again later (Retry-After)' },
   ERR_QUOTA: { status: 507, message: 'the server holds as many profiles, or bytes of profiles, as it may; no new ones for now' },
@@ -179,6 +181,20 @@ export function validateCustom(field, value, limits = DEFAULT_PROFILE_LIMITS) {
   const text = JSON.stringify(value);
   if (text.length > limits.maxCustomBytes) throw new ProfileError('ERR_CUSTOM', `${field} is ${text.length} bytes of JSON, over ${limits.maxCustomBytes}`);
   return text;
+}
+
+/**
+ * Validates a look (balloon colour and face style, protocol/look.js).
+ * @param {unknown} value
+ * @returns {import('./look.js').Look} the look, colour in lower case
+ * @throws {ProfileError} ERR_LOOK
+ */
+export function validateLook(value) {
+  const look = normaliseLook(value);
+  if (!look || Object.keys(value).length !== 2) {
+    throw new ProfileError('ERR_LOOK', `look must be {balloonColor: "#rrggbb", faceStyle: ${FACE_STYLES.map((s) => `"${s}"`).join(' | ')}}`);
+  }
+  return look;
 }
 
 /**

@@ -18,11 +18,11 @@ import { parseRequestTarget } from '../request-target.js';
 import { BucketMap } from '../rate-limiter.js';
 import { addressKey } from '../admission.js';
 import {
-  ProfileError, DEFAULT_PROFILE_LIMITS, validateFace, validateCustom, validateName, validateAvatar,
+  ProfileError, DEFAULT_PROFILE_LIMITS, validateFace, validateCustom, validateLook, validateName, validateAvatar,
 } from '../../protocol/profile-format.js';
 
 const JSON_TYPE = 'application/json; charset=utf-8';
-const BODY_FIELDS = new Set(['name', 'avatar', 'face', 'texture', 'expressions', 'balloon', 'speaker', 'listed']);
+const BODY_FIELDS = new Set(['name', 'avatar', 'face', 'texture', 'expressions', 'balloon', 'speaker', 'look', 'listed']);
 const CUSTOM_FIELDS = ['expressions', 'balloon', 'speaker'];
 const IMMUTABLE = 'public, max-age=31536000, immutable';
 
@@ -135,6 +135,7 @@ function parseFields(body, limits, standard) {
   for (const k of CUSTOM_FIELDS) {
     if (body[k] !== undefined) data[k] = body[k] === null ? null : validateCustom(k, body[k], limits);
   }
+  if (body.look !== undefined) data.look = body.look === null ? null : JSON.stringify(validateLook(body.look));
   return { data, face };
 }
 

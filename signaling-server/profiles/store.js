@@ -12,8 +12,11 @@ import path from 'node:path';
 import { ProfileError } from '../../protocol/profile-format.js';
 import { PROFILE_PROOF_CONTEXT, PROFILE_PROOF_CHARS } from '../../protocol/profile-proof.js';
 
-/** 2: `listed` (profiles are unlisted unless their owner opts in, issue 16 item 8). */
-const SCHEMA_VERSION = 2;
+/**
+ * 2: `listed` (profiles are unlisted unless their owner opts in, issue 16 item 8).
+ * 3: `look` (balloon colour and face style, chosen in the lobby; issue 18 item 1).
+ */
+const SCHEMA_VERSION = 3;
 
 const SCHEMA = `
 CREATE TABLE IF NOT EXISTS profiles (
@@ -29,6 +32,7 @@ CREATE TABLE IF NOT EXISTS profiles (
   expressions TEXT,
   balloon TEXT,
   speaker TEXT,
+  look TEXT,
   version INTEGER NOT NULL,
   created_at INTEGER NOT NULL,
   updated_at INTEGER NOT NULL,
@@ -40,7 +44,8 @@ CREATE INDEX IF NOT EXISTS profiles_updated ON profiles(updated_at DESC);
 const INDEXES = 'CREATE INDEX IF NOT EXISTS profiles_listed ON profiles(listed, updated_at DESC);';
 /** Bytes a profile holds: its blobs and JSON texts (what the total quota counts). */
 const SIZE_SQL = `(COALESCE(octet_length(texture), 0) + COALESCE(octet_length(face), 0) + COALESCE(octet_length(expressions), 0)
-  + COALESCE(octet_length(balloon), 0) + COALESCE(octet_length(speaker), 0) + octet_length(name) + octet_length(avatar))`;
+  + COALESCE(octet_length(balloon), 0) + COALESCE(octet_length(speaker), 0) + COALESCE(octet_length(look), 0)
+  + octet_length(name) + octet_length(avatar))`;
 
 const hashToken = (token) => createHash('sha256').update(token).digest();
 /** Profile ids: 16 characters of base64url (96 random bits). */
@@ -55,6 +60,7 @@ export const PROFILE_ID_RE = /^[A-Za-z0-9_-]{16}$/;
  * @property {string|null} [expressions] JSON text
  * @property {string|null} [balloon] JSON text
  * @property {string|null} [speaker] JSON text
+ * @property {string|null} [look] JSON text ({balloonColor, faceStyle}, protocol/look.js)
  * @property {boolean} [listed] shown in GET /api/profiles (default false)
  */
 
@@ -76,16 +82,21 @@ export class ProfileStore {
     if (v > SCHEMA_VERSION) throw new Error(`profile database schema ${v} is newer than this server (${SCHEMA_VERSION})`);
     this.db.exec(SCHEMA);
     // Version 1 had no `listed`: its profiles become unlisted, as new ones are by default.
-    if (v === 1) this.db.exec('ALTER TABLE profiles ADD COLUMN listed INTEGER NOT NULL DEFAULT 0');
+    // Columns older versions lack (CREATE TABLE IF NOT EXISTS leaves an old table as it was):
+    // version 1 had no `listed` (its profiles become unlisted, as new ones are by default), 1 and 2
+    // no `look` (their profiles have none: the lobby's own choice stands).
+    const columns = new Set(this.db.prepare('SELECT name FROM pragma_table_info(\'profiles\')').all().map((c) => c.name));
+    if (!columns.has('listed')) this.db.exec('ALTER TABLE profiles ADD COLUMN listed INTEGER NOT NULL DEFAULT 0');
+    if (!columns.has('look')) this.db.exec('ALTER TABLE profiles ADD COLUMN look TEXT');
     this.db.exec(INDEXES);
     this.db.pragma(`user_version = ${SCHEMA_VERSION}`);
     this.q = {
       insert: this.db.prepare(`INSERT INTO profiles (id, token_hash, name, avatar, face, texture, texture_type, texture_width,
-        texture_height, expressions, balloon, speaker, version, created_at, updated_at, listed)
+        texture_height, expressions, balloon, speaker, look, version, created_at, updated_at, listed)
         VALUES (@id, @token_hash, @name, @avatar, @face, @texture, @texture_type, @texture_width, @texture_height,
-        @expressions, @balloon, @speaker, 1, @now, @now, @listed)`),
+        @expressions, @balloon, @speaker, @look, 1, @now, @now, @listed)`),
       meta: this.db.prepare(`SELECT id, name, avatar, version, created_at, updated_at, listed, face IS NOT NULL AS has_face,
-        texture IS NOT NULL AS has_texture, texture_type, texture_width, texture_height, expressions, balloon, speaker
+        texture IS NOT NULL AS has_texture, texture_type, texture_width, texture_height, expressions, balloon, speaker, look
         FROM profiles WHERE id = ?`),
       face: this.db.prepare('SELECT face, version FROM profiles WHERE id = ?'),
       texture: this.db.prepare('SELECT texture, texture_type, version FROM profiles WHERE id = ?'),
@@ -148,6 +159,7 @@ export class ProfileStore {
       expressions: data.expressions ?? null,
       balloon: data.balloon ?? null,
       speaker: data.speaker ?? null,
+      look: data.look ?? null,
       listed: data.listed ? 1 : 0,
       now: this.now(),
     });
@@ -214,7 +226,7 @@ export class ProfileStore {
         put('texture_width', data.texture?.width ?? null);
         put('texture_height', data.texture?.height ?? null);
       }
-      for (const k of ['expressions', 'balloon', 'speaker']) if (data[k] !== undefined) put(k, data[k]);
+      for (const k of ['expressions', 'balloon', 'speaker', 'look']) if (data[k] !== undefined) put(k, data[k]);
       if (data.listed !== undefined) put('listed', data.listed ? 1 : 0);
       this.db.prepare(`UPDATE profiles SET ${[...sets, 'version = version + 1', 'updated_at = @now'].join(', ')} WHERE id = @id`).run(params);
       if (check) check(this.meta(id), this.q.face.get(id).face);
@@ -257,6 +269,7 @@ export class ProfileStore {
       expressions: r.expressions ? JSON.parse(r.expressions) : null,
       balloon: r.balloon ? JSON.parse(r.balloon) : null,
       speaker: r.speaker ? JSON.parse(r.speaker) : null,
+      look: r.look ? JSON.parse(r.look) : null,
     };
   }
 

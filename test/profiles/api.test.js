@@ -81,6 +81,14 @@ test('update and delete need the token; version and ETag move on', async () => {
   assert.equal(face.status, 200, 'the old ETag no longer matches');
   assert.equal(face.headers.get('etag'), `"${id}-v2-face"`);
   await expectError(fetch(`${base}/${id}`, json({ name: 'C' }, token, 'PATCH', { 'If-Match': '"v1"' })), 412, 'ERR_VERSION_CONFLICT');
+  // The look chosen in the lobby is kept with the profile; a malformed one is refused, specifically.
+  const looked = await fetch(`${base}/${id}`, json({ look: { balloonColor: '#E05A47', faceStyle: 'cartoon-blue' } }, token, 'PATCH'));
+  assert.equal(looked.status, 200);
+  assert.deepEqual((await (await fetch(`${base}/${id}`)).json()).look, { balloonColor: '#e05a47', faceStyle: 'cartoon-blue' });
+  for (const bad of [{ balloonColor: 'red', faceStyle: 'cartoon' }, { balloonColor: '#e05a47', faceStyle: 'alien' }, { balloonColor: '#e05a47', faceStyle: 'cartoon', extra: 1 }, 'cartoon']) {
+    await expectError(fetch(`${base}/${id}`, json({ look: bad }, token, 'PATCH')), 422, 'ERR_LOOK');
+  }
+  assert.deepEqual((await (await fetch(`${base}/${id}`)).json()).look, { balloonColor: '#e05a47', faceStyle: 'cartoon-blue' }, 'a refused look changes nothing');
   const del = await fetch(`${base}/${id}`, { method: 'DELETE', headers: { Authorization: `Bearer ${token}` } });
   assert.equal(del.status, 204);
   await expectError(fetch(`${base}/${id}/face`), 404, 'ERR_NOT_FOUND');

@@ -24,3 +24,13 @@ test('nothing saved: no fields; too big: left out with a note instead of failing
   assert.equal(fields.expressions, undefined);
   assert.match(notes[0], /^1 emotions not saved: .*over 32768/);
 });
+
+test('the look picked in the lobby travels with the profile; an unreadable one is left out', () => {
+  const { fields, notes } = collectCustomisations(storage({ 'cyberspace.look.v1': JSON.stringify({ balloonColor: '#E05A47', faceStyle: 'cartoon-blue' }) }));
+  assert.deepEqual(fields.look, { balloonColor: '#e05a47', faceStyle: 'cartoon-blue' });
+  assert.deepEqual(notes, ['your look']);
+  const broken = collectCustomisations(storage({ 'cyberspace.look.v1': '{not json' }));
+  assert.equal(broken.fields.look, undefined);
+  assert.match(broken.notes[0], /unreadable/);
+  assert.equal(collectCustomisations(storage({ 'cyberspace.look.v1': '{"balloonColor":"red"}' })).fields.look, undefined);
+});

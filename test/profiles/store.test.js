@@ -28,7 +28,7 @@ test('create, read, update with the token, delete', () => {
   assert.equal(version, 1);
   assert.equal(token.length, 43);
   const meta = store.meta(id);
-  assert.deepEqual({ ...meta }, { id, name: 'Aiko', avatar: { kind: 'cartoon', style: 'cartoon' }, version: 1, createdAt: 1000, updatedAt: 1000, listed: false, hasFace: false, texture: null, expressions: null, balloon: null, speaker: { weightSet: 12 } });
+  assert.deepEqual({ ...meta }, { id, name: 'Aiko', avatar: { kind: 'cartoon', style: 'cartoon' }, version: 1, createdAt: 1000, updatedAt: 1000, listed: false, hasFace: false, texture: null, expressions: null, balloon: null, speaker: { weightSet: 12 }, look: null });
   assert.deepEqual(store.update(id, token, { name: 'Aiko 2', balloon: '{"x":1}' }), { version: 2 });
   assert.equal(store.meta(id).name, 'Aiko 2');
   assert.deepEqual(store.meta(id).balloon, { x: 1 });
@@ -100,9 +100,27 @@ test('schema 1 databases are migrated: their profiles become unlisted', () => {
   store.db.pragma('user_version = 1');
   store.close();
   const reopened = new ProfileStore(file);
-  assert.equal(reopened.db.pragma('user_version', { simple: true }), 2);
+  assert.equal(reopened.db.pragma('user_version', { simple: true }), 3);
   assert.equal(reopened.usage().count, 1);
   assert.equal(reopened.list().total, 0);
+  reopened.close();
+  rmSync(dir, { recursive: true, force: true });
+});
+
+test('schema 2 databases get the look column; their profiles have no look', () => {
+  const dir = tmp();
+  const file = path.join(dir, 'v2.sqlite');
+  const store = new ProfileStore(file);
+  const { id, token } = store.create({ name: 'old', avatar: { kind: 'cartoon', style: 'cartoon' }, look: '{"balloonColor":"#3366cc","faceStyle":"neutral"}' });
+  assert.deepEqual(store.meta(id).look, { balloonColor: '#3366cc', faceStyle: 'neutral' });
+  store.db.exec('ALTER TABLE profiles DROP COLUMN look');
+  store.db.pragma('user_version = 2');
+  store.close();
+  const reopened = new ProfileStore(file);
+  assert.equal(reopened.db.pragma('user_version', { simple: true }), 3);
+  assert.equal(reopened.meta(id).look, null);
+  reopened.update(id, token, { look: '{"balloonColor":"#aa0000","faceStyle":"cartoon"}' });
+  assert.deepEqual(reopened.meta(id).look, { balloonColor: '#aa0000', faceStyle: 'cartoon' });
   reopened.close();
   rmSync(dir, { recursive: true, force: true });
 });

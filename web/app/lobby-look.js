@@ -4,7 +4,7 @@
  * once (web/app/look-choice.js), so the room draws exactly what was picked, after any reload.
  * @module web/app/lobby-look
  */
-import { BALLOON_COLOURS, FACE_STYLES } from '../../protocol/look.js';
+import { BALLOON_COLOURS, FACE_STYLES, normaliseLook } from '../../protocol/look.js';
 import { loadLook, saveLook } from './look-choice.js';
 import { el } from '../ui/dom.js';
 
@@ -16,7 +16,8 @@ const COLOUR_NAMES = ['coral', 'orange', 'yellow', 'green', 'teal', 'sky blue', 
  * Mounts the picker into `host`.
  * @param {HTMLElement} host
  * @param {Storage|null} storage
- * @returns {{look: () => import('../../protocol/look.js').Look, preview: Promise<object|null>}}
+ * @returns {{look: () => import('../../protocol/look.js').Look, set: (look: unknown) => boolean, preview: Promise<object|null>}}
+ *   set: takes a look from elsewhere (a chosen profile's); false, and nothing changes, when it is not one
  */
 export function mountLookPicker(host, storage) {
   let look = loadLook(storage);
@@ -60,5 +61,13 @@ export function mountLookPicker(host, storage) {
     preview?.set(look);
   }
   mark();
-  return { look: () => ({ ...look }), preview: previewReady };
+  return {
+    look: () => ({ ...look }),
+    set: (v) => {
+      const l = normaliseLook(v);
+      if (l) set(l);
+      return Boolean(l);
+    },
+    preview: previewReady,
+  };
 }

@@ -3,12 +3,15 @@ import { mountProfilePicker } from '../fit/lobby-picker.js';
 import { STORAGE_KEYS, passcodeKey } from '../../protocol/storage-keys.js';
 import { mountLookPicker } from './lobby-look.js';
 
-// Returning users pick their saved profile (face, customisations); the room sends its id in JOIN.
-mountProfilePicker(document.getElementById('profile-picker')).catch((err) => console.warn(`profiles: ${err.message}`));
-
 // The avatar's balloon colour and face style, with a live preview; kept as soon as it changes.
 const storage = (() => { try { return window.localStorage; } catch { return null; } })();
 const lookPicker = mountLookPicker(document.getElementById('look-picker'), storage);
+
+// Returning users pick their saved profile (face, customisations; the room sends its id in JOIN),
+// and with it the look they saved in it.
+mountProfilePicker(document.getElementById('profile-picker'), {
+  onChange: (id, profile) => { if (profile?.look) lookPicker.set(profile.look); },
+}).catch((err) => console.warn(`profiles: ${err.message}`));
 window.cyberspace = { ...(window.cyberspace ?? {}), lobby: { look: () => lookPicker.look(), previewReady: () => lookPicker.preview.then((p) => Boolean(p)) } };
 
 const form = document.getElementById('join-form');

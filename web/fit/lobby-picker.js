@@ -12,8 +12,8 @@ import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
  * Renders the picker into `host` (replacing its content).
  * @param {HTMLElement} host
  * @param {object} [o]
- * @param {(id: string|null, name: string|null) => void} [o.onChange] called after the choice
- *   changed, with the chosen profile's name
+ * @param {(id: string|null, profile: object|null) => void} [o.onChange] called after the choice
+ *   changed, with the chosen profile (GET /api/profiles/<id>: name, look, …), null for none
  * @param {Storage} [o.storage=localStorage]
  * @returns {Promise<{profiles: object[], chosen: string|null}>} what was listed
  */
@@ -36,12 +36,12 @@ export async function mountProfilePicker(host, { onChange = () => {}, storage = 
   const legend = document.createElement('legend');
   legend.textContent = 'Your face';
   fieldset.append(legend);
-  const option = (id, label, thumbUrl, name = null) => {
+  const option = (id, label, thumbUrl, profile = null) => {
     const l = document.createElement('label');
     l.style.cssText = 'display: flex; align-items: center; gap: 6px; margin: 4px 0;';
     const input = document.createElement('input');
     Object.assign(input, { type: 'radio', name: 'profile', value: id ?? '', checked: (id ?? null) === chosen });
-    input.addEventListener('change', () => { chooseProfile(id, storage); onChange(id, name); });
+    input.addEventListener('change', () => { chooseProfile(id, storage); onChange(id, profile); });
     l.append(input);
     if (thumbUrl) {
       const img = document.createElement('img');
@@ -61,7 +61,7 @@ export async function mountProfilePicker(host, { onChange = () => {}, storage = 
   fieldset.append(option(null, 'No profile (standard face)', null));
   for (const p of profiles) {
     const kind = p.avatar.kind === 'photo' ? 'photo' : p.avatar.style;
-    fieldset.append(option(p.id, `${p.name} (${kind})`, p.urls?.texture ?? null, p.name));
+    fieldset.append(option(p.id, `${p.name} (${kind})`, p.urls?.texture ?? null, p));
   }
   const make = document.createElement('a');
   make.href = '/fit/index.html?new';

@@ -7,7 +7,7 @@ import { mountProfilePicker } from './lobby-picker.js';
 
 const status = document.getElementById('status');
 mountProfilePicker(document.getElementById('profile-picker'), {
-  onChange: (id, name) => { status.textContent = id ? `Rooms will show your face "${name}".` : 'Rooms will show the standard face.'; },
+  onChange: (id, profile) => { status.textContent = id ? `Rooms will show your face "${profile.name}".` : 'Rooms will show the standard face.'; },
 }).then(({ profiles }) => {
   status.textContent = profiles.length === 1 ? 'One face of yours is saved in this browser.' : `${profiles.length || 'No'} faces of yours are saved in this browser.`;
   document.body.dataset.ready = 'true';
