@@ -214,6 +214,17 @@ test('the people panel lists everyone alike, tells who came and went, sets volum
   await framesDrawn(A, 3);
   await screenshot(A, 'people-03-wide-after-leave');
 
+  // Aiko's volume for Bob (50 % above) is kept for her next visit: after a reload (a new id for
+  // everyone's connection) she hears him at half volume still.
+  await A.reload();
+  const back = await waitForState(A, () => {
+    const s = window.cyberspace?.state();
+    const bob = s?.connected && s.peers.find((p) => p.name === 'Bob');
+    return bob && s.people.some((p) => p.id === bob.id) && bob;
+  }, { ...LONG, what: 'Aiko back in the room with Bob' });
+  assert.equal(back.userVolume, 0.5, 'her volume for Bob survived the reload');
+  assert.equal(await A.inputValue(`${row(back.id)} .person-volume`), '50', 'and the slider shows it');
+
   for (const u of [aiko, bob]) assert.deepEqual(u.consoleErrors.filter((e) => !/microphone|getUserMedia|NotFoundError/i.test(e)), [], 'no errors in the page');
 });
 

@@ -55,6 +55,12 @@ export const STORAGE_KEYS = Object.freeze({
    */
   AUDIO: 'cyberspace.audio.v1',
   /**
+   * localStorage. Your volume and "mute for me" for the people you met (web/app/listening-prefs.js),
+   * by their display name: JSON `{[name]: {volume: 0..1, mutedForMe: boolean, at: ms since the
+   * epoch}}`, the most recent LISTENING_PREFS_MAX names only.
+   */
+  LISTENING: 'cyberspace.listening.v1',
+  /**
    * sessionStorage, a prefix: `PASSCODE_PREFIX + room` holds the passcode typed in the lobby for
    * that room, a plain string (kept for the tab only, never put in the URL). Use {@link passcodeKey}.
    */

@@ -14,6 +14,7 @@ test('the storage keys keep the values users\' saved data is under', () => {
     VIEW: 'cyberspace.view.v1',
     LOOK: 'cyberspace.look.v1',
     AUDIO: 'cyberspace.audio.v1',
+    LISTENING: 'cyberspace.listening.v1',
     PASSCODE_PREFIX: 'cyberspace.passcode.',
   });
   assert.ok(Object.isFrozen(STORAGE_KEYS));

@@ -1,7 +1,7 @@
 /**
  * The room page's people: the people panel (web/ui/people-panel.js) filled from the world state,
  * this listener's own volume and "mute for me" for each of the others (the voice session
- * multiplies them into the distance gain), "go to" (this user's avatar glides next to someone,
+ * multiplies them into the distance gain; kept by name for the next visit), "go to" (this user's avatar glides next to someone,
  * web/world/go-to.js, driven by the frame loop), the join and leave notices, and Leave.
  * @module web/app/room-people
  */
@@ -12,6 +12,7 @@ import { goToAt, planGoTo } from '../world/go-to.js';
 import { keepOutside } from '../world/movement.js';
 import { AVATAR_RADIUS_M } from '../world/scenery.js';
 import { WIDE_MIN_PX } from '../ui/hud-layout.js';
+import { listeningPrefs } from './listening-prefs.js';
 
 /** How often the panel's "speaking" marks follow the avatars' speaking glow, ms. */
 const SPEAKING_POLL_MS = 200;
@@ -44,9 +45,14 @@ export function startPeople(ctx) {
   const root = document.getElementById('hud');
   /** @type {Map<number, {volume:number, mutedForMe:boolean}>} */
   const prefs = new Map();
-  const listening = (id) => prefs.get(id) ?? { volume: 1, mutedForMe: false };
+  // Kept by name across reloads and visits (web/app/listening-prefs.js).
+  const stored = listeningPrefs((() => { try { return window.localStorage; } catch { return null; } })());
+  const listening = (id) => prefs.get(id) ?? stored.get(world.peers.get(id)?.name ?? '');
   const setListening = (id, change) => {
-    prefs.set(id, { ...listening(id), ...change });
+    const next = { ...listening(id), ...change };
+    prefs.set(id, next);
+    const name = world.peers.get(id)?.name;
+    if (name) stored.set(name, next);
     refresh();
   };
   const toasts = createToasts({ root });
