@@ -91,6 +91,9 @@ test('the people panel lists everyone alike, tells who came and went, sets volum
   assert.match(await A.textContent(row(c0.self.id)), new RegExp(aiko2Label));
   const drawnLabel = await B.evaluate((id) => window.cyberspace.debug.renderer().avatars.get(id).labelText, c0.self.id);
   assert.equal(drawnLabel, aiko2Label, 'the name above the balloon carries the suffix too');
+  // And her chat messages: the chat shows them under the same label.
+  await C.evaluate(() => window.cyberspace.chat('hello from the second Aiko'));
+  await A.locator('#chat li', { hasText: `${aiko2Label}: hello from the second Aiko` }).waitFor({ timeout: 30000 });
 
   // Bob mutes: everyone's panel says so.
   await waitForState(B, () => window.cyberspace.state().audio !== null, LONG);

@@ -87,7 +87,9 @@ export function wireRoomConnection(ctx) {
   });
   conn.on('chat', (c) => {
     const m = world.addChat(c.id, c.text, performance.now());
-    if (m) ctx.chat.add({ name: m.name, text: m.text, self: false });
+    // Shown under the label the people panel gives the sender: two Aikos' messages read 'Aiko #3'
+    // and 'Aiko #5', as their balloons do.
+    if (m) ctx.chat.add({ name: ctx.people?.labels().get(c.id) ?? m.name, text: m.text, self: false });
   });
   conn.on('reaction', (r) => world.addReaction(r.id, r.emoji, performance.now()));
   conn.on('status', (s) => {
