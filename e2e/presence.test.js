@@ -6,10 +6,14 @@ import assert from 'node:assert/strict';
 import { framesDrawn, launchUser, screenshot, waitForState } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
 
+/** Chromium's fake microphone: Bob has a microphone to mute (without one Mute is hidden, and the
+ * notice says why: e2e/audio-settings.test.js). */
+const FAKE_MIC = ['--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream'];
+
 test('a look picked in the lobby is drawn for everyone and kept after a reload; mute, chat and reactions reach the others', { timeout: 240000 }, async (t) => {
   const server = await startTestServer();
   const alice = await launchUser();
-  const bob = await launchUser();
+  const bob = await launchUser({ extraArgs: FAKE_MIC });
   t.after(async () => { await alice.close(); await bob.close(); await server.close(); });
 
   // Alice picks violet and the clown in the lobby; the preview shows it before she joins.

@@ -10,6 +10,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { launchUser, screenshot, waitForState } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
+import { chooseMenuItem } from './helpers/room-menu.js';
 import { startTakeOnCue, takeLoop } from './helpers/voice-take.js';
 import { encodeWav, parseWav } from '../tools/lipsync/wav.js';
 import { waitUntil } from '../test/helpers/wait.js';
@@ -78,7 +79,8 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
   // finishes by itself, Finish. A user whose take is refused (the dialog says why) records it
   // again: at most three takes.
   await waitForState(A.page, () => window.cyberspace.state().audio?.sender && window.cyberspace.voiceSetup);
-  await A.page.getByRole('menuitem', { name: 'Voice setup' }).click();
+  // (at 480 px the menu bar folds its items behind the Menu button: chooseMenuItem opens it first)
+  await chooseMenuItem(A.page, '#voice-setup');
   let label = null;
   for (let take = 1; take <= 3 && !label; take++) {
     await startTakeOnCue(A.page, { loopS: wavs.loopS, selector: take === 1 ? '#voice-take-start' : '#voice-take-again' });

@@ -2,6 +2,7 @@ import { normaliseName, normaliseRoomName, DEFAULT_LIMITS } from '../../protocol
 import { mountProfilePicker } from '../fit/lobby-picker.js';
 import { STORAGE_KEYS, passcodeKey } from '../../protocol/storage-keys.js';
 import { mountLookPicker } from './lobby-look.js';
+import { mountMicTest } from './lobby-mic-test.js';
 
 // The avatar's balloon colour and face style, with a live preview; kept as soon as it changes.
 const storage = (() => { try { return window.localStorage; } catch { return null; } })();
@@ -12,7 +13,12 @@ const lookPicker = mountLookPicker(document.getElementById('look-picker'), stora
 mountProfilePicker(document.getElementById('profile-picker'), {
   onChange: (id, profile) => { if (profile?.look) lookPicker.set(profile.look); },
 }).catch((err) => console.warn(`profiles: ${err.message}`));
-window.cyberspace = { ...(window.cyberspace ?? {}), lobby: { look: () => lookPicker.look(), previewReady: () => lookPicker.preview.then((p) => Boolean(p)) } };
+// The microphone test (its level, the preview's mouth) and the Audio settings, before joining.
+const micTest = mountMicTest(document.getElementById('mic-test'), { storage, preview: lookPicker.preview });
+window.cyberspace = {
+  ...(window.cyberspace ?? {}),
+  lobby: { look: () => lookPicker.look(), previewReady: () => lookPicker.preview.then((p) => Boolean(p)), micTest: () => micTest.state(), audioSettings: () => micTest.settings() },
+};
 
 const form = document.getElementById('join-form');
 const nameInput = document.getElementById('name');
@@ -52,6 +58,8 @@ form.addEventListener('submit', (ev) => {
   localStorage.setItem(STORAGE_KEYS.NAME, name);
   if (passcode) sessionStorage.setItem(passcodeKey(room), passcode);
   else sessionStorage.removeItem(passcodeKey(room));
+  // The room opens the microphone itself: the test lets go of it first.
+  micTest.stop();
   location.href = `/r/${encodeURIComponent(room)}?name=${encodeURIComponent(name)}`;
 });
 

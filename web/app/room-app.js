@@ -56,6 +56,12 @@ import { hasTouchScreen } from '../input/controls.js';
  *   model is loaded (set by startVoice)
  * @property {ReturnType<typeof createChatPanel>} chat the chat panel
  * @property {(emoji: string) => boolean} react sends a quick reaction (chat panel, test API)
+ * @property {Storage|null} storage localStorage, or null where the page may not use it
+ * @property {import('./view-choices.js').ViewChoices} view the view choices kept across reloads
+ *   (Walk or Fly Mode, self-view, ambient sound); change a field, then call saveView
+ * @property {() => void} saveView keeps `view`
+ * @property {ReturnType<typeof import('../ui/audio-settings.js').createAudioSettings>|null} audioSettings
+ *   the Audio settings panel (set by startVoice)
  */
 
 /**
@@ -101,10 +107,13 @@ export async function startRoomApp() {
     room, name, canvas, renderer, world, hud: null, mode: 'walk', setMode, refreshPeople: () => {},
     conn: null, loadProfile: null, emotionSet: null, voice: null, chat: null, react: null,
     people: null, emotionBar: null, joystick: null, chooseEmotionNamed: () => false, layoutHud: () => {},
+    storage, view: null, saveView: () => {}, audioSettings: null,
   };
   const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
   // Walk or Fly Mode and the self-view are kept across reloads (web/app/view-choices.js).
   const view = loadViewChoices(storage);
+  ctx.view = view;
+  ctx.saveView = () => saveViewChoices(storage, view);
   const onSelfView = (on) => {
     renderer.setSelfView(on);
     view.selfView = on;

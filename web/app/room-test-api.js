@@ -5,6 +5,8 @@
  * @module web/app/room-test-api
  */
 
+import { audioSettingsState } from './room-voice.js';
+
 /**
  * Sets `window.cyberspace`.
  * @param {import('./room-app.js').RoomContext} ctx reads world, renderer, room, conn, mode,
@@ -39,6 +41,7 @@ export function installTestApi(ctx, loop) {
         outputLevelDb: voice.outputLevelDb(), needsGesture: voice.needsGesture, micError: voice.micError,
         transmitting: voice.transmitting, upstreamKbps: voice.upstreamKbps(), sender: voice.sender ? { ...voice.sender.stats } : null,
         voiceLabel: voice.voiceLabel ?? null, mediaAttached: voice.mediaAttached, sent: { ...voice.sent },
+        ...audioSettingsState(ctx),
       } : null;
       const selfFace = renderer.shownFace(world.self.id);
       r.self.aus = selfFace?.aus ?? {};

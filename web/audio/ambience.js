@@ -86,7 +86,8 @@ export function startAmbience(context, destination, { random = Math.random } = {
   band.frequency.value = 900;
   band.Q.value = 0.6;
   const water = context.createGain();
-  water.gain.value = fountainGain(10);
+  let targetGain = fountainGain(10);
+  water.gain.value = targetGain;
   noise.connect(band).connect(water).connect(directionPanner(context, FOUNTAIN.x, FOUNTAIN.heightM, FOUNTAIN.z)).connect(out);
   noise.start();
 
@@ -121,7 +122,11 @@ export function startAmbience(context, destination, { random = Math.random } = {
   return {
     setListener(x, z) {
       const d = Math.hypot(x - FOUNTAIN.x, z - FOUNTAIN.z) - FOUNTAIN.radiusM;
-      water.gain.setTargetAtTime(fountainGain(d), context.currentTime, 0.3);
+      const g = fountainGain(d);
+      // Called every frame: a new ramp only when the gain moves by 1 % or more.
+      if (Math.abs(g - targetGain) < targetGain * 0.01) return;
+      targetGain = g;
+      water.gain.setTargetAtTime(g, context.currentTime, 0.3);
     },
     stop() {
       if (!playing) return;

@@ -4,6 +4,9 @@ import { SpeakerStream } from './speaker-stream.js';
 import { distanceGain } from './spatial.js';
 import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 import { MEDIA_FROM_WORKER, MEDIA_TO_WORKER, PCM_TAP_PROCESSOR } from '../../protocol/thread-messages.js';
+import { clampVolume } from '../audio/audio-choices.js';
+import { VoiceCapture } from '../audio/voice-capture.js';
+import { MicrophoneKeeper, MIC_STATE } from '../audio/microphone-keeper.js';
 /** Height of a speaker's mouth above its avatar's feet, metres (balloon face). */
 const MOUTH_HEIGHT_M = 1.25;
 const EAR_HEIGHT_M = 1.55;
@@ -36,8 +39,10 @@ export class VoiceSession extends EventTarget {
    * @param {(id:number) => number} [opts.userGain] the listener's own volume for a speaker, 0..1
    *   (the people panel's slider and "mute for me"; 0 silences that speaker for this listener
    *   only), multiplied into the distance gain every frame
+   * @param {{microphoneId?: string|null, speakerId?: string|null, outputVolume?: number}} [opts.audio]
+   *   the Audio settings (web/audio/audio-choices.js) to start with
    */
-  constructor({ conn, mouthModel, isPeer = () => true, userGain = () => 1 }) {
+  constructor({ conn, mouthModel, isPeer = () => true, userGain = () => 1, audio = {} }) {
     super();
     this.conn = conn;
     this.isPeer = isPeer;
@@ -51,21 +56,35 @@ export class VoiceSession extends EventTarget {
       this.playback = new AudioContext({ latencyHint: 'interactive' });
     }
     this.playoutModule = this.playback.audioWorklet.addModule(new URL('./playout-worklet.js', import.meta.url));
+    // Every voice goes through `master`, whose gain is the output volume (Audio settings); the
+    // ambient sound has its own bus at the same volume, left out of the output level tap.
+    this.outputVolume = clampVolume(audio.outputVolume);
     this.master = this.playback.createGain();
+    this.master.gain.value = this.outputVolume;
+    this.ambienceBus = this.playback.createGain();
+    this.ambienceBus.gain.value = this.outputVolume;
+    this.ambienceBus.connect(this.playback.destination);
+    /** @type {import('../audio/ambience.js').Ambience|null} */
+    this.ambience = null;
     this.analyser = this.playback.createAnalyser();
     this.analyser.fftSize = 2048;
     this.master.connect(this.playback.destination);
     this.master.connect(this.analyser);
+    this.microphoneId = audio.microphoneId ?? null;
+    /** The output device chosen (null: the system default) and what the browser made of it (not `speaker(id)`, a voice's stream). */
+    this.speakerChoice = { id: audio.speakerId ?? null, supported: typeof this.playback.setSinkId === 'function', applied: null, error: null };
+    if (this.speakerChoice.id) this.setSpeaker(this.speakerChoice.id);
     this.tapBuffer = new Float32Array(this.analyser.fftSize);
     /** @type {Map<number, SpeakerStream>} */
     this.speakers = new Map();
     this.capture = null;
+    /** @type {import('../audio/microphone-keeper.js').MicrophoneKeeper|null} keeps the capture fed */
+    this.mic = null;
     /** Set once sending works: `{stats}` of the Opus encoder in the media worker. */
     this.sender = null;
     this.muted = false;
     this.pushToTalk = false;
     this.talkKeyDown = false;
-    this.micError = null;
     /** The latest own analysed frame: drives your own avatar at once. */
     this.localFrame = null;
     this.localSpeaking = false;
@@ -151,23 +170,96 @@ export class VoiceSession extends EventTarget {
     else this.speaker(id).then((sp) => sp.onMouth(decodeMouth(payload))).catch(() => {});
   }
 
-  /** Opens the microphone and starts sending. Resolves even when the microphone is refused. */
+  /**
+   * Opens the microphone and starts sending. Resolves even when the microphone is refused or
+   * missing: `mic` then says why, and sending starts once it works (Retry, a device plugged in,
+   * the permission given).
+   */
   async start() {
+    const { loadSavedProfile } = await import('../audio/enrolment-panel.js');
+    const saved = loadSavedProfile();
+    this.voiceLabel = saved?.label ?? 'generic';
+    this.capture = new VoiceCapture({ profile: saved?.profile ?? null });
+    this.mic = new MicrophoneKeeper({ capture: this.capture, deviceId: this.microphoneId });
+    this.mic.addEventListener('frame', (e) => this.captureOnFrame(e.detail));
+    this.mic.addEventListener('change', () => {
+      // No microphone, no mouth: your avatar's mouth rests instead of freezing mid-word.
+      if (this.mic.state !== MIC_STATE.CAPTURING) {
+        this.localFrame = null;
+        this.localSpeaking = false;
+      } else if (!this.sending) this.sending = this.startSending().then(() => this.updateTransmitting()).catch((err) => {
+        console.error(`voice sending failed: ${err.message}`);
+        this.sending = null;
+      });
+      this.dispatchEvent(new Event('change'));
+    });
+    await this.mic.start();
+    await this.sending;
+    this.dispatchEvent(new Event('change'));
+  }
+
+  /** What the user is told about the microphone (plain words), or null while it works. */
+  get micError() {
+    return this.mic?.problem?.message ?? null;
+  }
+
+  /** True while a microphone feeds the analysis and the sender. */
+  get micWorks() {
+    return this.mic?.state === MIC_STATE.CAPTURING;
+  }
+
+  /**
+   * Uses another microphone (null: the system default); the analysis, the sender and the mute
+   * state carry on.
+   * @param {string|null} deviceId
+   */
+  async setMicrophone(deviceId) {
+    this.microphoneId = deviceId || null;
+    await this.mic?.useDevice(this.microphoneId);
+  }
+
+  /** @param {number} volume 0..1, every voice and the ambient sound */
+  setOutputVolume(volume) {
+    this.outputVolume = clampVolume(volume);
+    const t = this.playback.currentTime;
+    this.master.gain.setTargetAtTime(this.outputVolume, t, 0.02);
+    this.ambienceBus.gain.setTargetAtTime(this.outputVolume, t, 0.02);
+    this.dispatchEvent(new Event('change'));
+  }
+
+  /**
+   * Plays every voice on another output device (AudioContext.setSinkId, where the browser has
+   * it; elsewhere the system's default speaker plays, as before).
+   * @param {string|null} deviceId null: the system default
+   */
+  async setSpeaker(deviceId) {
+    this.speakerChoice.id = deviceId || null;
+    if (!this.speakerChoice.supported) return;
     try {
-      const { VoiceCapture } = await import('../audio/voice-capture.js');
-      const { loadSavedProfile } = await import('../audio/enrolment-panel.js');
-      const saved = loadSavedProfile();
-      this.voiceLabel = saved?.label ?? 'generic';
-      this.capture = new VoiceCapture({ profile: saved?.profile ?? null });
-      this.capture.addEventListener('frame', (e) => this.captureOnFrame(e.detail));
-      await this.capture.start();
-      await this.startSending();
-      this.updateTransmitting();
+      await this.playback.setSinkId(this.speakerChoice.id ?? '');
+      this.speakerChoice.applied = this.speakerChoice.id;
+      this.speakerChoice.error = null;
     } catch (err) {
-      this.micError = err.name === 'NotAllowedError' ? 'microphone access was refused: others cannot hear you'
-        : err.name === 'NotFoundError' ? 'no microphone found: others cannot hear you (you still hear them)'
-          : `microphone unavailable (${err.message}): others cannot hear you`;
-      console.warn(this.micError);
+      // A speaker unplugged since it was chosen: the default plays, and the choice stays for later.
+      console.warn(`speaker ${String(this.speakerChoice.id).slice(0, 8)}…: ${err.name} ${err.message}`);
+      this.speakerChoice.error = err.name;
+      if (this.speakerChoice.applied !== null) await this.playback.setSinkId('').catch(() => {});
+      this.speakerChoice.applied = null;
+    }
+    this.dispatchEvent(new Event('change'));
+  }
+
+  /**
+   * Turns the room's quiet ambient sound (web/audio/ambience.js) on or off.
+   * @param {boolean} on
+   */
+  async setAmbience(on) {
+    if (!on) {
+      this.ambience?.stop();
+      this.ambience = null;
+    } else if (!this.ambience) {
+      const { startAmbience } = await import('../audio/ambience.js');
+      this.ambience ??= startAmbience(this.playback, this.ambienceBus);
     }
     this.dispatchEvent(new Event('change'));
   }
@@ -271,6 +363,7 @@ export class VoiceSession extends EventTarget {
     const l = this.playback.listener;
     const t = this.playback.currentTime;
     const [x, y, z] = self.position;
+    this.ambience?.setListener(x, z);
     if (l.positionX) {
       l.positionX.setTargetAtTime(x, t, 0.03);
       l.positionY.setTargetAtTime(y + EAR_HEIGHT_M, t, 0.03);

@@ -12,7 +12,9 @@ import { createFaceTexture } from './face-texture.js';
  * @param {HTMLElement} host the element the preview's canvas goes into (its size)
  * @param {import('../../../protocol/look.js').Look} look
  * @returns {Promise<{set: (look: import('../../../protocol/look.js').Look) => void,
- *   shown: () => import('../../../protocol/look.js').Look}>}
+ *   shown: () => import('../../../protocol/look.js').Look,
+ *   setMouth: (mouth: ArrayLike<number>|null) => void, mouth: () => number[]}>} setMouth: the 13
+ *   mouth values (mm, mouth.json order) to draw, e.g. a microphone test's frames; null closes it
  */
 export async function createLookPreview(host, look) {
   const face = await loadStandardFace();
@@ -31,7 +33,12 @@ export async function createLookPreview(host, look) {
     }
     shown = { ...next };
   }
+  const rest = face.mouth.parameters.map((p) => p.rest);
+  /** @param {ArrayLike<number>|null} m */
+  function setMouth(m) {
+    avatar.setExpression({ mouth: m ?? rest });
+  }
   set(look);
   stage.start(() => {});
-  return { set, shown: () => ({ ...shown }) };
+  return { set, shown: () => ({ ...shown }), setMouth, mouth: () => avatar.getExpression().mouth };
 }
