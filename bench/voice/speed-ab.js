@@ -9,7 +9,8 @@
  * blocks as `speed.bench.js`, so that the load of a shared machine hits both alike, each run
  * timed in short chunks whose least time over all runs is kept (see {@link timedRun}). Prints
  * one line per rate and a JSON line. AB_ROUNDS x AB_REPS runs per build and rate (8 x 5);
- * AB_CHECK_ONLY=1 stops after the check, AB_SKIP_CHECK=1 skips it.
+ * AB_CHECK_ONLY=1 stops after the check, AB_SKIP_CHECK=1 skips it; AB_RATES=48000,... picks the
+ * rates timed.
  * @module bench/voice/speed-ab
  */
 import { readFileSync } from 'node:fs';
@@ -161,7 +162,7 @@ else console.log(same.differ === 0
 if (process.env.AB_CHECK_ONLY) process.exit(0);
 const rows = [];
 const speaker = readFileSync(DEFAULTS.speaker);
-for (const rate of [48000, 44100, 16000]) {
+for (const rate of (process.env.AB_RATES ?? '48000,44100,16000').split(',').map(Number)) {
   const blocks = benchBlocks(rate, SECONDS);
   const bestOld = [];
   const bestNew = [];

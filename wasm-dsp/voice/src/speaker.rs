@@ -422,7 +422,10 @@ pub struct Decision {
 /// Streaming state of the speaker model.
 #[derive(Debug, Clone)]
 pub struct SpeakerState {
+    /// The context frames, oldest first from `head` on (a rotating buffer: a new frame replaces
+    /// the oldest instead of four frames moving down).
     ring: [RingFrame; CONTEXT],
+    head: usize,
     filled: usize,
     /// Current speaker mean (of the model's features).
     pub mean: [f32; D],
@@ -474,6 +477,7 @@ impl SpeakerState {
                 gate: 0.0,
                 tag: 0,
             }; CONTEXT],
+            head: 0,
             filled: 0,
             mean,
             count: prior.max(1.0),
@@ -496,6 +500,7 @@ impl SpeakerState {
     /// Clears the signal history (ring, smoothing); the mean and the Gaussians stay.
     pub fn reset_signal(&mut self) {
         self.filled = 0;
+        self.head = 0;
         self.started = false;
     }
 
@@ -504,12 +509,6 @@ impl SpeakerState {
     /// four lanes per class, 8 x 100 products.
     #[inline(never)]
     fn scores(&self) -> [f32; CLASSES] {
-        let mut x = [0.0f32; X];
-        for c in 0..CONTEXT {
-            for i in 0..D {
-                x[c * D + i] = self.ring[c].cep[i] - self.mean[i];
-            }
-        }
         let w = &self.w[..CLASSES * X];
         // Eight named accumulators, not an array (which opt-level "s" would keep in memory).
         let z = F32x4::zero();
@@ -517,7 +516,9 @@ impl SpeakerState {
         let (mut a4, mut a5, mut a6, mut a7) = (z, z, z, z);
         let mut i = 0;
         while i < X {
-            let xv = F32x4::load(&x, i);
+            // x = (context frame i / D) - mean, four values at a time, as it is used.
+            let (c, j) = (i / D, i % D);
+            let xv = F32x4::load(&self.frame(c).cep, j).sub(F32x4::load(&self.mean, j));
             // SAFETY: k * X + i + 4 <= CLASSES * X = w.len() for k < 8 (i < X, X % 4 == 0).
             unsafe {
                 a0 = a0.mul_add(F32x4::load_unchecked(w, i), xv);
@@ -540,6 +541,12 @@ impl SpeakerState {
         s
     }
 
+    /// Context frame `c` (0 the oldest) of a full ring.
+    #[inline(always)]
+    fn frame(&self, c: usize) -> &RingFrame {
+        &self.ring[(self.head + c) % CONTEXT]
+    }
+
     /// Takes the next frame; returns the decision for the frame two hops earlier.
     pub fn push(&mut self, m: &SpeakerModel, f: RingFrame) -> Option<Decision> {
         let f = RingFrame {
@@ -556,15 +563,14 @@ impl SpeakerState {
             self.ring[self.filled] = f;
             self.filled += 1;
         } else {
-            for i in 0..CONTEXT - 1 {
-                self.ring[i] = self.ring[i + 1];
-            }
-            self.ring[CONTEXT - 1] = f;
+            self.ring[self.head] = f;
+            self.head = (self.head + 1) % CONTEXT;
         }
         if self.filled < CONTEXT {
             return None;
         }
-        let centre = self.ring[HALF];
+        let centre = (self.head + HALF) % CONTEXT;
+        let (gate, tag) = (self.ring[centre].gate, self.ring[centre].tag);
         let s = self.scores();
         let mut top = s[0];
         for &v in &s[1..] {
@@ -576,6 +582,7 @@ impl SpeakerState {
             p[k] = crate::mathf::expf(s[k] - top);
             z += p[k];
         }
+        let raw = p;
         for v in p.iter_mut() {
             *v /= z;
         }
@@ -592,7 +599,12 @@ impl SpeakerState {
         let mut z_other = 0.0f32;
         for k in 0..CLASSES {
             if k != CONS {
-                e[k] = crate::mathf::expf(s[k] - top_other);
+                // Unless the consonant class is the top one, these are the exponentials above.
+                e[k] = if top_other == top {
+                    raw[k]
+                } else {
+                    crate::mathf::expf(s[k] - top_other)
+                };
                 z_other += e[k];
             }
         }
@@ -605,7 +617,7 @@ impl SpeakerState {
             for k in 0..5 {
                 v += e[k] * m.keys[k][j];
             }
-            let target = closed[j] + centre.gate * (v / z_other - closed[j]);
+            let target = closed[j] + gate * (v / z_other - closed[j]);
             self.mouth[j] += self.smoothing * (target - self.mouth[j]);
         }
         let mut best = KEY_CLOSED;
@@ -616,22 +628,22 @@ impl SpeakerState {
                 best_p = p[k];
             }
         }
-        let vowel = if centre.gate < m.scalars[S_VOWEL_GATE] {
+        let vowel = if gate < m.scalars[S_VOWEL_GATE] {
             KEY_CLOSED
         } else {
             best
         };
-        if centre.gate >= 0.5 && p[SIL] + p[LAB] < 0.5 && self.mean_rate > 0.0 {
+        if gate >= 0.5 && p[SIL] + p[LAB] < 0.5 && self.mean_rate > 0.0 {
             self.count += 1.0;
             let rate = (1.0 / self.count).max(self.mean_rate);
             for i in 0..D {
-                self.mean[i] += rate * (centre.cep[i] - self.mean[i]);
+                self.mean[i] += rate * (self.ring[centre].cep[i] - self.mean[i]);
             }
         }
         Some(Decision {
             mouth: self.mouth,
             vowel,
-            tag: centre.tag,
+            tag,
             post: p,
         })
     }
@@ -878,14 +890,14 @@ mod tests {
                     for c in 0..CONTEXT {
                         for i in 0..D {
                             v += m.w[k * X + c * D + i] as f64
-                                * (st.ring[c].cep[i] - mean[i]) as f64;
+                                * (st.frame(c).cep[i] - mean[i]) as f64;
                         }
                     }
                     let mut s = 0.7 * v + m.bias[k] as f64;
                     let mu = if k < 5 { rel[k] } else { m.other_means[k - 5] };
                     for j in HALF - 1..=HALF + 1 {
                         let d: [f32; D] =
-                            core::array::from_fn(|i| st.ring[j].cep[i] - mean[i] - mu[i]);
+                            core::array::from_fn(|i| st.frame(j).cep[i] - mean[i] - mu[i]);
                         let z = m.whiten(&d);
                         s -= 1.3 / 6.0 * z.iter().map(|v| (*v as f64) * (*v as f64)).sum::<f64>();
                     }
