@@ -32,6 +32,22 @@ function emotionSetWithWink() {
 
 const peerOf = (page, id) => page.evaluate((i) => window.cyberspace.state().peers.find((p) => p.id === i), id);
 const row = (id) => `#people .person[data-id="${id}"]`;
+
+/**
+ * Logs, in the page, every join and leave notice shown from now on (window.toastLog): a notice
+ * shows for 4 s, and on a loaded machine a test may look after it has gone.
+ */
+async function watchToasts(page) {
+  await page.evaluate(() => {
+    window.toastLog = [];
+    new MutationObserver((records) => {
+      for (const r of records) {
+        for (const n of r.addedNodes) window.toastLog.push({ text: n.textContent, kind: n.dataset.kind, shownMs: Date.now(), goneMs: null, node: n });
+        for (const n of r.removedNodes) { const e = window.toastLog.find((x) => x.node === n); if (e) e.goneMs = Date.now(); }
+      }
+    }).observe(document.getElementById('toasts'), { childList: true });
+  });
+}
 const flat = (a, b) => Math.hypot(a[0] - b[0], a[2] - b[2]);
 
 test('the people panel lists everyone alike, tells who came and went, sets volumes for me only, goes to people and leaves', { timeout: 240000 }, async (t) => {
@@ -52,15 +68,7 @@ test('the people panel lists everyone alike, tells who came and went, sets volum
   assert.equal(await A.locator('#help .people').count(), 0, 'nobody is listed inside Help any more');
 
   // Bob joins: Aiko sees a notice with his name, in a status region, for a few seconds.
-  await A.evaluate(() => {
-    window.toastLog = [];
-    new MutationObserver((records) => {
-      for (const r of records) {
-        for (const n of r.addedNodes) window.toastLog.push({ text: n.textContent, kind: n.dataset.kind, shownMs: Date.now(), goneMs: null, node: n });
-        for (const n of r.removedNodes) { const e = window.toastLog.find((x) => x.node === n); if (e) e.goneMs = Date.now(); }
-      }
-    }).observe(document.getElementById('toasts'), { childList: true });
-  });
+  await watchToasts(A);
   await B.goto(`${server.url}/r/people?name=Bob`);
   const b0 = await waitForState(B, () => window.cyberspace?.state().connected && window.cyberspace.state(), LONG);
   // The notice shows for 4 s: on a loaded machine Bob's page may report itself connected after it
@@ -201,13 +209,15 @@ test('the people panel lists everyone alike, tells who came and went, sets volum
   assert.ok(svA.x + svA.width <= wide.people.left, 'the self-view moved aside for the panel');
 
   // The second Aiko leaves: back to the lobby with the room filled in; the others see her go.
+  await watchToasts(B);
   const leftAt = Date.now();
   await C.click('#leave-room');
   await C.waitForURL((u) => u.pathname === '/' && u.searchParams.get('room') === 'people', { timeout: 30000 });
   assert.equal(await C.inputValue('#room'), 'people');
   const leaveText = `${aiko2Label} left`;
   const noticeAtA = await waitForState(A, (text) => window.toastLog.find((x) => x.text === text && x.kind === 'leave')?.shownMs, { ...LONG, arg: leaveText, what: 'the leave notice at Aiko' });
-  await B.locator('#toasts .toast[data-kind="leave"]', { hasText: leaveText }).waitFor({ timeout: 30000 });
+  // (Bob's notice by the page's notice log too: it shows for 4 s, and a loaded machine may look later.)
+  await waitForState(B, (text) => window.toastLog.some((x) => x.text === text && x.kind === 'leave'), { ...LONG, arg: leaveText, what: 'the leave notice at Bob' });
   for (const page of [A, B]) await waitForState(page, () => window.cyberspace.state().people.length === 2, { ...LONG, what: 'two people left in the panel' });
   const goneMs = noticeAtA - leftAt;
   t.diagnostic(`Aiko saw the leave notice ${goneMs} ms after the click`);
