@@ -4,6 +4,7 @@ import test from 'node:test';
 import assert from 'node:assert/strict';
 import { launchUser, screenshot, waitForState, framesDrawn } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
+import { chooseMenuItem } from './helpers/room-menu.js';
 
 const VIEWPORT = { width: 800, height: 500 };
 
@@ -60,7 +61,7 @@ test('three users meet, move, emote, fly and leave', { timeout: 240000 }, async 
   await A.page.keyboard.press('F1');
   for (const u of [B, C]) await waitForState(u.page, () => window.cyberspace.state().peers.find((p) => p.name === 'Alice')?.emotion === 'anger');
   assert.equal(await A.page.evaluate(() => window.cyberspace.state().self.emotion), 'anger');
-  await A.page.click('#mode-fly');
+  await chooseMenuItem(A.page, '#mode-fly');
   await waitForState(A.page, () => window.cyberspace.state().mode === 'fly');
   // Anger swells slowly (time constant 3 s, to 1.4x): each screenshot waits until it shows, over 1.2x.
   const swollen = (who) => {
@@ -131,7 +132,7 @@ test('connection lost: banner shown, reconnects and restores state', { timeout: 
   await waitForState(u.page, () => !window.cyberspace.state().connected);
   const banner = u.page.getByRole('status').filter({ hasText: 'Connection lost' }); // the join and leave notices are a status region too
   await banner.waitFor({ state: 'visible' });
-  assert.match(await banner.textContent(), /Connection lost.*Reconnecting in/);
+  assert.match(await banner.textContent(), /^Connection lost\. Trying again in [\d.]+ s…$/, 'plain words: what happened and what it does');
   await screenshot(u.page, '08-connection-lost');
   // The page reconnects to the same address: bring the server back on the same port.
   server = await startTestServer({}, port);

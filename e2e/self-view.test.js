@@ -5,6 +5,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { launchUser, waitForState, screenshot, framesDrawn } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
+import { chooseMenuItem } from './helpers/room-menu.js';
 
 /** The standard happiness: the AU weights the face holds once the smile has risen. */
 const HAPPINESS_AUS = JSON.parse(readFileSync(new URL('../static/models/emotions.json', import.meta.url), 'utf8')).emotions.happiness.aus;
@@ -78,7 +79,7 @@ test('self-view: your own face, mirrored, follows your expression; toggled by bu
   const hidden = await page.screenshot({ clip });
   assert.ok(await differingShare(page, happy, hidden) > 0.3, 'hidden: the corner shows the world');
   assert.equal(await page.getAttribute('#toggle-self-view', 'aria-checked'), 'false');
-  await page.click('#toggle-self-view');
+  await chooseMenuItem(page, '#toggle-self-view');
   await waitForState(page, () => window.cyberspace.state().self.selfView !== null);
   assert.deepEqual(user.consoleErrors.filter((e) => !/microphone/.test(e)), []);
 });

@@ -4,6 +4,7 @@ import test from 'node:test';
 import assert from 'node:assert/strict';
 import { launchUser, screenshot, waitForState } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
+import { chooseMenuItem } from './helpers/room-menu.js';
 
 test('Fly Mode and a hidden self-view are still chosen after a reload, and Walk Mode after switching back', { timeout: 240000 }, async (t) => {
   const server = await startTestServer();
@@ -14,7 +15,7 @@ test('Fly Mode and a hidden self-view are still chosen after a reload, and Walk 
   await page.goto(url);
   await waitForState(page, () => window.cyberspace?.state().connected && window.cyberspace.state().mode === 'walk' && window.cyberspace.state().self.selfView !== null);
 
-  await page.click('#mode-fly');
+  await chooseMenuItem(page, '#mode-fly');
   await page.keyboard.press('KeyC');
   await waitForState(page, () => window.cyberspace.state().mode === 'fly' && window.cyberspace.state().self.selfView === null);
   await page.reload();
@@ -25,7 +26,7 @@ test('Fly Mode and a hidden self-view are still chosen after a reload, and Walk 
   assert.equal(await page.getAttribute('#toggle-self-view', 'aria-checked'), 'false', 'the menu shows the self-view off');
   await screenshot(page, '42-fly-mode-after-reload');
 
-  await page.click('#mode-walk');
+  await chooseMenuItem(page, '#mode-walk');
   await page.keyboard.press('KeyC');
   await waitForState(page, () => window.cyberspace.state().mode === 'walk' && window.cyberspace.state().self.selfView !== null);
   await page.reload();

@@ -150,6 +150,8 @@ export async function startRoomApp() {
     help: document.getElementById('help'),
     joystick: ctx.joystick.element,
     chat: document.getElementById('chat'),
+    micNotice: document.getElementById('mic-notice'),
+    toasts: document.getElementById('toasts'),
     renderer,
   });
   function setMode(m) {

@@ -2,10 +2,12 @@
  * The room page's frame loop: once per animation frame it moves this user by the controls' intent
  * (never into the scenery or another avatar),
  * sends the state (15 Hz while moving, once a second when idle), samples the others' interpolated
- * states, draws their mouths for the sound heard when the frame reaches the screen, and renders.
+ * states, draws their mouths for the sound heard when the frame reaches the screen, and renders;
+ * the microphone button follows the level the others hear.
  * @module web/app/room-frame-loop
  */
 import { step } from '../world/movement.js';
+import { meterFraction } from '../audio/level-meter.js';
 import { AVATAR_RADIUS_M } from '../world/scenery.js';
 import { shownBubble, shownReaction } from '../world/world-state.js';
 
@@ -26,7 +28,7 @@ const IDLE_STATE_INTERVAL_MS = 1000;
 
 /**
  * Starts drawing (requestAnimationFrame) until the page goes.
- * @param {import('./room-app.js').RoomContext} ctx reads world, conn, renderer, voice, people
+ * @param {import('./room-app.js').RoomContext} ctx reads world, conn, renderer, voice, people, hud
  * @param {{intent: () => object}} controls
  * @returns {FrameLoop}
  */
@@ -91,6 +93,7 @@ export function startFrameLoop(ctx, controls) {
       });
     }
     voice?.update(world.self, shown);
+    ctx.hud.showMicLevel(micLevelShown(voice));
     renderer.render(list);
     frames++;
     if (nowMs - fpsWindowStart >= 1000) {
@@ -103,4 +106,16 @@ export function startFrameLoop(ctx, controls) {
   requestAnimationFrame(frame);
 
   return { fps: () => fps, lastDrawn: () => lastDrawn, displayedHeardTime };
+}
+
+/**
+ * What the microphone button shows (issue 18 §3): the level the others hear, as the microphone
+ * meters show it (0 while muted, with push-to-talk released, or without a working microphone,
+ * whose level reads 0), and whether push-to-talk is held now.
+ * @param {import('../voice-chat/voice-session.js').VoiceSession|null} voice
+ * @returns {{level:number, live:boolean}}
+ */
+function micLevelShown(voice) {
+  if (!voice?.transmitting) return { level: 0, live: false };
+  return { level: meterFraction(voice.mic?.levelDb ?? -Infinity), live: voice.pushToTalk };
 }

@@ -41,6 +41,7 @@ export function installTestApi(ctx, loop) {
         outputLevelDb: voice.outputLevelDb(), needsGesture: voice.needsGesture, micError: voice.micError,
         transmitting: voice.transmitting, upstreamKbps: voice.upstreamKbps(), sender: voice.sender ? { ...voice.sender.stats } : null,
         voiceLabel: voice.voiceLabel ?? null, mediaAttached: voice.mediaAttached, sent: { ...voice.sent },
+        muteButton: ctx.hud.muteButtonShown(),
         ...audioSettingsState(ctx),
       } : null;
       const selfFace = renderer.shownFace(world.self.id);

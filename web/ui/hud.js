@@ -29,10 +29,15 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
   const walkButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'true', id: 'mode-walk', text: 'Walk Mode', onclick: () => onMode('walk') });
   const flyButton = el('button', { type: 'button', role: 'menuitemradio', 'aria-checked': 'false', id: 'mode-fly', text: 'Fly Mode', onclick: () => onMode('fly') });
   const helpButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'true', id: 'toggle-help', text: 'Help', onclick: () => toggleHelp() });
-  // The microphone button shows its state at a glance: a crossed-out microphone on red while muted.
+  // The microphone button shows its state at a glance: a crossed-out microphone on red while
+  // muted, the level the others hear along its bottom edge, green with "Live" while push-to-talk
+  // is held (showMicLevel).
   const muteText = el('span', { class: 'mute-text', text: 'Mute' });
   const muteButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-mute', class: 'mute-button' },
-    el('span', { class: 'mic-icon', 'aria-hidden': 'true', text: '🎤' }), muteText, keyHint('M'));
+    el('span', { class: 'mic-icon', 'aria-hidden': 'true', text: '🎤' }), muteText, keyHint('M'),
+    el('span', { class: 'mic-level', 'aria-hidden': 'true' }));
+  /** What the microphone button shows now (showMicLevel), for setVoice and the test API. */
+  const micShown = { level: 0, live: false, muted: false };
   const pttButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', id: 'toggle-ptt' }, 'Push-to-talk', keyHint('V'));
   const enableAudio = el('button', { type: 'button', class: 'enable-audio', id: 'enable-audio', text: 'Click to enable audio', hidden: '' });
   const voiceSetupButton = el('button', { type: 'button', role: 'menuitem', id: 'voice-setup', text: 'Voice setup' });
@@ -86,6 +91,11 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
     help.hidden = !show;
     helpButton.setAttribute('aria-checked', String(show));
     root.dispatchEvent(new Event('hudlayout'));
+  }
+
+  function showMuteText() {
+    muteText.textContent = micShown.live ? 'Live' : micShown.muted ? 'Unmute' : 'Mute';
+    muteButton.title = micShown.live ? 'Live: the others hear you while you hold V' : micShown.muted ? 'Unmute: let the others hear you' : 'Mute: the others stop hearing you';
   }
 
   function toggleSelfView(show = selfViewButton.getAttribute('aria-checked') !== 'true') {
@@ -144,13 +154,34 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
       voiceHandlers = v.available ? v : null;
       muteButton.hidden = pttButton.hidden = voiceSetupButton.hidden = scopeButton.hidden = !v.available || v.micReady === false;
       muteButton.setAttribute('aria-checked', String(Boolean(v.muted)));
-      muteText.textContent = v.muted ? 'Unmute' : 'Mute';
+      micShown.muted = Boolean(v.muted);
+      showMuteText();
       pttButton.setAttribute('aria-checked', String(Boolean(v.pushToTalk)));
       enableAudio.hidden = !v.needsGesture;
       micNotice.hidden = !v.error;
       micNoticeText.textContent = v.error ?? '';
       micRetry.hidden = !v.error || !v.onRetry;
     },
+    /**
+     * Shows on the microphone button the level the others hear and whether push-to-talk is live;
+     * cheap to call every frame (the page changes only when what is shown does).
+     * @param {{level:number, live:boolean}} m level 0..1 (0 while muted, with push-to-talk
+     *   released or without a microphone); live: push-to-talk is held, the others hear you
+     */
+    showMicLevel({ level, live }) {
+      const shown = Math.round(Math.max(0, Math.min(1, level)) * 100) / 100;
+      if (shown !== micShown.level) {
+        micShown.level = shown;
+        muteButton.style.setProperty('--mic-level', String(shown));
+      }
+      if (Boolean(live) !== micShown.live) {
+        micShown.live = Boolean(live);
+        muteButton.classList.toggle('is-live', micShown.live);
+        showMuteText();
+      }
+    },
+    /** @returns {{level:number, live:boolean}} what the microphone button shows (docs/testing.md) */
+    muteButtonShown: () => ({ level: micShown.level, live: micShown.live }),
     toggleHelp,
     toggleSelfView,
   };
