@@ -214,7 +214,7 @@ export class RoomConnection {
     const base = Math.min(this.maxBackoffMs, this.minBackoffMs * 2 ** this.attempt);
     const delay = Math.round(base * (0.75 + Math.random() * 0.5));
     this.attempt++;
-    this.emit('status', { connected: false, reconnectInMs: delay, error: this.lastError?.message ?? (errorCode ? String(errorCode) : code === 1006 ? 'the server stopped answering' : `connection closed (${code})`) });
+    this.emit('status', { connected: false, reconnectInMs: delay, error: this.lastError?.message ?? (errorCode ? String(errorCode) : code === 1006 ? 'the server stopped answering' : `connection closed (${code})`), code: errorCode });
     this.reconnectTimer = setTimeout(() => this.connect(), delay);
   }
 

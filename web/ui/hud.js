@@ -9,6 +9,7 @@
 import { el } from './dom.js';
 import { createCompactMenu } from './compact-menu.js';
 import { WIDE_MIN_PX } from './hud-layout.js';
+import { statusText } from './room-problems.js';
 
 const EMOTION_HELP = [
   ['F1 / 1', 'anger'], ['F2 / 2', 'sadness'], ['F3 / 3', 'happiness'], ['F4 / 4', 'disgust'],
@@ -131,7 +132,7 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
     },
     /** The narrow window's Menu button and its list (web/ui/compact-menu.js). */
     compactMenu: compact,
-    /** @param {{connected:boolean, reconnectInMs:number, error:string|null}} s */
+    /** @param {{connected:boolean, reconnectInMs:number, error:string|null, code?:string|null}} s */
     setStatus(s) {
       if (s.connected) {
         banner.hidden = true;
@@ -140,9 +141,11 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
       }
       banner.hidden = false;
       banner.className = 'banner banner-error';
-      banner.textContent = s.reconnectInMs < 0
-        ? `Cannot join: ${s.error}`
-        : `Connection lost${s.error ? ` (${s.error})` : ''}. Reconnecting in ${(s.reconnectInMs / 1000).toFixed(1)} s…`;
+      // Plain words (web/ui/room-problems.js); the relay's own message stays in the tooltip and the
+      // console.
+      banner.textContent = statusText(s);
+      banner.title = s.error ?? '';
+      if (s.error) console.info(`connection: ${s.code ?? ''} ${s.error}`);
     },
     /**
      * @param {{available:boolean, micReady?:boolean, muted?:boolean, pushToTalk?:boolean, needsGesture?:boolean, error?:string|null,
