@@ -66,6 +66,18 @@ test('on a phone: a menu button, the microphone on the bar, no help in the way, 
   await page.tap('#toggle-mute');
   await waitForState(page, () => window.cyberspace.state().self.muted === false, { ...LONG, what: 'unmuted again' });
 
+  // Push-to-talk on a phone (no V key): the microphone button is held to talk.
+  await chooseMenuItem(page, '#toggle-ptt', { tap: true });
+  await waitForState(page, () => window.cyberspace.state().audio.transmitting === false, { ...LONG, what: 'push-to-talk on: not transmitting' });
+  const mic = await box(page, '#toggle-mute');
+  await touch('touchStart', [[mic.x + mic.width / 2, mic.y + mic.height / 2]]);
+  await waitForState(page, () => window.cyberspace.state().audio.transmitting && window.cyberspace.state().audio.muteButton.live, { ...LONG, what: 'live while the microphone button is held' });
+  await lift();
+  await waitForState(page, () => !window.cyberspace.state().audio.transmitting && !window.cyberspace.state().audio.muteButton.live, { ...LONG, what: 'silent again once it is let go' });
+  assert.equal((await state(page)).self.muted, false, 'holding to talk did not also toggle Mute');
+  await chooseMenuItem(page, '#toggle-ptt', { tap: true });
+  await waitForState(page, () => window.cyberspace.state().audio.transmitting === true, { ...LONG, what: 'push-to-talk off: transmitting again' });
+
   // The menu's list: every item on the screen.
   await page.tap('#menu-button');
   assert.equal(await menuButton.getAttribute('aria-expanded'), 'true');

@@ -106,6 +106,7 @@ export function startVoice(ctx) {
       error: voice.micError ? `${voice.micError}${micReady ? '' : ` ${HIDDEN_CONTROLS}`}` : null,
       onMute: (m) => voice.setMuted(m),
       onPushToTalk: (on) => voice.setPushToTalk(on),
+      onTalk: (down) => voice.setTalkKey(down),
       onEnableAudio: () => voice.resume(),
       onRetry: () => voice.mic?.retry(),
       onVoiceSetup: () => voiceSetup.openEnrolment(),

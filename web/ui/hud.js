@@ -47,7 +47,26 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
   let voiceHandlers = null;
   voiceSetupButton.addEventListener('click', () => voiceHandlers?.onVoiceSetup());
   scopeButton.addEventListener('click', () => scopeButton.setAttribute('aria-checked', String(Boolean(voiceHandlers?.onScope()))));
-  muteButton.addEventListener('click', () => voiceHandlers?.onMute(muteButton.getAttribute('aria-checked') !== 'true'));
+  // With push-to-talk on, the microphone button is held to talk (a phone has no V key): pressing
+  // it talks until it is let go, and that press is not also a click on Mute.
+  let heldToTalk = false;
+  muteButton.addEventListener('pointerdown', (ev) => {
+    if (!voiceHandlers?.pushToTalk || !voiceHandlers.onTalk) return;
+    heldToTalk = true;
+    muteButton.setPointerCapture?.(ev.pointerId);
+    voiceHandlers.onTalk(true);
+  });
+  const letGo = () => {
+    if (!heldToTalk) return;
+    voiceHandlers?.onTalk?.(false);
+    // The click that ends this press comes next: it must not toggle Mute.
+    setTimeout(() => { heldToTalk = false; }, 0);
+  };
+  for (const type of ['pointerup', 'pointercancel', 'lostpointercapture']) muteButton.addEventListener(type, letGo);
+  muteButton.addEventListener('click', () => {
+    if (heldToTalk || voiceHandlers?.pushToTalk) return;
+    voiceHandlers?.onMute(muteButton.getAttribute('aria-checked') !== 'true');
+  });
   pttButton.addEventListener('click', () => voiceHandlers?.onPushToTalk(pttButton.getAttribute('aria-checked') !== 'true'));
   enableAudio.addEventListener('click', () => voiceHandlers?.onEnableAudio());
   const copyButton = el('button', { type: 'button', role: 'menuitem', id: 'copy-link', text: 'Copy room link', onclick: () => copyLink() });
@@ -149,7 +168,8 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
     },
     /**
      * @param {{available:boolean, micReady?:boolean, muted?:boolean, pushToTalk?:boolean, needsGesture?:boolean, error?:string|null,
-     *   onMute?:Function, onPushToTalk?:Function, onEnableAudio?:Function, onRetry?:Function}} v
+     *   onMute?:Function, onPushToTalk?:Function, onTalk?:(down:boolean)=>void, onEnableAudio?:Function, onRetry?:Function}} v
+     *   onTalk: the microphone button held (down) or let go while push-to-talk is on
      *   micReady false (no working microphone) hides Mute, Push-to-talk, Voice setup and Scope;
      *   error is shown as it is, with a Retry button when onRetry is given
      */
@@ -160,6 +180,7 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
       micShown.muted = Boolean(v.muted);
       showMuteText();
       pttButton.setAttribute('aria-checked', String(Boolean(v.pushToTalk)));
+      muteButton.title = v.pushToTalk ? 'Hold to talk (or hold V)' : '';
       enableAudio.hidden = !v.needsGesture;
       micNotice.hidden = !v.error;
       micNoticeText.textContent = v.error ?? '';
