@@ -2,7 +2,8 @@
 /**
  * The contact sheet of the product as users see it (`npm run screenshots`): real Chromium on the
  * real server, scripted users placed and dressed (looks, emotions, a muted one, chat, a reaction),
- * each view saved under docs/images/ and all of them on one sheet, docs/images/contact-sheet.png
+ * the phone (touch screen) and its menu, Audio settings, the crowd from behind, the fitting tool
+ * on a smiling photo and the AU editor's question about a taken key; each view saved under docs/images/ and all of them on one sheet, docs/images/contact-sheet.png
  * (shown in the README). Fails when a view shows an error banner or a page logs an error.
  * @module scripts/screenshots
  */
@@ -93,12 +94,53 @@ async function main() {
     await shoot(lobby, 'room-fly', shots);
 
     // A phone.
-    const phone = await launchUser({ viewport: { width: 390, height: 844 }, extraArgs: MIC });
+    const phone = await launchUser({ viewport: { width: 390, height: 844 }, mobile: true, extraArgs: MIC });
     users.push(phone);
     await phone.page.goto(`${server.url}/r/${room}?name=Fumi&${VIEWER}`);
     await waitForState(phone.page, (n) => window.cyberspace?.state().peers.length === n && window.cyberspace.state().faceModel, { arg: CROWD.length + 1, timeoutMs: 30000 });
     await framesDrawn(phone.page, 10);
     await shoot(phone, 'room-phone', shots);
+    // Its menu, folded into the Menu button.
+    await phone.page.tap('#menu-button');
+    await phone.page.locator('#menu-items').waitFor({ state: 'visible' });
+    await shoot(phone, 'room-phone-menu', shots);
+    await phone.page.keyboard.press('Escape');
+
+    // Audio settings, over Emma's room.
+    await me.evaluate(() => window.cyberspace.setMode('walk'));
+    await me.click('#toggle-audio-settings');
+    await me.locator('#audio-settings').waitFor({ state: 'visible' });
+    await framesDrawn(me, 5);
+    await shoot(lobby, 'room-audio-settings', shots);
+    await me.click('#audio-close');
+
+    // From behind the crowd: the name bands on the balloons' backs, the labels above them.
+    const behind = await launchUser({ extraArgs: MIC });
+    users.push(behind);
+    await behind.page.goto(`${server.url}/r/${room}?name=Gil&x=6&z=2&heading=2.21`);
+    await waitForState(behind.page, (n) => window.cyberspace?.state().peers.length === n && window.cyberspace.state().faceModel, { arg: CROWD.length + 2, timeoutMs: 30000 });
+    await behind.page.evaluate(() => window.cyberspace.setMode('walk'));
+    await framesDrawn(behind.page, 15);
+    await shoot(behind, 'room-backs', shots);
+
+    // The fitting tool on a smiling photo: it says so and offers the webcam.
+    const fit = await launchUser({ viewport: { width: 1280, height: 800 } });
+    users.push(fit);
+    await fit.page.goto(`${server.url}/fit/index.html?new`);
+    await waitForState(fit.page, () => document.body.dataset.ready === 'true', { timeoutMs: 90000 });
+    await fit.page.setInputFiles('#file', path.join(ROOT, 'e2e/fixtures/astronaut.png'));
+    await waitForState(fit.page, () => { const s = window.cyberspace.fit.state(); return s.faceFound && s.previewReady && !s.busy; }, { timeoutMs: 90000 });
+    await fit.page.waitForTimeout(800);
+    await shoot(fit, 'fit-smiling-photo', shots);
+
+    // The AU editor asks before taking a key another emotion has.
+    await fit.page.goto(`${server.url}/editor/index.html`);
+    await fit.page.evaluate(() => window.auEditor.ready);
+    await fit.page.getByLabel('Key').selectOption('F3');
+    await fit.page.getByLabel('New emotion name').fill('grin');
+    await fit.page.getByRole('button', { name: 'Save as new' }).click();
+    await fit.page.getByRole('alertdialog').waitFor();
+    await shoot(fit, 'editor-key-question', shots);
 
     for (const b of bots) b.close();
     await writeSheet(lobby, shots);
