@@ -75,3 +75,18 @@ export const STORAGE_KEYS = Object.freeze({
 export function passcodeKey(room) {
   return `${STORAGE_KEYS.PASSCODE_PREFIX}${room}`;
 }
+
+/**
+ * The JSON value stored under `key`: null when there is none, no storage, it is unreadable (not
+ * JSON) or the browser refuses access. Every reader then checks the value's shape itself.
+ * @param {Storage|null|undefined} storage
+ * @param {string} key one of STORAGE_KEYS
+ * @returns {unknown}
+ */
+export function readStoredJson(storage, key) {
+  try {
+    return JSON.parse(storage?.getItem(key) ?? 'null');
+  } catch {
+    return null;
+  }
+}

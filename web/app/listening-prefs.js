@@ -5,7 +5,7 @@
  * the most recent LISTENING_PREFS_MAX of them.
  * @module web/app/listening-prefs
  */
-import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
+import { STORAGE_KEYS, readStoredJson } from '../../protocol/storage-keys.js';
 
 /** How many people's settings are kept (the least recently changed go first). */
 export const LISTENING_PREFS_MAX = 200;
@@ -19,12 +19,8 @@ export const DEFAULT_LISTENING = Object.freeze({ volume: 1, mutedForMe: false })
  */
 export function listeningPrefs(storage, now = Date.now) {
   const read = () => {
-    try {
-      const v = JSON.parse(storage?.getItem(STORAGE_KEYS.LISTENING) ?? '{}');
-      return v && typeof v === 'object' && !Array.isArray(v) ? v : {};
-    } catch {
-      return {};
-    }
+    const v = readStoredJson(storage, STORAGE_KEYS.LISTENING);
+    return v && typeof v === 'object' && !Array.isArray(v) ? v : {};
   };
   const clean = (p) => ({
     volume: Number.isFinite(p?.volume) ? Math.min(1, Math.max(0, p.volume)) : 1,

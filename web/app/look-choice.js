@@ -5,7 +5,7 @@
  * new starter look; storage that refuses a write only means the choice is not kept.
  * @module web/app/look-choice
  */
-import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
+import { STORAGE_KEYS, readStoredJson } from '../../protocol/storage-keys.js';
 import { normaliseLook, starterLook } from '../../protocol/look.js';
 
 /**
@@ -15,13 +15,7 @@ import { normaliseLook, starterLook } from '../../protocol/look.js';
  * @returns {import('../../protocol/look.js').Look}
  */
 export function loadLook(storage, random = Math.random) {
-  let v = null;
-  try {
-    v = JSON.parse(storage?.getItem(STORAGE_KEYS.LOOK) ?? 'null');
-  } catch {
-    v = null;
-  }
-  const look = normaliseLook(v);
+  const look = normaliseLook(readStoredJson(storage, STORAGE_KEYS.LOOK));
   if (look) return look;
   const fresh = starterLook(random);
   saveLook(storage, fresh);

@@ -6,7 +6,7 @@
  * browsing, quota) only means the choice is not kept.
  * @module web/app/view-choices
  */
-import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
+import { STORAGE_KEYS, readStoredJson } from '../../protocol/storage-keys.js';
 
 /** @typedef {{mode: 'walk'|'fly', selfView: boolean, ambience: boolean}} ViewChoices */
 
@@ -18,12 +18,7 @@ export const DEFAULT_VIEW = Object.freeze({ mode: 'walk', selfView: true, ambien
  * @returns {ViewChoices}
  */
 export function loadViewChoices(storage) {
-  let v = null;
-  try {
-    v = JSON.parse(storage?.getItem(STORAGE_KEYS.VIEW) ?? 'null');
-  } catch {
-    v = null;
-  }
+  const v = readStoredJson(storage, STORAGE_KEYS.VIEW);
   if (!v || typeof v !== 'object') return { ...DEFAULT_VIEW };
   return {
     mode: v.mode === 'fly' ? 'fly' : 'walk',

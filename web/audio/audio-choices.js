@@ -6,7 +6,7 @@
  * sound switch is a view choice of the room (web/app/view-choices.js).
  * @module web/audio/audio-choices
  */
-import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
+import { STORAGE_KEYS, readStoredJson } from '../../protocol/storage-keys.js';
 
 /**
  * @typedef {object} AudioChoices
@@ -37,12 +37,7 @@ export function clampVolume(v) {
  * @returns {AudioChoices}
  */
 export function loadAudioChoices(storage) {
-  let v = null;
-  try {
-    v = JSON.parse(storage?.getItem(STORAGE_KEYS.AUDIO) ?? 'null');
-  } catch {
-    v = null;
-  }
+  const v = readStoredJson(storage, STORAGE_KEYS.AUDIO);
   if (!v || typeof v !== 'object' || Array.isArray(v)) return { ...DEFAULT_AUDIO };
   return { microphoneId: deviceId(v.microphoneId), speakerId: deviceId(v.speakerId), outputVolume: clampVolume(v.outputVolume) };
 }
