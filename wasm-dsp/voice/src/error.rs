@@ -1,6 +1,7 @@
 //! Typed errors of the core. Every error has a stable negative code (returned across the wasm
 //! boundary) and a message that states the rule; the table is repeated in `docs/voice.md`.
 
+#[cfg(target_arch = "wasm32")]
 use core::sync::atomic::{AtomicU32, Ordering};
 
 /// Everything that can go wrong in the core.
@@ -53,8 +54,27 @@ pub enum VoiceError {
     BufferTooSmall = -40,
 }
 
+// The last error's detail. The wasm module runs on one thread: two atomics. Natively (tests, the
+// benches) each thread keeps its own, so that tests running side by side do not read each
+// other's detail.
+#[cfg(target_arch = "wasm32")]
 static DETAIL_EXPECTED: AtomicU32 = AtomicU32::new(0);
+#[cfg(target_arch = "wasm32")]
 static DETAIL_GOT: AtomicU32 = AtomicU32::new(0);
+#[cfg(not(target_arch = "wasm32"))]
+std::thread_local! {
+    static DETAIL: core::cell::Cell<(u32, u32)> = const { core::cell::Cell::new((0, 0)) };
+}
+
+fn set_detail(expected: u32, got: u32) {
+    #[cfg(target_arch = "wasm32")]
+    {
+        DETAIL_EXPECTED.store(expected, Ordering::Relaxed);
+        DETAIL_GOT.store(got, Ordering::Relaxed);
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    DETAIL.with(|d| d.set((expected, got)));
+}
 
 impl VoiceError {
     /// The stable numeric code.
@@ -101,8 +121,7 @@ impl VoiceError {
     /// Records the expected and actual value of the last error, for messages like
     /// "expected 8192 samples, got 9000" built by the caller.
     pub fn with_detail(self, expected: u32, got: u32) -> Self {
-        DETAIL_EXPECTED.store(expected, Ordering::Relaxed);
-        DETAIL_GOT.store(got, Ordering::Relaxed);
+        set_detail(expected, got);
         self
     }
 
@@ -140,10 +159,13 @@ impl VoiceError {
 
 /// (expected, got) recorded by the last [`VoiceError::with_detail`].
 pub fn last_detail() -> (u32, u32) {
-    (
+    #[cfg(target_arch = "wasm32")]
+    return (
         DETAIL_EXPECTED.load(Ordering::Relaxed),
         DETAIL_GOT.load(Ordering::Relaxed),
-    )
+    );
+    #[cfg(not(target_arch = "wasm32"))]
+    DETAIL.with(|d| d.get())
 }
 
 impl core::fmt::Display for VoiceError {
