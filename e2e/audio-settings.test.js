@@ -131,6 +131,17 @@ test('audio settings: lobby microphone test, devices, volume and ambience kept, 
   await page.click('#toggle-mute');
   await waitFor(page, () => window.cyberspace.state().audio.transmitting === true);
 
+  // The speaker: the voices' output goes to the one chosen (AudioContext.setSinkId applied it).
+  const speakers = await page.evaluate(() => window.cyberspace.state().audio.settings.speakers);
+  const output2 = speakers.find((d) => d.label === 'Fake Audio Output 2').id;
+  await page.selectOption('#audio-speaker', output2);
+  const sunk = await waitFor(page, (id) => {
+    const sp = window.cyberspace.state().audio.speaker;
+    return (sp.applied === id || sp.error) && sp;
+  }, { arg: output2, what: 'the speaker choice applied' });
+  assert.equal(sunk.error, null, `setSinkId succeeded (${sunk.error})`);
+  assert.equal(sunk.applied, output2, 'the voices play on Fake Audio Output 2');
+
   // Output volume 0.3 and the ambient sound, on.
   await page.locator('#audio-volume').fill('30');
   await page.check('#audio-ambience');

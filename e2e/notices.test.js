@@ -12,9 +12,12 @@ const LONG = { timeoutMs: 60000 };
 const SMALL = { width: 800, height: 500 };
 const PHONE = { width: 390, height: 844 };
 
-/** The boxes of what shows at the top, as [left, top, right, bottom], once the join notice is up (it stays 4 s). */
-function noticeBoxes() {
-  const toast = document.querySelector('#toasts .toast[data-kind="join"]');
+/**
+ * The boxes of what shows at the top, as [left, top, right, bottom], once the join notice saying
+ * `text` is up (it stays 4 s; an earlier one, such as Pia's own, may still be showing).
+ */
+function noticeBoxes(text) {
+  const toast = [...document.querySelectorAll('#toasts .toast[data-kind="join"]')].find((e) => e.textContent === text);
   const notice = document.getElementById('mic-notice');
   if (!toast || notice.hidden) return null;
   const box = (e) => { const r = e.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; };
@@ -59,7 +62,7 @@ test('the microphone notice, the join notice, the self-view and the people panel
   assert.notEqual((await ann.page.evaluate(() => window.cyberspace.state().self.selfView)), null, 'the self-view shows');
 
   // Both watch for the join notice, and measure at once when it shows.
-  const seen = users.map(({ page }) => waitForState(page, noticeBoxes, { ...LONG, what: 'the join notice beside the microphone notice' }));
+  const seen = users.map(({ page }) => waitForState(page, noticeBoxes, { ...LONG, arg: 'Eve joined', what: 'Eve\'s join notice beside the microphone notice' }));
   const eve = await launchUser({ viewport: { width: 320, height: 200 } });
   users.push(eve);
   await eve.page.goto(`${server.url}/r/notices?name=Eve&x=-3&z=6`);
