@@ -35,13 +35,13 @@ const CELL_PX = 96;
 export function placeLabels(boxes, places = LABEL_PLACES) {
   const rank = (b) => b.distance - (b.drawn ? STICKY_M : 0);
   const order = boxes.map((b, i) => i).sort((a, b) => rank(boxes[a]) - rank(boxes[b]) || boxes[a].key - boxes[b].key);
-  /** @type {Map<string, Array<number[]>>} kept rectangles by grid cell */
+  /** @type {Map<number, Array<number[]>>} kept rectangles by grid cell (cx * 65536 + cy) */
   const grid = new Map();
   const result = new Map();
   const cells = (x0, y0, x1, y1, fn) => {
     for (let cx = Math.floor(x0 / CELL_PX); cx <= Math.floor(x1 / CELL_PX); cx++) {
       for (let cy = Math.floor(y0 / CELL_PX); cy <= Math.floor(y1 / CELL_PX); cy++) {
-        if (fn(`${cx},${cy}`)) return true;
+        if (fn(cx * 65536 + cy)) return true; // a number, not a string: no garbage per label per frame
       }
     }
     return false;
