@@ -121,6 +121,7 @@ export class SceneRenderer {
     const { x, y: top, width: size } = this.selfViewPlacement(w, h);
     sv.rect = { x, y: top, width: size, height: size };
     const wasVisible = view.root.visible;
+    const labelWasVisible = view.label.visible;
     view.root.visible = true;
     view.root.traverse((o) => o.layers.enable(SELF_LAYER));
     view.label.visible = false;
@@ -148,7 +149,7 @@ export class SceneRenderer {
     r.setViewport(0, 0, w, h);
     view.root.scale.x = 1;
     view.root.visible = wasVisible;
-    view.label.visible = true;
+    view.label.visible = labelWasVisible;
   }
 
   /**
