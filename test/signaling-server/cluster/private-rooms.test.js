@@ -58,7 +58,9 @@ test('two relays that create the same room at once settle on one passcode; the o
   const [r1, r2] = await twoRelays(t);
   const [a, b] = await Promise.all([tryJoin(r1, 'race', 'A', 'alpha'), tryJoin(r2, 'race', 'B', 'bravo')]);
   // Whichever way the race went, exactly one of them stays, and the other is closed with ERR_PASSCODE.
-  await a.waitFor(() => a.closeInfo || b.closeInfo, 15000, 'one of them refused');
+  // Polled, not a.waitFor: that re-checks only on a's own messages, and when B is the one refused
+  // before A ever heard of B, A gets none.
+  await waitUntil(() => a.closeInfo || b.closeInfo, { timeoutMs: 15000, everyMs: 20, what: 'one of them refused' });
   // Settled: the winner's relay holds the room; the loser's holds none (its member left) or the same.
   await waitUntil(() => {
     const [h1, h2] = [r1, r2].map((r) => r.rooms.rooms.get('race')?.passcodeHash ?? null);
