@@ -210,16 +210,18 @@ test('a reader that stops reading is dropped with ERR_SLOW_CLIENT, memory bounde
     await slow.join('calm', 'Slow');
     slow.ws._socket.pause(); // stop reading: the server's send buffer for it grows
     const big = new Uint8Array(1200);
-    // 20 packets at a time, the next 20 once the server has taken them, until it drops the reader.
+    // 50 packets at a time, the next 50 once the server has taken them, until it drops the reader.
+    // The kernel's socket buffers (autotuned, megabytes on loopback) fill before the server's own
+    // send buffer grows at all: on a loaded machine that took more than 8 s at 20 a round.
     let taken = server.stats.messagesIn;
     await waitUntil(() => {
       if (server.stats.errors.ERR_SLOW_CLIENT) return true;
       if (server.stats.messagesIn >= taken) {
-        for (let i = 0; i < 20; i++) a.send({ type: MsgType.AUDIO, payload: big });
-        taken += 20;
+        for (let i = 0; i < 50; i++) a.send({ type: MsgType.AUDIO, payload: big });
+        taken += 50;
       }
       return false;
-    }, { timeoutMs: 8000, what: 'ERR_SLOW_CLIENT for the reader that stopped reading' });
+    }, { timeoutMs: 30000, what: 'ERR_SLOW_CLIENT for the reader that stopped reading' });
     assert.equal(server.stats.errors.ERR_SLOW_CLIENT, 1);
     await a.waitFor(() => a.left().includes(slow.welcome.selfId), 3000, 'PEER_LEFT of the slow client');
     await assertPairHealthy(b, a);
