@@ -140,8 +140,9 @@ test('the people panel lists everyone alike, tells who came and went, sets volum
   await A.locator(`${row(b0.self.id)} .person-volume`).fill('50');
   const half = await waitForState(A, (id) => {
     const p = window.cyberspace.state().peers.find((x) => x.id === id);
-    return !p.mutedForMe && p.userVolume === 0.5 && p.gain > 0 && p;
-  }, { ...LONG, arg: b0.self.id, what: 'Bob at half volume' });
+    // The voice session takes the new volume on its next gain update: wait for the gain itself.
+    return !p.mutedForMe && p.userVolume === 0.5 && p.gain > 0 && Math.abs(p.gain - p.distanceGain * 0.5) < 1e-6 && p;
+  }, { ...LONG, arg: b0.self.id, what: 'Bob at half volume: gain = 0.5 x distance gain' });
   assert.ok(Math.abs(half.gain - half.distanceGain * 0.5) < 1e-6, `gain ${half.gain} = 0.5 x distance gain ${half.distanceGain}`);
   t.diagnostic(`Bob's gain at Aiko: ${atA.gain.toFixed(3)} -> 0 muted for her -> ${half.gain.toFixed(3)} at 50 %; at the other Aiko ${atC.gain.toFixed(3)}`);
 
