@@ -395,22 +395,14 @@ export class AvatarView {
     this.label = makeLabel(this.isSelf ? `${name} (you)` : name);
     this.label.position.copy(old.position);
     this.label.material.opacity = old.material.opacity;
-    this.label.visible = old.visible;
-    this.root.remove(old);
-    old.material.map.dispose();
-    old.material.dispose();
-    this.root.add(this.label);
+    swapDrawn(this.root, old, this.label);
   }
 
   /** Draws the name band on the back again (a new name or balloon colour). */
   replaceBand() {
     const old = this.band;
     this.band = makeNameBand(this.labelText, this.look.balloonColor);
-    this.band.visible = old.visible;
-    this.body.remove(old);
-    old.material.map.dispose();
-    old.material.dispose();
-    this.body.add(this.band);
+    swapDrawn(this.body, old, this.band);
   }
 
   dispose() {
@@ -503,6 +495,18 @@ function makeBubble(text) {
     lines.forEach((l, k) => g.fillText(l, canvas.width / 2, 15 + 19 + k * 38, maxW));
     return (canvas.height / 64) * 0.3;
   }, font, text, 'bubble');
+}
+
+/**
+ * Puts `next` where `old` was drawn (same parent, same visibility) and frees `old`'s texture and
+ * material (a redrawn label or name band).
+ */
+function swapDrawn(parent, old, next) {
+  next.visible = old.visible;
+  parent.remove(old);
+  old.material.map.dispose();
+  old.material.dispose();
+  parent.add(next);
 }
 
 // The name band: a strip around the back of the balloon at its widest, just outside its surface,
