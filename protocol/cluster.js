@@ -17,7 +17,7 @@ import {
   MsgType, ProtocolError, ByteWriter, ByteReader, DEFAULT_LIMITS,
   encodePeerJoined, decodePeerJoined, decodeState, decodeExpression, decodeMouth, decodeAudio,
   decodePresence, decodeChat, decodeReaction,
-  checkInWorld, normaliseName,
+  checkInWorld, checkGaze, normaliseName,
 } from './wire.js';
 
 /** Version carried in byte 0 of every relay-to-relay message. */
@@ -207,6 +207,7 @@ export function decodeClusterMessage(bytes, limits = DEFAULT_LIMITS) {
       if (type === MsgType.STATE) {
         m.decoded = decodeState(m.payload);
         checkInWorld(m.decoded, worldExtent);
+        checkGaze(m.decoded.gaze, m.senderId);
       } else if (type === MsgType.EXPRESSION) {
         m.decoded = decodeExpression(m.payload); // at most MAX_EXPRESSION_AUS, each once
       } else if (type === MsgType.MOUTH) {

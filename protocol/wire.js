@@ -16,9 +16,10 @@ import { DEFAULT_LOOK, FACE_STYLES, normaliseLook } from './look.js';
  * Protocol version carried in byte 0 of every frame. 2: JOIN ends with profileProof, WELCOME with
  * mediaToken, MEDIA_READY with the next media token (issue 16 items 7 and 12). 3: WELCOME carries
  * the hearing radius after maxUsersPerRoom (issue 17 §2). 4: user records and JOIN end with the
- * look and the presence flags; PRESENCE, CHAT and REACTION (issue 18).
+ * look and the presence flags; PRESENCE, CHAT and REACTION (issue 18). 5: STATE ends with the
+ * sender's gaze (issue 19, eye contact).
  */
-export const PROTOCOL_VERSION = 4;
+export const PROTOCOL_VERSION = 5;
 
 /** Bytes before the first message: the version byte. */
 export const FRAME_HEADER_BYTES = 1;
@@ -270,8 +271,33 @@ export function checkInWorld(s, worldExtent = DEFAULT_LIMITS.worldExtent) {
   }
 }
 
+/**
+ * Gaze on the wire (issue 19): where the sender looks, relative to its heading. `target` is the id
+ * of the person looked at (0 on the wire = nobody), so that every viewer aims the eyes at where
+ * that person is in its own view (at its own camera when it is the one looked at); `yaw` and
+ * `pitch` are the direction in whole degrees (i8 each), for viewers who do not know the target and
+ * for a gaze at nobody. Yaw grows to the sender's left (as heading does), pitch upwards.
+ */
+export const GAZE_BYTES = 6;
+/** Largest |yaw| of a gaze on the wire, degrees: further round, the avatar would have turned. */
+export const GAZE_MAX_YAW_DEG = 90;
+/** Largest |pitch| of a gaze on the wire, degrees. */
+export const GAZE_MAX_PITCH_DEG = 60;
+/** A gaze at nothing in particular: straight ahead along the heading. */
+export const GAZE_AHEAD = Object.freeze({ target: null, yaw: 0, pitch: 0 });
+
+/**
+ * Checks a decoded gaze against its sender: nobody looks at themselves (a client's own id as its
+ * target is a bug or a forgery). Used by the relay for client STATE and for what other relays send.
+ * @param {{target:number|null}} gaze @param {number} senderId
+ * @throws {ProtocolError} ERR_BAD_VALUE
+ */
+export function checkGaze(gaze, senderId) {
+  if (gaze.target !== null && gaze.target === senderId) throw new ProtocolError('ERR_BAD_VALUE', `gaze target ${gaze.target} is the sender itself`);
+}
+
 /** Sizes of fixed payloads. */
-export const STATE_BYTES = 16; // x, y, z, heading as f32
+export const STATE_BYTES = 16 + GAZE_BYTES; // x, y, z, heading as f32, then the gaze
 export const USER_ID_BYTES = 4;
 
 /**
@@ -434,6 +460,41 @@ function readState(r, what) {
   const position = [r.f32(`${what} x`), r.f32(`${what} y`), r.f32(`${what} z`)];
   const heading = r.f32(`${what} heading`);
   return { position, heading };
+}
+
+/**
+ * @typedef {object} Gaze
+ * @property {number|null} target id of the person looked at, or null
+ * @property {number} yaw degrees from the heading, + to the left (|yaw| <= GAZE_MAX_YAW_DEG)
+ * @property {number} pitch degrees, + up (|pitch| <= GAZE_MAX_PITCH_DEG)
+ */
+
+/**
+ * Writes a gaze: target (u32, 0 = none), yaw and pitch (i8, whole degrees, clamped to the limits).
+ * @param {ByteWriter} w @param {Gaze} [g=GAZE_AHEAD]
+ * @throws {RangeError} a target that is not a u32 id, or a NaN angle
+ */
+function writeGaze(w, g = GAZE_AHEAD) {
+  const target = g.target ?? 0;
+  if (!Number.isInteger(target) || target < 0 || target > 0xffffffff) throw new RangeError(`gaze target ${target} is not a user id`);
+  if (Number.isNaN(g.yaw) || Number.isNaN(g.pitch)) throw new RangeError(`gaze yaw ${g.yaw} pitch ${g.pitch} is not a direction`);
+  const deg = (v, max) => Math.max(-max, Math.min(max, Math.round(v ?? 0)));
+  const yaw = deg(g.yaw, GAZE_MAX_YAW_DEG);
+  const pitch = deg(g.pitch, GAZE_MAX_PITCH_DEG);
+  w.u32(target).u8(yaw & 0xff).u8(pitch & 0xff);
+}
+/**
+ * @param {ByteReader} r
+ * @returns {Gaze}
+ * @throws {ProtocolError} ERR_BAD_PAYLOAD (truncated), ERR_BAD_VALUE (an angle past its limit)
+ */
+function readGaze(r) {
+  const target = r.u32('gaze target');
+  const yaw = (r.u8('gaze yaw') << 24) >> 24;
+  const pitch = (r.u8('gaze pitch') << 24) >> 24;
+  if (Math.abs(yaw) > GAZE_MAX_YAW_DEG) throw new ProtocolError('ERR_BAD_VALUE', `gaze yaw ${yaw} degrees, allowed -${GAZE_MAX_YAW_DEG}..${GAZE_MAX_YAW_DEG}`);
+  if (Math.abs(pitch) > GAZE_MAX_PITCH_DEG) throw new ProtocolError('ERR_BAD_VALUE', `gaze pitch ${pitch} degrees, allowed -${GAZE_MAX_PITCH_DEG}..${GAZE_MAX_PITCH_DEG}`);
+  return { target: target === 0 ? null : target, yaw, pitch };
 }
 
 /**
@@ -675,12 +736,30 @@ export function encodePeerLeft(id) { return new ByteWriter(4).u32(id).finish(); 
 export function decodePeerLeft(p) { const r = new ByteReader(p); const id = r.u32('user id'); r.end('PEER_LEFT'); return id; }
 
 /**
- * STATE payload from a client: x, y, z, heading (f32 each, 16 bytes).
- * @param {{position:number[], heading:number}} s
+ * STATE payload from a client: x, y, z, heading (f32 each), then the gaze (target u32, yaw i8,
+ * pitch i8): STATE_BYTES (22) exactly.
+ * @param {{position:number[], heading:number, gaze?:Gaze}} s gaze defaults to GAZE_AHEAD
  */
-export function encodeState(s) { const w = new ByteWriter(STATE_BYTES); writeState(w, s); return w.finish(); }
-/** @param {Uint8Array} p */
-export function decodeState(p) { const r = new ByteReader(p); const s = readState(r, 'state'); r.end('STATE'); return s; }
+export function encodeState(s) {
+  const w = new ByteWriter(STATE_BYTES);
+  writeState(w, s);
+  writeGaze(w, s.gaze ?? GAZE_AHEAD);
+  return w.finish();
+}
+/**
+ * @param {Uint8Array} p
+ * @returns {{position:number[], heading:number, gaze:Gaze}}
+ * @throws {ProtocolError} ERR_BAD_PAYLOAD (not STATE_BYTES long), ERR_BAD_VALUE (a gaze angle past
+ *   its limit; positions are checked by {@link checkInWorld})
+ */
+export function decodeState(p) {
+  if (p.length !== STATE_BYTES) throw new ProtocolError('ERR_BAD_PAYLOAD', `STATE payload of ${p.length} bytes, expected ${STATE_BYTES}`);
+  const r = new ByteReader(p);
+  const s = readState(r, 'state');
+  const gaze = readGaze(r);
+  r.end('STATE');
+  return { ...s, gaze };
+}
 
 /** EXPRESSION payload from a client: emotion (u8), intensity (u8), AU count (u8), (AU u8, weight u8)*. */
 export function encodeExpression(e) { const w = new ByteWriter(8); writeExpression(w, e); return w.finish(); }

@@ -3,7 +3,7 @@ import {
   decodeFrame, decodeJoin, decodeState, decodeExpression, decodePing, decodeMouth, decodeAudio, decodeMediaAttach,
   decodePresence, decodeChat, decodeReaction, encodePresence,
   encodeFrame, encodeMessage, encodeWelcome, encodeError, encodePong, encodeState, encodeExpression, encodeMediaReady,
-  normaliseName, isValidRoomName, checkInWorld,
+  normaliseName, isValidRoomName, checkInWorld, checkGaze,
 } from '../protocol/wire.js';
 import { randomBytes } from 'node:crypto';
 import { DEFAULT_LOOK } from '../protocol/look.js';
@@ -202,6 +202,7 @@ export class ClientSession {
       case MsgType.STATE: {
         const s = decodeState(payload);
         this.checkState(s);
+        checkGaze(s.gaze, this.id);
         this.position = s.position;
         this.heading = s.heading;
         this.room.relay(MsgType.STATE, this, payload, this.now());

@@ -1,7 +1,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  MsgType, PROTOCOL_VERSION, ProtocolError, ErrorCode, ErrorCodeByStatus, DEFAULT_LIMITS, HEARING_RADIUS_M,
+  MsgType, PROTOCOL_VERSION, ProtocolError, STATE_BYTES, GAZE_BYTES, GAZE_AHEAD, GAZE_MAX_YAW_DEG, GAZE_MAX_PITCH_DEG, checkGaze, ErrorCode, ErrorCodeByStatus, DEFAULT_LIMITS, HEARING_RADIUS_M,
   encodeFrame, decodeFrame, encodeMessage, encodeJoin, decodeJoin, encodeWelcome, decodeWelcome,
   encodeState, decodeState, encodeExpression, decodeExpression, encodeRelayed, decodeRelayed,
   encodeError, decodeError, encodePeerLeft, decodePeerLeft, normaliseName, isValidRoomName,
@@ -80,10 +80,10 @@ test('frames bundle several messages and split back exactly', () => {
   const b = encodeMessage(MsgType.PEER_LEFT, encodePeerLeft(42));
   const frame = encodeFrame([a, b]);
   assert.equal(frame[0], PROTOCOL_VERSION);
-  assert.equal(frame.length, 1 + 3 + 16 + 3 + 4);
+  assert.equal(frame.length, 1 + 3 + 22 + 3 + 4);
   const msgs = decodeFrame(frame);
   assert.deepEqual(msgs.map((m) => m.type), [MsgType.STATE, MsgType.PEER_LEFT]);
-  assert.deepEqual(decodeState(msgs[0].payload), { position: [0, 0, 1], heading: 2 });
+  assert.deepEqual(decodeState(msgs[0].payload), { position: [0, 0, 1], heading: 2, gaze: { target: null, yaw: 0, pitch: 0 } });
   assert.equal(decodePeerLeft(msgs[1].payload), 42);
 });
 
@@ -100,6 +100,34 @@ test('relayed messages carry the sender id the server wrote', () => {
   assert.equal(e.aus.AU26, 102 / 255);
 });
 
+test('STATE carries the gaze in 6 bytes: target id (0 = nobody), yaw and pitch in whole degrees', () => {
+  assert.equal(STATE_BYTES, 16 + GAZE_BYTES);
+  assert.equal(GAZE_BYTES, 6);
+  const p = encodeState({ position: [1, 2, 3], heading: 0.5, gaze: { target: 0x00100007, yaw: -27.4, pitch: 4.6 } });
+  assert.equal(p.length, 22);
+  // bytes 16..19 the target (u32 LE), 20 yaw (i8), 21 pitch (i8)
+  assert.deepEqual([...p.subarray(16)], [0x07, 0, 0x10, 0, 0x100 - 27, 5]);
+  assert.deepEqual(decodeState(p).gaze, { target: 0x00100007, yaw: -27, pitch: 5 });
+  // no gaze given: ahead, nobody
+  assert.deepEqual(decodeState(encodeState({ position: [0, 0, 0], heading: 0 })).gaze, GAZE_AHEAD);
+  // the encoder clamps to the limits; the decoder refuses what is past them
+  assert.deepEqual(decodeState(encodeState({ position: [0, 0, 0], heading: 0, gaze: { target: null, yaw: 200, pitch: -100 } })).gaze,
+    { target: null, yaw: GAZE_MAX_YAW_DEG, pitch: -GAZE_MAX_PITCH_DEG });
+  const forged = (yaw, pitch) => { const f = Uint8Array.from(p); f[20] = yaw & 0xff; f[21] = pitch & 0xff; return f; };
+  const message = (fn) => { try { fn(); } catch (e) { return `${e.code} ${e.detail}`; } return 'no error'; };
+  assert.equal(message(() => decodeState(forged(91, 0))), 'ERR_BAD_VALUE gaze yaw 91 degrees, allowed -90..90');
+  assert.equal(message(() => decodeState(forged(-128, 0))), 'ERR_BAD_VALUE gaze yaw -128 degrees, allowed -90..90');
+  assert.equal(message(() => decodeState(forged(0, 61))), 'ERR_BAD_VALUE gaze pitch 61 degrees, allowed -60..60');
+  assert.deepEqual(decodeState(forged(-90, -60)).gaze, { target: 0x00100007, yaw: -90, pitch: -60 });
+  assert.equal(message(() => decodeState(p.subarray(0, 21))), 'ERR_BAD_PAYLOAD STATE payload of 21 bytes, expected 22');
+  // nobody looks at themselves
+  assert.equal(message(() => checkGaze({ target: 7, yaw: 0, pitch: 0 }, 7)), 'ERR_BAD_VALUE gaze target 7 is the sender itself');
+  assert.equal(message(() => checkGaze({ target: 8, yaw: 0, pitch: 0 }, 7)), 'no error');
+  assert.equal(message(() => checkGaze(GAZE_AHEAD, 7)), 'no error');
+  assert.throws(() => encodeState({ position: [0, 0, 0], heading: 0, gaze: { target: -1, yaw: 0, pitch: 0 } }), /gaze target -1 is not a user id/);
+  assert.throws(() => encodeState({ position: [0, 0, 0], heading: 0, gaze: { target: null, yaw: NaN, pitch: 0 } }), /not a direction/);
+});
+
 const code = (fn) => { try { fn(); } catch (e) { assert.ok(e instanceof ProtocolError, e.message); return e.code; } return 'no error'; };
 
 test('malformed frames give stable codes', () => {
@@ -112,7 +140,8 @@ test('malformed frames give stable codes', () => {
   // a valid message followed by 2 stray bytes
   assert.equal(code(() => decodeFrame(new Uint8Array([PROTOCOL_VERSION, 4, 4, 0, 1, 0, 0, 0, 9, 9]))), 'ERR_MALFORMED_FRAME');
   assert.equal(code(() => decodeState(new Uint8Array(15))), 'ERR_BAD_PAYLOAD');
-  assert.equal(code(() => decodeState(new Uint8Array(17))), 'ERR_BAD_PAYLOAD');
+  assert.equal(code(() => decodeState(new Uint8Array(16))), 'ERR_BAD_PAYLOAD', 'a version-4 STATE without the gaze');
+  assert.equal(code(() => decodeState(new Uint8Array(23))), 'ERR_BAD_PAYLOAD');
   assert.equal(code(() => decodeJoin(new Uint8Array([200, 1, 2]))), 'ERR_BAD_PAYLOAD');
   assert.equal(code(() => decodeJoin(new Uint8Array([2, 0xff, 0xfe, 0]))), 'ERR_BAD_PAYLOAD'); // invalid UTF-8
 });

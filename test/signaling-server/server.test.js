@@ -104,6 +104,9 @@ const violations = [
   ['short state', (c) => c.send({ type: MsgType.STATE, payload: new Uint8Array(12) }), 'ERR_BAD_PAYLOAD'],
   ['NaN position', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [NaN, 0, 0], heading: 0 }) }), 'ERR_BAD_VALUE'],
   ['outside the world', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [1e6, 0, 0], heading: 0 }) }), 'ERR_BAD_VALUE'],
+  ['state without the gaze (version 4 layout)', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [0, 0, 0], heading: 0 }).subarray(0, 16) }), 'ERR_BAD_PAYLOAD'],
+  ['gaze yaw past its limit', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [0, 0, 0], heading: 0 }).map((b, i) => (i === 20 ? 100 : b)) }), 'ERR_BAD_VALUE', /gaze yaw 100 degrees, allowed -90\.\.90/],
+  ['gaze at oneself', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [0, 0, 0], heading: 0, gaze: { target: c.welcome.selfId, yaw: 0, pitch: 0 } }) }), 'ERR_BAD_VALUE', /gaze target \d+ is the sender itself/],
   ['second join', (c) => c.send({ type: MsgType.JOIN, payload: encodeJoin({ room: 'calm', name: 'X', position: [0, 0, 0], heading: 0 }) }), 'ERR_ALREADY_JOINED'],
   ['mouth of the wrong size', (c) => c.send({ type: MsgType.MOUTH, payload: new Uint8Array(MOUTH_BYTES + 1) }), 'ERR_BAD_PAYLOAD'],
   ['mouth with a bad vowel', (c) => c.send({ type: MsgType.MOUTH, payload: encodeMouth({ captureSample: 1, values: new Uint8Array(13), vowel: 0, level: 0 }).map((b, i) => (i === MOUTH_BYTES - 2 ? 9 : b)) }), 'ERR_BAD_PAYLOAD'],
@@ -119,7 +122,7 @@ const violations = [
   ['reaction out of range', (c) => c.send({ type: MsgType.REACTION, payload: Uint8Array.from([200]) }), 'ERR_BAD_VALUE'],
 ];
 
-for (const [what, send, code] of violations) {
+for (const [what, send, code, message] of violations) {
   test(`violation (${what}) closes that client with ${code}; the room carries on`, async () => {
     await withServer({ maxFrameBytes: 2048 }, async (server) => {
       const [a, b] = await calmPair(server);
@@ -127,6 +130,7 @@ for (const [what, send, code] of violations) {
       await v.join('calm', 'Mallory');
       send(v);
       await expectClosedWith(v, code);
+      if (message) assert.match(v.errors.at(-1).message, message, 'the error names the rule');
       await a.waitFor(() => a.left().includes(v.welcome.selfId), 2000, 'PEER_LEFT of the violator');
       await assertPairHealthy(a, b);
       await assertPairHealthy(b, a);
