@@ -43,6 +43,8 @@ export const MOUNTS = [
   { prefix: '/vendor/fonts/noto-sans-jp/', dir: path.join(ROOT, 'node_modules/@fontsource/noto-sans-jp') },
   { prefix: '/vendor/fonts/noto-emoji/', dir: path.join(ROOT, 'node_modules/@fontsource/noto-emoji') },
   { prefix: '/vendor/three/examples/jsm/', dir: path.join(ROOT, 'node_modules/three/examples/jsm') },
+  // VRM avatars (issue 21): @pixiv/three-vrm's ES module build, imported as '@pixiv/three-vrm' through the import map
+  { prefix: '/vendor/three-vrm/', dir: path.join(ROOT, 'node_modules/@pixiv/three-vrm/lib') },
   { prefix: '/', dir: path.join(ROOT, 'web') },
 ];
 

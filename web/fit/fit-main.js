@@ -18,6 +18,7 @@ import { wirePhotoInput } from './fit-photo-flow.js';
 import { wireEditing } from './fit-editing.js';
 import { wireSaveLoad } from './fit-save-load.js';
 import { installFitTestApi } from './fit-test-api.js';
+import { wireVrmDownload } from './fit-vrm.js';
 
 /**
  * Loads the face model, wires the page, then restores the profile to edit, if any.
@@ -39,6 +40,7 @@ async function main(page) {
   ctx.updateButtons();
   ctx.redraw();
   await mountPreview(ctx);
+  wireVrmDownload(ctx);
   // ?profile=<id> edits that profile; ?new starts a new one; otherwise the chosen own profile
   const params = new URLSearchParams(location.search);
   const mine = chosenProfile();
