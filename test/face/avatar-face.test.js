@@ -29,6 +29,21 @@ test('emotion rises smoothly, holds, releases; speech mouth is sanitised; state 
   f.dispose();
 });
 
+test('an emotion change blinks; state reports the blink and the eyes\' rotation, clamped to their reach', () => {
+  const f = new AvatarFace({ THREE, face, texture: new THREE.Texture(), seed: 5 });
+  let t = 50;
+  while (f.update(t).blink.weight > 0 || f.update(t + 0.3).blink.weight > 0) t += 0.5;
+  const n = f.update(t).blink.count;
+  f.setEmotion('surprise', t);
+  const shown = f.update(t + 0.09);
+  assert.equal(shown.blink.count, n + 1, 'one blink more');
+  assert.ok(shown.blink.weight > 0.9 && shown.aus.AU43 >= shown.blink.weight - 1e-9, `lids closing: ${shown.blink.weight}`);
+  f.setEmotion('surprise', t + 0.5, {});
+  assert.equal(f.update(t + 0.6).blink.count, n + 1, 'the same emotion again is no change');
+  assert.deepEqual(f.update(t + 1, { gaze: { yawDeg: 45, pitchDeg: -5 } }).eyes, { yawDeg: 30, pitchDeg: -5 });
+  f.dispose();
+});
+
 test('eye contact: the pupils turn toward the viewer', () => {
   const f = new AvatarFace({ THREE, face, texture: new THREE.Texture() });
   f.update(0, { viewerInHead: [0, 0, 1] });

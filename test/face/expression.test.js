@@ -94,6 +94,40 @@ test('blinker: irregular, smooth, deterministic blinks of the given length', asy
   assert.ok(closedFor / blinks < 0.12, 'each blink is brief');
 });
 
+test('blinker: every 2-6 s (AU45), counted; an emotion change blinks at once and the rhythm resumes from it', async () => {
+  const { createBlinker, BLINK_INTERVAL_S } = await import('../../web/render/face/expression.js');
+  assert.deepEqual(BLINK_INTERVAL_S, { min: 2, max: 6 });
+  const blink = createBlinker({ seed: 11 });
+  const dt = 1 / 200;
+  const starts = [];
+  let prev = 0;
+  for (let t = 0; t < 300; t += dt) {
+    const w = blink(t);
+    if (w > 0 && prev === 0) starts.push(t);
+    prev = w;
+  }
+  const gaps = starts.slice(1).map((s, i) => s - starts[i]);
+  assert.ok(Math.min(...gaps) >= 2 - 2 * dt && Math.max(...gaps) <= 6 + 2 * dt, `gaps ${Math.min(...gaps).toFixed(2)}..${Math.max(...gaps).toFixed(2)} s`);
+  assert.ok(Math.max(...gaps) - Math.min(...gaps) > 3, 'irregular: gaps spread over the range');
+  assert.equal(blink.count(300), starts.length, 'count: the blinks begun');
+  // a trigger between blinks closes the lids at once and starts a new interval
+  const b = createBlinker({ seed: 11 });
+  let t = 0;
+  while (b(t) > 0 || b(t + 0.3) > 0) t += 0.5; // a moment with no blink near
+  const n = b.count(t);
+  b.trigger(t);
+  assert.equal(b.count(t), n + 1, 'counted at once');
+  assert.ok(b(t + 0.09) > 0.9, `closed half-way through: ${b(t + 0.09)}`);
+  assert.equal(b(t + 0.2), 0, 'open again after 0.18 s');
+  let next = t + 0.2;
+  while (b(next) === 0) next += dt;
+  assert.ok(next - t >= 2 - dt && next - t <= 6 + dt, `next natural blink ${(next - t).toFixed(2)} s after the triggered one`);
+  // a trigger during a blink does not add one
+  const during = b.count(next + 0.05);
+  b.trigger(next + 0.05);
+  assert.equal(b.count(next + 0.05), during);
+});
+
 test('gazeAt: straight ahead, to the side, above, behind', async () => {
   const { gazeAt } = await import('../../web/render/face/expression.js');
   assert.deepEqual(gazeAt([0, 0, 2]), { yawDeg: 0, pitchDeg: 0 });

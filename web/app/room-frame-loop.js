@@ -1,7 +1,7 @@
 /**
  * The room page's frame loop: once per animation frame it moves this user by the controls' intent
  * (never into the scenery or another avatar),
- * sends the state (15 Hz while moving, once a second when idle), samples the others' interpolated
+ * sends the state (15 Hz while moving or while the own gaze changes, once a second when idle), samples the others' interpolated
  * states, draws their mouths for the sound heard when the frame reaches the screen, and renders;
  * the microphone button follows the level the others hear.
  * @module web/app/room-frame-loop
@@ -10,6 +10,8 @@ import { step } from '../world/movement.js';
 import { meterFraction } from '../audio/level-meter.js';
 import { AVATAR_RADIUS_M } from '../world/scenery.js';
 import { shownBubble, shownReaction } from '../world/world-state.js';
+import { sameGaze } from '../world/gaze.js';
+import { gazeFrame, ownGaze, trackPointer } from './room-gaze.js';
 
 /** State is sent at this rate while moving (the issue asks 10-20 Hz). */
 const STATE_SEND_HZ = 15;
@@ -47,6 +49,9 @@ export function startFrameLoop(ctx, controls) {
   const displayedHeardTime = () => ctx.voice.heardTime() + vsyncMs / 1000;
   /** The rAF time of the last frame drawn and the heard time its mouths were drawn for. */
   let lastDrawn = null;
+  // The own gaze (issue 19): a change is sent like a move, at the state rate.
+  const gaze = ownGaze(ctx, trackPointer(ctx.canvas));
+  let sentGaze = world.self.gaze;
 
   function frame(nowMs) {
     const { voice } = ctx;
@@ -64,6 +69,20 @@ export function startFrameLoop(ctx, controls) {
       world.self.heading = next.heading;
       unsentMove = true;
     }
+    const nowS = nowMs / 1000;
+    const voiceOf = new Map();
+    const heard = voice ? displayedHeardTime() : 0;
+    const shown = new Map();
+    const people = [];
+    for (const p of world.peers.values()) {
+      const state = p.buffer.sample(nowMs);
+      shown.set(p.id, state);
+      const v = voice?.peerVoice(p.id, heard);
+      voiceOf.set(p.id, v);
+      people.push({ id: p.id, position: state.position, speaking: Boolean(v?.speaking) });
+    }
+    const selfGaze = gaze.update(nowMs, people);
+    if (!sameGaze(selfGaze, sentGaze)) unsentMove = true;
     // Idle avatars still send one state a second, so that viewers far away, who get positions at
     // a reduced rate (interest management), converge on where everyone stands.
     if ((unsentMove && nowMs - lastSentMs >= 1000 / STATE_SEND_HZ) || nowMs - lastSentMs >= IDLE_STATE_INTERVAL_MS) {
@@ -71,25 +90,23 @@ export function startFrameLoop(ctx, controls) {
       if (conn.sendState(world.self)) {
         lastSentMs = nowMs;
         unsentMove = next.moved;
+        sentGaze = selfGaze;
       }
     }
-    const nowS = nowMs / 1000;
+    const positionOf = (id) => (id === world.self.id ? world.self.position : shown.get(id)?.position ?? null);
     const selfMouth = voice?.localFrame && voice.transmitting ? { mouth: voice.localFrame.mouth, speaking: voice.localSpeaking } : null;
     const self = world.self;
     const list = [{
       id: self.id, state: self, pose: self.animator.pose(nowS), emotion: self.expression.emotion, aus: self.expression.aus, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking,
-      muted: self.muted, reaction: shownReaction(self, nowMs), bubble: shownBubble(self, nowMs),
+      muted: self.muted, reaction: shownReaction(self, nowMs), bubble: shownBubble(self, nowMs), gaze: gazeFrame(selfGaze, positionOf),
     }];
-    const shown = new Map();
-    const heard = voice ? displayedHeardTime() : 0;
     lastDrawn = { frameMs: nowMs, heardS: heard };
     for (const p of world.peers.values()) {
-      const state = p.buffer.sample(nowMs);
-      shown.set(p.id, state);
-      const v = voice?.peerVoice(p.id, heard);
+      const state = shown.get(p.id);
+      const v = voiceOf.get(p.id);
       list.push({
         id: p.id, state, pose: p.animator.pose(nowS), emotion: p.expression.emotion, aus: p.expression.aus, mouth: v?.mouth, speaking: v?.speaking,
-        muted: p.muted, reaction: shownReaction(p, nowMs), bubble: shownBubble(p, nowMs),
+        muted: p.muted, reaction: shownReaction(p, nowMs), bubble: shownBubble(p, nowMs), gaze: gazeFrame(p.gaze, positionOf),
       });
     }
     voice?.update(world.self, shown);

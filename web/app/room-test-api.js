@@ -46,11 +46,15 @@ export function installTestApi(ctx, loop) {
       } : null;
       const selfFace = renderer.shownFace(world.self.id);
       r.self.aus = selfFace?.aus ?? {};
+      r.self.blink = selfFace?.blink ?? null;
+      r.self.eyes = renderer.shownEyes(world.self.id);
       r.self.face = renderer.profileFaces.get(world.self.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
       if (selfFace) r.self.mouth = Array.from(selfFace.mouth);
       for (const p of r.peers) {
         const shown = renderer.shownFace(p.id);
         p.aus = shown?.aus ?? {};
+        p.blink = shown?.blink ?? null;
+        p.eyes = renderer.shownEyes(p.id);
         p.face = renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
         if (shown) p.mouthShown = Array.from(shown.mouth);
         p.labelOpacity = renderer.labelOpacity(p.id);

@@ -3,6 +3,7 @@ import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import { defaultFaceTexture } from './default-face.js';
 import { paintedTexture, softShadowTexture } from './canvas-texture.js';
 import { AvatarFace } from './face/avatar-face.js';
+import { AvatarGaze } from './avatar-gaze.js';
 import { mouthOpeningMm, mouthWidthMm } from '../../protocol/mouth-layout.js';
 import { DEFAULT_LOOK } from '../../protocol/look.js';
 import { CANVAS_FONT_FAMILIES, textSprite, whenFontsLoad } from './canvas-text.js';
@@ -115,6 +116,7 @@ const NO_GLOW = new THREE.Color(0x000000);
  * @property {string|null} [reaction] a quick reaction shown above the balloon
  * @property {string|null} [bubble] a chat message shown above the balloon
  * @property {Record<string, number>|null} [aus] a custom emotion's AU weights
+ * @property {import('./avatar-gaze.js').AvatarGazeFrame|null} [gaze] where it looks (null: ahead)
  */
 
 /** Height of a name label above the ground (m), in its own place. */
@@ -233,6 +235,8 @@ export class AvatarView {
     this.emotion = 'neutral';
     /** The custom AU weights last applied to the face model (null: the emotion's own). */
     this.aus = null;
+    /** Eye rotation, saccades and head turn (issue 19). */
+    this.gaze = new AvatarGaze(id);
     this.tmpColour = new THREE.Color();
   }
 
@@ -247,23 +251,6 @@ export class AvatarView {
     this.mutedBadge.visible = muted;
     this.balloonMaterial.emissive.copy(speaking && !muted ? SPEAKING_GLOW : NO_GLOW);
     this.showOverhead(frame.reaction ?? null, frame.bubble ?? null);
-    if (this.faceModel) {
-      // Custom or redefined emotions come with their own AU weights (compared by value, without
-      // building a string per avatar per frame).
-      const custom = aus && !isEmpty(aus) ? aus : null;
-      if (emotion !== this.faceModel.emotion || !sameWeights(custom, this.aus)) {
-        this.faceModel.setEmotion(emotion, nowS, custom ? { aus: custom } : {});
-        this.aus = custom && { ...custom };
-      }
-      this.shown = this.faceModel.update(nowS, { mouth });
-      this.mouth.visible = false;
-    } else if (mouth) {
-      const m = paintedMouth(mouth, this.mouthRest);
-      this.mouth.visible = m.visible;
-      this.mouth.scale.set(m.scaleX, m.scaleY, 1);
-    } else {
-      this.mouth.visible = false;
-    }
     this.root.position.set(s.position[0], s.position[1], s.position[2]);
     this.root.rotation.y = s.heading;
     this.body.position.set(pose.offset[0], BALLOON_CENTRE_Y + pose.offset[1], pose.offset[2]);
@@ -273,6 +260,25 @@ export class AvatarView {
     this.shadow.scale.setScalar(pose.scale[0] / (1 + lift * 1.5));
     // Positive pitch leans forward, i.e. the top moves towards -z: a negative rotation about x.
     this.body.rotation.set(-pose.pitch, pose.yaw, pose.roll, 'YXZ');
+    if (this.faceModel) {
+      // Custom or redefined emotions come with their own AU weights (compared by value, without
+      // building a string per avatar per frame).
+      const custom = aus && !isEmpty(aus) ? aus : null;
+      if (emotion !== this.faceModel.emotion || !sameWeights(custom, this.aus)) {
+        this.faceModel.setEmotion(emotion, nowS, custom ? { aus: custom } : {});
+        this.aus = custom && { ...custom };
+      }
+      // the eyes (and past their reach the balloon: it adds the head turn to the body's rotation)
+      const eyes = this.gaze.update(this.root, this.body, frame.gaze, nowS);
+      this.shown = this.faceModel.update(nowS, { mouth, gaze: eyes });
+      this.mouth.visible = false;
+    } else if (mouth) {
+      const m = paintedMouth(mouth, this.mouthRest);
+      this.mouth.visible = m.visible;
+      this.mouth.scale.set(m.scaleX, m.scaleY, 1);
+    } else {
+      this.mouth.visible = false;
+    }
     const a = pose.tintAmount;
     const tint = this.tmpColour.setRGB(pose.tint[0], pose.tint[1], pose.tint[2]);
     this.balloonMaterial.color.copy(this.baseColour).lerp(tint, a);
@@ -379,6 +385,7 @@ export class AvatarView {
       balloon: { radiusM: BALLOON_RADIUS, scale: [0.92, 1.08, 0.92], front: '-z' },
     });
     this.body.add(this.faceModel.object);
+    this.gaze.attach(this.faceModel.object, this.faceModel.avatar.mesh, eyeCentres(face.model, positions));
     this.face.visible = false;
     this.faceModel.setEmotion(this.emotion, performance.now() / 1000);
   }
@@ -416,6 +423,50 @@ export class AvatarView {
     this.reactionSprite = replaceSprite(this.root, this.reactionSprite, null, 0);
     this.bubbleSprite = replaceSprite(this.root, this.bubbleSprite, null, 0);
   }
+
+  /**
+   * The eyes as drawn, for state(): their rotation in the face and the head's turn (degrees), how
+   * far (degrees) they point from a camera, and where each eye's centre is on that camera's screen
+   * (CSS px; null before the face model, or behind the camera).
+   * @param {THREE.PerspectiveCamera} camera @param {number} width @param {number} height CSS px
+   * @returns {{yaw:number, pitch:number, head:{yaw:number, pitch:number}, offCameraDeg:number|null, screen:number[][]|null}}
+   */
+  shownEyes(camera, width, height) {
+    const g = this.gaze;
+    const out = { yaw: round2(g.eyes.yawDeg), pitch: round2(g.eyes.pitchDeg), head: { yaw: round2(g.head.yaw), pitch: round2(g.head.pitch) }, offCameraDeg: null, screen: null };
+    if (!this.faceModel || !g.eyeMid) return out;
+    const eye = g.eyeWorld(this.root, this.body, new THREE.Vector3());
+    const toCamera = camera.position.clone().sub(eye).normalize();
+    const dir = g.eyeDirectionWorld(this.root, this.body, new THREE.Vector3());
+    out.offCameraDeg = round2(THREE.MathUtils.radToDeg(Math.acos(Math.max(-1, Math.min(1, dir.dot(toCamera))))));
+    camera.updateMatrixWorld();
+    const screen = g.eyeCentres.map((c) => {
+      const p = g.eyeWorld(this.root, this.body, new THREE.Vector3(), c).project(camera);
+      return p.z < 1 ? [round2(((p.x + 1) / 2) * width), round2(((1 - p.y) / 2) * height)] : null;
+    });
+    out.screen = screen.every(Boolean) ? screen : null;
+    return out;
+  }
+}
+
+const round2 = (v) => Math.round(v * 100) / 100;
+
+/**
+ * Each eyeball's centre (model mm) of a face: the standard model's, moved with the eyeball of a
+ * personal model (web/render/face/personal-model.js moves the eyeballs with the fitted eye rings).
+ * @param {object} model face-model.json @param {ArrayLike<number>} [positions] a personal model's
+ * @returns {{centre:number[]}[]}
+ */
+function eyeCentres(model, positions) {
+  if (!positions) return model.eyes;
+  return model.eyes.map((eye) => {
+    const part = model.parts.find((p) => p.name === eye.part);
+    const shift = [0, 0, 0];
+    for (let v = part.vertexStart; v < part.vertexStart + part.vertexCount; v++) {
+      for (let k = 0; k < 3; k++) shift[k] += (positions[v * 3 + k] - model.positions[v * 3 + k]) / part.vertexCount;
+    }
+    return { centre: eye.centre.map((c, k) => c + shift[k]) };
+  });
 }
 
 /** Swaps `old` (disposed) for `next` at height `y` under `root`; returns `next`. */

@@ -258,6 +258,38 @@ export class SceneRenderer {
     return this.avatars.get(id)?.shown ?? null;
   }
 
+  /**
+   * An avatar's eyes as drawn (issue 19): rotation in the face, head turn, how far they point from
+   * this view's camera, where they are on the screen (AvatarView#shownEyes); null for nobody.
+   * @param {number} id
+   */
+  shownEyes(id) {
+    const v = this.avatars.get(id);
+    if (!v) return null;
+    return v.shownEyes(this.camera, this.canvas.clientWidth || window.innerWidth, this.canvas.clientHeight || window.innerHeight);
+  }
+
+  /**
+   * The other avatar whose balloon is under a point of the canvas (the nearest), for the gaze: the
+   * person the pointer rests on.
+   * @param {number} x @param {number} y CSS px from the canvas's top left
+   * @returns {number|null} its id
+   */
+  pickAvatar(x, y) {
+    const w = this.canvas.clientWidth || window.innerWidth;
+    const h = this.canvas.clientHeight || window.innerHeight;
+    const ray = (this.tmpRaycaster ??= new THREE.Raycaster());
+    ray.setFromCamera(new THREE.Vector2((x / w) * 2 - 1, 1 - (y / h) * 2), this.camera);
+    let best = null;
+    let bestDistance = Infinity;
+    for (const view of this.avatars.values()) {
+      if (view.id === this.selfId || !view.root.visible) continue;
+      const hit = ray.intersectObject(view.balloon, false)[0];
+      if (hit && hit.distance < bestDistance) { best = view.id; bestDistance = hit.distance; }
+    }
+    return best;
+  }
+
   /** @param {number} id @returns {number|null} the opacity its name label was last drawn with */
   labelOpacity(id) {
     return this.avatars.get(id)?.labelOpacity ?? null;

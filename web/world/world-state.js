@@ -1,4 +1,4 @@
-import { EMOTIONS } from '../../protocol/wire.js';
+import { EMOTIONS, GAZE_AHEAD } from '../../protocol/wire.js';
 import { SnapshotBuffer } from './interpolation.js';
 import { BalloonAnimator } from './balloon-motion.js';
 import { wrapAngle } from './movement.js';
@@ -37,6 +37,8 @@ export class WorldState {
       reaction: null,
       /** @type {{text:string, untilMs:number}|null} */
       bubble: null,
+      /** @type {import('../../protocol/wire.js').Gaze} where this user looks (web/app/room-gaze.js) */
+      gaze: { ...GAZE_AHEAD },
     };
     /** @type {{from:number, name:string, text:string, atMs:number}[]} the last CHAT_KEPT messages, oldest first */
     this.chat = [];
@@ -70,6 +72,7 @@ export class WorldState {
     const peer = {
       id: u.id, name: u.name, buffer, expression: wireExpression(u.expression), animator: this.newAnimator(),
       look: normaliseLook(u.look) ?? { ...DEFAULT_LOOK }, muted: Boolean(u.muted), reaction: null, bubble: null,
+      gaze: { ...GAZE_AHEAD },
     };
     peer.animator.set(peer.expression.emotion, peer.expression.intensity, nowMs / 1000, peer.expression.balloon);
     this.peers.set(u.id, peer);
@@ -81,9 +84,16 @@ export class WorldState {
     return this.peers.delete(id);
   }
 
-  /** @param {{id:number, position:number[], heading:number}} s @param {number} nowMs */
+  /**
+   * A peer's STATE: its position and heading (interpolated) and its gaze (as sent).
+   * @param {{id:number, position:number[], heading:number, gaze?:import('../../protocol/wire.js').Gaze}} s
+   * @param {number} nowMs
+   */
   applyState(s, nowMs) {
-    this.peers.get(s.id)?.buffer.push(nowMs, s.position, s.heading);
+    const peer = this.peers.get(s.id);
+    if (!peer) return;
+    peer.buffer.push(nowMs, s.position, s.heading);
+    if (s.gaze) peer.gaze = { ...s.gaze };
   }
 
   /** @param {{id:number, emotion:number, intensity:number, aus:object}} e @param {number} nowMs */
@@ -165,6 +175,7 @@ export class WorldState {
       self: {
         id: s.id, name: s.name, position: s.position.slice(), heading: s.heading, emotion: s.expression.emotion,
         look: { ...s.look }, muted: s.muted, reaction: shownReaction(s, nowMs), bubble: shownBubble(s, nowMs),
+        gaze: { ...s.gaze },
       },
       peers: [...this.peers.values()].map((p) => {
         const shown = p.buffer.sample(nowMs);
@@ -183,6 +194,7 @@ export class WorldState {
           muted: p.muted,
           reaction: shownReaction(p, nowMs),
           bubble: shownBubble(p, nowMs),
+          gaze: { ...p.gaze },
         };
       }),
       chat: this.chat.map(({ from, name, text }) => ({ from, name, text })),

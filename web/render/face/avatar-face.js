@@ -8,7 +8,13 @@
 import { createFaceAvatar, preferredDeform } from './face-avatar.js';
 import { createFaceTexture } from './face-texture.js';
 import { placeFaceOnBalloon } from './balloon-face.js';
-import { ExpressionTimeline, blendWithSpeech, mouthOpenness, sanitizeMouth, addAus, scaleAus, createBlinker, gazeAt } from './expression.js';
+import { ExpressionTimeline, blendWithSpeech, mouthOpenness, sanitizeMouth, addAus, scaleAus, createBlinker, gazeAt, EYE_LIMIT_DEG } from './expression.js';
+
+/** An eye rotation within EYE_LIMIT_DEG. @param {{yawDeg:number, pitchDeg:number}} g */
+function clampGaze(g) {
+  const c = (v, m) => Math.max(-m, Math.min(m, Number.isFinite(v) ? v : 0));
+  return { yawDeg: c(g.yawDeg, EYE_LIMIT_DEG.yaw), pitchDeg: c(g.pitchDeg, EYE_LIMIT_DEG.pitch) };
+}
 
 /** One avatar's face. */
 export class AvatarFace {
@@ -62,6 +68,8 @@ export class AvatarFace {
     } else {
       this.timeline.trigger(scaleAus(base, intensity), nowS, { apexS: Infinity });
     }
+    // An emotion change comes with a blink (issue 19); the first emotion set is no change.
+    if (key !== this.emotion && this.shownOnce) this.blink.trigger(nowS);
     this.emotion = key;
   }
 
@@ -70,15 +78,22 @@ export class AvatarFace {
    * @param {number} nowS
    * @param {object} [o]
    * @param {ArrayLike<number>} [o.mouth] 13 mouth values (mm) from the voice network or the wire
-   * @param {ArrayLike<number>} [o.viewerInHead] viewer position in the head's frame (x right, y up,
-   *   z out of the face) for eye contact; eyes look ahead when absent
-   * @returns {{aus: Record<string, number>, mouth: number[]}} what is shown (for state())
+   * @param {{yawDeg:number, pitchDeg:number}} [o.gaze] eye rotation relative to the face
+   *   (web/render/avatar-gaze.js), clamped to what eyes can do (gazeAt's limits)
+   * @param {ArrayLike<number>} [o.viewerInHead] or a point to look at in the head's frame (x to the
+   *   subject's left, y up, z out of the face); eyes look ahead when neither is given
+   * @returns {{aus: Record<string, number>, mouth: number[], blink: {weight:number, count:number}}}
+   *   what is shown (for state()); blink: the lids' blink weight now (0 open, 1 closed; AU45, drawn
+   *   with AU43's field) and the blinks begun so far
    */
-  update(nowS, { mouth, viewerInHead } = {}) {
+  update(nowS, { mouth, gaze, viewerInHead } = {}) {
+    this.shownOnce = true;
     const m = sanitizeMouth(mouth ?? this.face.mouth.keyShapes.closed, this.face.mouth);
-    const aus = addAus(blendWithSpeech(this.timeline.sample(nowS), mouthOpenness(m, this.face.mouth)), { AU43: this.blink(nowS) });
-    this.avatar.setExpression({ aus, mouth: m, gaze: viewerInHead ? gazeAt(viewerInHead) : { yawDeg: 0, pitchDeg: 0 } });
-    this.shown = this.avatar.getExpression();
+    const blink = this.blink(nowS);
+    const aus = addAus(blendWithSpeech(this.timeline.sample(nowS), mouthOpenness(m, this.face.mouth)), { AU43: blink });
+    const eyes = gaze ? clampGaze(gaze) : viewerInHead ? gazeAt(viewerInHead) : { yawDeg: 0, pitchDeg: 0 };
+    this.avatar.setExpression({ aus, mouth: m, gaze: eyes });
+    this.shown = { ...this.avatar.getExpression(), blink: { weight: blink, count: this.blink.count(nowS) }, eyes };
     return this.shown;
   }
 

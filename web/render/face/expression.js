@@ -4,6 +4,7 @@
  * the rule that lets speech and expression share the mouth.
  * @module web/render/face/expression
  */
+import { seededRandom } from '../../../protocol/seeded-random.js';
 
 /** Smootherstep: 0 at 0, 1 at 1, zero first and second derivatives at both ends (no pops). */
 export function smootherstep(x) {
@@ -147,35 +148,73 @@ export function mouthOpenness(mouth, mouthJson) {
   return Math.min(1, Math.max(0, (mouth[j] - rest) / (open - rest)));
 }
 
+/** Blinks (AU45, drawn with AU43's lid field) come every 2 to 6 s (issue 19). */
+export const BLINK_INTERVAL_S = Object.freeze({ min: 2, max: 6 });
+
 /**
- * Natural blinking: returns the AU43 (eyes closed) weight over time. Blinks come at irregular
- * intervals (seeded, so every client shows the same avatar blinking alike), each a smooth close and
- * open of `durationS` (a smootherstep bump, so no pops).
+ * @typedef {object} Blinker
+ * @property {(nowS: number) => number} sample (also: call the blinker itself) the lid weight at
+ *   nowS, 0 open .. 1 closed
+ * @property {(nowS: number) => void} trigger blinks now (an emotion change), unless a blink is
+ *   under way; the next natural blink comes 2-6 s after this one
+ * @property {(nowS: number) => number} count blinks begun up to nowS
+ */
+
+/**
+ * Natural blinking: the eyes-closed weight over time. Blinks come at intervals drawn uniformly from
+ * [minIntervalS, maxIntervalS] (seeded, so every client shows the same avatar blinking alike until
+ * an emotion change, which `trigger` turns into a blink), each a smooth close and open of
+ * `durationS` (a smootherstep bump, so no pops). Times must not go backwards by more than one
+ * blink (the frame clock does not).
  * @param {object} [o]
- * @param {number} [o.meanIntervalS=4] mean time between blinks
+ * @param {number} [o.minIntervalS=2] @param {number} [o.maxIntervalS=6]
  * @param {number} [o.durationS=0.18] close + open time
  * @param {number} [o.seed=1]
- * @returns {(nowS: number) => number} AU43 weight 0..1
+ * @returns {Blinker & ((nowS: number) => number)} callable: the weight at nowS
  */
-export function createBlinker({ meanIntervalS = 4, durationS = 0.18, seed = 1 } = {}) {
-  let a = seed >>> 0;
-  const random = () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = Math.imul(a ^ (a >>> 15), a | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+export function createBlinker({ minIntervalS = BLINK_INTERVAL_S.min, maxIntervalS = BLINK_INTERVAL_S.max, durationS = 0.18, seed = 1 } = {}) {
+  const random = seededRandom(seed);
+  const interval = () => minIntervalS + (maxIntervalS - minIntervalS) * random();
+  // blink start times, extended lazily; the first within one interval of the clock's origin
+  let starts = [interval() * random()];
+  let counted = 0; // blinks dropped from `starts` that had begun
+  const extend = (nowS) => {
+    while (starts[starts.length - 1] < nowS + durationS) starts.push(starts[starts.length - 1] + interval());
+    // keep the list short: blinks that ended more than one duration ago are only counted
+    let drop = 0;
+    while (drop < starts.length - 1 && starts[drop] + 2 * durationS < nowS) drop++;
+    if (drop) { counted += drop; starts = starts.slice(drop); }
   };
-  // blink start times, extended lazily; intervals uniform in [0.4, 1.6] x the mean
-  const starts = [meanIntervalS * (0.2 + random())];
-  return (nowS) => {
-    while (starts[starts.length - 1] < nowS + durationS) starts.push(starts[starts.length - 1] + meanIntervalS * (0.4 + 1.2 * random()));
-    for (let i = starts.length - 1; i >= 0 && starts[i] + durationS >= nowS - durationS; i--) {
+  const sample = (nowS) => {
+    extend(nowS);
+    for (let i = starts.length - 1; i >= 0; i--) {
       const t = (nowS - starts[i]) / durationS;
       if (t >= 0 && t <= 1) return t < 0.5 ? smootherstep(t * 2) : smootherstep((1 - t) * 2);
     }
     return 0;
   };
+  const blinker = (nowS) => sample(nowS);
+  blinker.sample = sample;
+  blinker.trigger = (nowS) => {
+    extend(nowS);
+    if (sample(nowS) > 0) return;
+    // the blink now replaces the ones to come; natural blinks resume one interval after it
+    starts = starts.filter((t) => t <= nowS);
+    starts.push(nowS);
+    starts.push(nowS + interval());
+  };
+  blinker.count = (nowS) => {
+    extend(nowS);
+    return counted + starts.filter((t) => t <= nowS).length;
+  };
+  return blinker;
 }
+
+/**
+ * How far eyes turn in their sockets, degrees (yaw either way, pitch up or down); a gaze further
+ * round turns the head (the balloon) by the rest (web/render/avatar-gaze.js).
+ */
+export const EYE_LIMIT_DEG = Object.freeze({ yaw: 30, pitch: 20 });
 
 /**
  * Eye rotation that looks from a head at a target, for eye contact: the target in the head's frame
@@ -184,7 +223,7 @@ export function createBlinker({ meanIntervalS = 4, durationS = 0.18, seed = 1 } 
  * @param {{maxYawDeg?: number, maxPitchDeg?: number}} [o]
  * @returns {{yawDeg: number, pitchDeg: number}} for setExpression({gaze}); 0 when the target is behind
  */
-export function gazeAt(targetInHead, { maxYawDeg = 30, maxPitchDeg = 20 } = {}) {
+export function gazeAt(targetInHead, { maxYawDeg = EYE_LIMIT_DEG.yaw, maxPitchDeg = EYE_LIMIT_DEG.pitch } = {}) {
   const [x, y, z] = targetInHead;
   if (!(z > 0)) return { yawDeg: 0, pitchDeg: 0 };
   const deg = 180 / Math.PI;
