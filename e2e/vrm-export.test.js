@@ -86,6 +86,10 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     console.log(`# VRM: ${vrmFile.bytes.length} bytes, made in ${state.last.ms} ms (click to download ${Date.now() - t0} ms)`);
     await screenshot(page, 'vrm-01-exported');
     assert.match(await page.locator('#vrm-status').textContent(), /Downloaded Eileen\.vrm \(\d+ KB, 17 expressions\)/);
+    // saved too, for the profile page below
+    await page.getByRole('button', { name: 'Save profile' }).click();
+    const saved = await waitForState(page, () => { const s = window.cyberspace.fit.state(); return (s.saved || s.error) && s; }, { timeoutMs: 30000 });
+    assert.equal(saved.error, null, JSON.stringify(saved.error));
 
     // 1. the Khronos validator: no errors
     const report = await validate(vrmFile.bytes, 'Eileen.vrm');
@@ -156,6 +160,18 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     assert.equal(s.meta.name, 'Eileen');
     assert.deepEqual(s.meta.thumbnail, { width: 512, height: 512 });
     await screenshot(page, 'vrm-02-viewer');
+
+    // 4. the profile page downloads the saved profile the same way
+    await page.goto(`${server.url}/fit/profiles.html`);
+    await waitForState(page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmExport);
+    assert.equal(await page.getByRole('radio', { name: /Eileen \(photo\)/ }).isChecked(), true);
+    const fromProfile = await download(page, 'Download as VRM', 'vrm-export-profile.vrm');
+    assert.equal(fromProfile.name, 'Eileen.vrm');
+    await validate(fromProfile.bytes, 'Eileen.vrm (profile page)');
+    const again = parseGlb(fromProfile.bytes).json;
+    assert.deepEqual(Object.keys(again.extensions.VRMC_vrm.expressions.custom).sort(), [...CUSTOM].sort(), 'the profile\'s saved emotion set');
+    const againFace = again.meshes[again.nodes.find((n) => n.name === 'face').mesh];
+    assert.equal(again.accessors[againFace.primitives[0].attributes.POSITION].count, FACE_VERTICES);
     assert.deepEqual(user.consoleErrors, []);
   } finally {
     await user.close();

@@ -21,21 +21,18 @@ export function wireVrmDownload(ctx) {
     standardPromise ??= Promise.all([loadStandardFace(), loadFaceWasm()]).then(([face, wasm]) => ({ face, wasm }));
     return standardPromise;
   };
-  standard().then(({ face }) => {
-    mountVrmDownload($('vrm-host'), {
-      mouth: face.mouth,
-      getParts: async () => {
-        const { face: std, wasm } = await standard();
-        const kind = $('avatar-kind').value;
-        let parts;
-        if (kind === 'photo') {
-          if (!st.photo || !doc.points) throw new VrmExportError('ERR_FACE_MISSING', 'open a photo and fit it first, or choose a cartoon face under Save');
-          parts = await partsFromFit({ standard: std, wasm, photo: st.photo, points: doc.vertices() });
-        } else {
-          parts = paintedParts(std, kind);
-        }
-        return { parts, name: $('name').value.trim() || 'Me', emotionSet: emotionSetFor(std), balloonColour: storedBalloonColour() };
-      },
-    });
-  }).catch((e) => ctx.showError('ERR_PAGE', `the download step could not start (${e.message})`));
+  mountVrmDownload($('vrm-host'), {
+    getParts: async () => {
+      const { face: std, wasm } = await standard();
+      const kind = $('avatar-kind').value;
+      let parts;
+      if (kind === 'photo') {
+        if (!st.photo || !doc.points) throw new VrmExportError('ERR_FACE_MISSING', 'open a photo and fit it first, or choose a cartoon face under Save');
+        parts = await partsFromFit({ standard: std, wasm, photo: st.photo, points: doc.vertices() });
+      } else {
+        parts = paintedParts(std, kind);
+      }
+      return { parts, name: $('name').value.trim() || 'Me', emotionSet: emotionSetFor(std), mouth: std.mouth, balloonColour: storedBalloonColour() };
+    },
+  });
 }

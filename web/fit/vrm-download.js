@@ -120,12 +120,12 @@ function controls(host) {
  * Mounts the download controls into `host`.
  * @param {HTMLElement} host
  * @param {object} o
- * @param {() => Promise<{parts: object, name: string, emotionSet: object, balloonColour?: string|null}>} o.getParts
- *   what to export, read when a button is pressed (may throw a VrmExportError or a coded error)
- * @param {object} o.mouth static/models/mouth.json
+ * @param {() => Promise<{parts: object, name: string, emotionSet: object, mouth: object, balloonColour?: string|null}>} o.getParts
+ *   what to export (mouth: static/models/mouth.json), read when a button is pressed (may throw a
+ *   VrmExportError or another coded error)
  * @returns {{state: () => object}}
  */
-export function mountVrmDownload(host, { getParts, mouth }) {
+export function mountVrmDownload(host, { getParts }) {
   const el = controls(host);
   const $ = (id) => el.querySelector(`#${id}`);
   const st = { busy: null, step: null, fraction: 0, error: null, last: null };
@@ -150,7 +150,7 @@ export function mountVrmDownload(host, { getParts, mouth }) {
     $('vrm-progress').hidden = false;
     progress('Preparing the face…', 0);
     try {
-      const { parts, name, emotionSet, balloonColour } = await getParts();
+      const { parts, name, emotionSet, mouth, balloonColour } = await getParts();
       const result = await exportAvatar({
         parts, emotionSet, mouth, name, format, licence: $('vrm-licence').value, body: $('vrm-body').value,
         balloonColour: balloonColour ?? undefined, onProgress: progress,

@@ -8,7 +8,7 @@
  */
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { VRMLoaderPlugin, VRMUtils } from '@pixiv/three-vrm';
+import { VRMLoaderPlugin, VRMMetaLoaderPlugin, VRMUtils } from '@pixiv/three-vrm';
 import { parseGlb } from '../../vrm/glb.js';
 
 /** Largest file the viewer opens (bytes). */
@@ -67,7 +67,7 @@ export async function loadVrm(buffer) {
     // ImageBitmapLoader, fetch()es them, which the pages' CSP refuses (connect-src 'self'); an
     // <img> may show them (img-src blob:), so textures load through TextureLoader instead.
     parser.textureLoader = new THREE.TextureLoader(parser.options.manager);
-    return new VRMLoaderPlugin(parser);
+    return new VRMLoaderPlugin(parser, { metaPlugin: new VRMMetaLoaderPlugin(parser, { needThumbnailImage: true }) });
   });
   let gltf;
   try {
