@@ -27,6 +27,8 @@ export const EMOTION_PRESETS = Object.freeze({ happy: 'happiness', angry: 'anger
 export const BLINK_AU = 'AU43';
 /** relaxed = happiness at this share, without the parted lips (AU25, AU26). */
 export const RELAXED_SHARE = 0.45;
+/** blinkLeft and blinkRight blend across this far either side of the midline (mm). */
+export const SIDE_BLEND_MM = 2;
 /** Every preset name of VRM 1.0 (a custom expression must not take one). */
 export const VRM_PRESET_NAMES = Object.freeze([
   'happy', 'angry', 'sad', 'relaxed', 'surprised', 'aa', 'ih', 'ou', 'ee', 'oh',
@@ -110,14 +112,18 @@ export function bakeExpression(def, { fields, vertices, positions }) {
   }
   for (let k = 0; k < vertices.length; k++) {
     const v = vertices[k];
+    // one side: full weight beyond SIDE_BLEND_MM of the midline, blended across it, so that
+    // left + right is exactly both (the eyelids' fall-off reaches the bridge of the nose)
+    let s = 1;
     if (def.side !== 'both') {
-      const x = positions[v * 3];
-      if (def.side === 'left' ? !(x > 0) : !(x < 0)) continue;
+      const toLeft = Math.min(1, Math.max(0, 0.5 + positions[v * 3] / (2 * SIDE_BLEND_MM)));
+      s = def.side === 'left' ? toLeft : 1 - toLeft;
+      if (s === 0) continue;
     }
     for (const [field, w] of terms) {
-      out[k * 3] += w * field[v * 3];
-      out[k * 3 + 1] += w * field[v * 3 + 1];
-      out[k * 3 + 2] += w * field[v * 3 + 2];
+      out[k * 3] += s * w * field[v * 3];
+      out[k * 3 + 1] += s * w * field[v * 3 + 1];
+      out[k * 3 + 2] += s * w * field[v * 3 + 2];
     }
   }
   return out;

@@ -15,15 +15,15 @@ export const VRM_LICENSE_URL = 'https://vrm.dev/licenses/1.0/';
  */
 export const LICENCES = Object.freeze({
   personal: {
-    label: 'Personal use only: only I may wear it, no changes, no redistribution',
+    label: 'Personal use only (only I wear it; no changes, no sharing)',
     meta: { avatarPermission: 'onlyAuthor', commercialUsage: 'personalNonProfit', creditNotation: 'required', allowRedistribution: false, modification: 'prohibited' },
   },
   'others-noncommercial': {
-    label: 'Anyone may wear it, not for profit; no changes, no redistribution',
+    label: 'Anyone may wear it, not for profit (no changes, no sharing)',
     meta: { avatarPermission: 'everyone', commercialUsage: 'personalNonProfit', creditNotation: 'required', allowRedistribution: false, modification: 'prohibited' },
   },
   'others-commercial': {
-    label: 'Anyone may wear, change and share it, also for profit, crediting me',
+    label: 'Anyone may wear, change and share it, also for profit (credit me)',
     meta: { avatarPermission: 'everyone', commercialUsage: 'corporation', creditNotation: 'required', allowRedistribution: true, modification: 'allowModificationRedistribution' },
   },
 });
