@@ -84,9 +84,17 @@ export function chooseGaze({ self, people, view = GAZE_AHEAD, pointerTarget = nu
   return { target: null, yaw: clampDeg(view.yaw, GAZE_MAX_YAW_DEG), pitch: clampDeg(view.pitch, GAZE_MAX_PITCH_DEG) };
 }
 
-/** Whether two gazes are the same on the wire (same target, same whole degrees). */
+/**
+ * Whether a gaze needs no new STATE: the same target, or, looking at nobody, the same whole
+ * degrees. A target's direction changes as either of the two moves, but every viewer aims at the
+ * target itself; the angles then only serve viewers who do not know the target, and go with the
+ * next state sent anyway (a move, or the idle one each second). So a user standing and watching
+ * someone walk by sends no more than before.
+ */
 export function sameGaze(a, b) {
-  return (a.target ?? null) === (b.target ?? null) && Math.round(a.yaw) === Math.round(b.yaw) && Math.round(a.pitch) === Math.round(b.pitch);
+  const target = a.target ?? null;
+  if (target !== (b.target ?? null)) return false;
+  return target !== null || (Math.round(a.yaw) === Math.round(b.yaw) && Math.round(a.pitch) === Math.round(b.pitch));
 }
 
 /**

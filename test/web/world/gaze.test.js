@@ -73,10 +73,12 @@ test('chooseGaze: yaw and pitch in whole degrees within the wire limits', () => 
   assert.ok(Object.is(chooseGaze({ self, people: [], view: { yaw: -0.2, pitch: 0 }, eyeHeightM: EYE }).yaw, 0), 'no -0');
 });
 
-test('sameGaze: equal on the wire', () => {
+test('sameGaze: a new STATE only for a new target, or new whole degrees while looking at nobody', () => {
   assert.equal(sameGaze({ target: null, yaw: 0, pitch: 0 }, { target: null, yaw: 0.4, pitch: -0.4 }), true);
   assert.equal(sameGaze({ target: 3, yaw: 0, pitch: 0 }, { target: null, yaw: 0, pitch: 0 }), false);
+  assert.equal(sameGaze({ target: 3, yaw: 0, pitch: 0 }, { target: 4, yaw: 0, pitch: 0 }), false);
   assert.equal(sameGaze({ target: null, yaw: 1, pitch: 0 }, { target: null, yaw: 2, pitch: 0 }), false);
+  assert.equal(sameGaze({ target: 3, yaw: 10, pitch: 0 }, { target: 3, yaw: 14, pitch: 2 }), true, 'the target walks: viewers follow it themselves');
 });
 
 test('saccades: fixations of 0.3-1.5 s, small hops on a face, larger ones at nothing, reproducible', () => {
