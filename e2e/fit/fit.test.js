@@ -212,7 +212,7 @@ async function expectStatus(page, re) {
   assert.match(text, re);
 }
 
-test('bad uploads get their errors: in the tool and at the API, and nothing is stored', { timeout: 120000 }, async () => {
+test('bad uploads get their errors: in the tool and at the API, and nothing is stored', { timeout: 240000 }, async () => {
   const user = await launchUser({ viewport: { width: 1280, height: 800 } });
   const { page } = user;
   try {
@@ -221,7 +221,8 @@ test('bad uploads get their errors: in the tool and at the API, and nothing is s
     const totalBefore = await page.evaluate(async () => (await (await fetch('/api/profiles')).json()).total);
 
     const tryFile = async (file, code) => {
-      await page.setInputFiles('#file', file);
+      // A 26 MB file crosses the DevTools pipe as base64: on a loaded machine that took over 30 s.
+      await page.setInputFiles('#file', file, { timeout: 120000 });
       const s = await waitForState(page, (c) => { const s = window.cyberspace.fit.state(); return s.error?.code === c && s; }, { arg: code });
       assert.equal(s.photo, null, `${code}: no photo was taken`);
       // The person reads plain words and what to do; the code stays in the test API and data-code.
