@@ -30,8 +30,10 @@ export class AvatarGaze {
   /** @param {number} seed saccade pattern (the user id) */
   constructor(seed) {
     this.saccades = createSaccades({ seed });
-    /** Eye rotation drawn, relative to the face, degrees (yawDeg + toward the subject's left). */
+    /** Eye rotation, relative to the face, degrees (yawDeg + toward the subject's left), eased. */
     this.eyes = { yawDeg: 0, pitchDeg: 0 };
+    /** The same in EYE_STEP_DEG steps: what the face draws. */
+    this.drawn = { yawDeg: 0, pitchDeg: 0 };
     /** Head (balloon) turn added to the body's pose, degrees. */
     this.head = { yaw: 0, pitch: 0 };
     /** Eye midpoint and each eye's centre in the body's frame (m), once a face model is attached. */
@@ -90,9 +92,13 @@ export class AvatarGaze {
       pitchDeg: clamp(want.pitch - (this.head.pitch - headBefore.pitch) + s.pitch, EYE_LIMIT_DEG.pitch),
     };
     const ke = 1 - Math.exp(-dtS / GAZE_EASE_S.eyes);
-    this.eyes.yawDeg += (eyeTarget.yawDeg - this.eyes.yawDeg) * ke;
-    this.eyes.pitchDeg += (eyeTarget.pitchDeg - this.eyes.pitchDeg) * ke;
-    return this.eyes;
+    this.eyes.yawDeg = ease(this.eyes.yawDeg, eyeTarget.yawDeg, ke);
+    this.eyes.pitchDeg = ease(this.eyes.pitchDeg, eyeTarget.pitchDeg, ke);
+    // Drawn in steps of EYE_STEP_DEG: a still gaze leaves the face's deformation untouched (the CPU
+    // path re-sums the fields only when an influence changes, ~12 us per avatar).
+    this.drawn.yawDeg = Math.round(this.eyes.yawDeg / EYE_STEP_DEG) * EYE_STEP_DEG;
+    this.drawn.pitchDeg = Math.round(this.eyes.pitchDeg / EYE_STEP_DEG) * EYE_STEP_DEG;
+    return this.drawn;
   }
 
   /**
@@ -134,8 +140,8 @@ export class AvatarGaze {
    * @param {THREE.Object3D} root @param {THREE.Object3D} body @param {THREE.Vector3} out
    */
   eyeDirectionWorld(root, body, out) {
-    const y = this.eyes.yawDeg * RAD;
-    const p = this.eyes.pitchDeg * RAD;
+    const y = this.drawn.yawDeg * RAD;
+    const p = this.drawn.pitchDeg * RAD;
     // face frame -> body frame (x and z flip), then the body's and the root's rotation
     out.set(-Math.sin(y) * Math.cos(p), Math.sin(p), -Math.cos(y) * Math.cos(p));
     return out.applyEuler(body.rotation).applyEuler(root.rotation);
@@ -143,6 +149,15 @@ export class AvatarGaze {
 }
 
 const Y_AXIS = new THREE.Vector3(0, 1, 0);
+
+/** Eye rotation is drawn in steps this fine (degrees; a 12 mm eyeball's pupil moves 0.02 mm). */
+export const EYE_STEP_DEG = 0.1;
+
+/** One easing step from `v` toward `to` by the share `k`, landing on `to` once within 0.01. */
+function ease(v, to, k) {
+  const next = v + (to - v) * k;
+  return Math.abs(to - next) < 0.01 ? to : next;
+}
 
 function clamp(v, m) {
   return Math.max(-m, Math.min(m, v));

@@ -433,7 +433,7 @@ export class AvatarView {
    */
   shownEyes(camera, width, height) {
     const g = this.gaze;
-    const out = { yaw: round2(g.eyes.yawDeg), pitch: round2(g.eyes.pitchDeg), head: { yaw: round2(g.head.yaw), pitch: round2(g.head.pitch) }, offCameraDeg: null, screen: null };
+    const out = { yaw: round2(g.drawn.yawDeg), pitch: round2(g.drawn.pitchDeg), head: { yaw: round2(g.head.yaw), pitch: round2(g.head.pitch) }, offCameraDeg: null, screen: null };
     if (!this.faceModel || !g.eyeMid) return out;
     const eye = g.eyeWorld(this.root, this.body, new THREE.Vector3());
     const toCamera = camera.position.clone().sub(eye).normalize();

@@ -100,3 +100,14 @@ test('without a point: the wire direction relative to the heading', () => {
   const ahead = run(a, null);
   assert.ok(Math.abs(ahead.yawDeg) < 0.05 && Math.abs(ahead.pitchDeg) < 0.05);
 });
+
+test('a still gaze settles: the drawn eye rotation stops changing (the face is not deformed again each frame)', () => {
+  const a = avatar();
+  run(a, { at: [-1, 1.5, -3] }, 1);
+  const settled = { ...a.gaze.drawn };
+  for (let i = 0; i < 30; i++) {
+    const eyes = run(a, { at: [-1, 1.5, -3] }, 1 / 60);
+    assert.deepEqual(eyes, settled, `frame ${i}`);
+  }
+  assert.ok(Math.abs(settled.yawDeg * 10 - Math.round(settled.yawDeg * 10)) < 1e-9, 'in 0.1 degree steps');
+});
