@@ -11,7 +11,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
-import { launchUser, screenshot, waitForState, ARTIFACTS } from './helpers/browser.js';
+import { launchUser, screenshot, waitForState, framesDrawn, ARTIFACTS } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
 import { parseGlb, imageBytes } from '../web/vrm/glb.js';
 
@@ -160,6 +160,48 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     assert.equal(s.meta.name, 'Eileen');
     assert.deepEqual(s.meta.thumbnail, { width: 512, height: 512 });
     await screenshot(page, 'vrm-02-viewer');
+
+    // the loaded avatar's expressions on screen: /a/ opens the mouth (dark cavity pixels appear),
+    // happy and blink change the face; the same expression drawn twice is the same picture
+    const shot = async (name) => {
+      await page.evaluate((n) => window.cyberspace.vrmView.play(n, 1e6), name);
+      await framesDrawn(page, 3);
+      await screenshot(page, `vrm-03-${name ?? 'rest'}`);
+      return page.evaluate((n) => {
+        const c = document.querySelector('#vrm-stage canvas');
+        const g = document.createElement('canvas');
+        g.width = c.width; g.height = c.height;
+        const x = g.getContext('2d', { willReadFrequently: true });
+        x.drawImage(c, 0, 0);
+        const d = x.getImageData(0, 0, c.width, c.height).data;
+        window.vrmShots ??= {};
+        window.vrmShots[n] = d;
+        const rest = window.vrmShots.rest;
+        let differing = 0;
+        let sumY = 0;
+        if (rest) {
+          for (let i = 0; i < d.length; i += 4) {
+            if (Math.abs(d[i] - rest[i]) > 40 || Math.abs(d[i + 1] - rest[i + 1]) > 40 || Math.abs(d[i + 2] - rest[i + 2]) > 40) {
+              differing++;
+              sumY += Math.floor(i / 4 / c.width);
+            }
+          }
+        }
+        return { differing, meanY: differing ? sumY / differing : null, pixels: d.length / 4 };
+      }, name ?? 'rest');
+    };
+    await shot(null);
+    const restAgain = await shot(null);
+    const aa = await shot('aa');
+    const happy = await shot('happy');
+    const blink = await shot('blink');
+    await page.evaluate(() => window.cyberspace.vrmView.play(null));
+    const at = (r) => `${r.differing} px, mean row ${Math.round(r.meanY)}`;
+    console.log(`# on screen (pixels off by > 40 against the rest face): rest again ${restAgain.differing}, aa ${at(aa)}, happy ${at(happy)}, blink ${at(blink)}`);
+    assert.ok(restAgain.differing < 20, `the rest face drawn twice differs in ${restAgain.differing} pixels`);
+    assert.ok(aa.differing > 1000 && happy.differing > 300 && blink.differing > 100, `aa ${aa.differing}, happy ${happy.differing}, blink ${blink.differing} pixels changed`);
+    // the face is about 220 px high here: /a/ changes the mouth, well below the eyes that blink closes
+    assert.ok(aa.meanY - blink.meanY > 40, `/a/ changes pixels at row ${aa.meanY}, blink at row ${blink.meanY}`);
 
     // 4. the profile page downloads the saved profile the same way
     await page.goto(`${server.url}/fit/profiles.html`);

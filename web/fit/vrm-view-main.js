@@ -9,7 +9,16 @@ import { VrmView } from '../render/vrm/vrm-view.js';
 
 const $ = (id) => document.getElementById(id);
 const st = { loaded: false, busy: false, error: null, summary: null, loadMs: null, fileName: null };
-window.cyberspace = { ...(window.cyberspace ?? {}), vrmView: { state: () => JSON.parse(JSON.stringify(st)) } };
+let view = null;
+window.cyberspace = {
+  ...(window.cyberspace ?? {}),
+  vrmView: {
+    /** Plain data: loaded, busy, error {code, message}, summary (vrm-load.js), loadMs, fileName. */
+    state: () => JSON.parse(JSON.stringify(st)),
+    /** Shows expression `name` (null: none) for `seconds`, as its button does for 1.5 s. */
+    play: (name, seconds) => view?.play(name, seconds),
+  },
+};
 
 function showError(code, message) {
   st.error = code ? { code, message } : null;
@@ -18,7 +27,6 @@ function showError(code, message) {
   $('error').textContent = code ? `${message[0].toUpperCase()}${message.slice(1)}.` : '';
 }
 
-let view = null;
 try {
   view = new VrmView($('vrm-stage'));
   view.start();
