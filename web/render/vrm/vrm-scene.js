@@ -217,7 +217,7 @@ export function buildVrmScene({ model, fields, positions, uvs, image, expression
   // The body: the balloon with its knot and string, or a skin-coloured head behind the face.
   const bodyColour = body === 'balloon'
     ? new THREE.Color(balloonColour)
-    : sampleColour(image, [50, 280, 101, 330].map((v) => [uvs[v * 2], uvs[v * 2 + 1]])); // both cheeks, both sides of the nose
+    : sampleColour(image, [151, 9, 199].map((v) => [uvs[v * 2], uvs[v * 2 + 1]])); // forehead, between the brows, chin (no blush there)
   const bodyMat = own(new THREE.MeshStandardMaterial({ name: NODE.body, color: bodyColour, roughness: body === 'balloon' ? 0.35 : 0.8, metalness: 0 }));
   const sphere = own(new THREE.SphereGeometry(shape.radiusM, 40, 28).scale(...shape.scale).translate(...centre));
   const bodyMesh = new THREE.Mesh(sphere, bodyMat);
