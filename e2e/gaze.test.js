@@ -110,10 +110,10 @@ test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they
   t.after(async () => { await A.close(); await B.close(); await server.close(); });
 
   await A.page.goto(`${server.url}/r/gaze?name=Aiko&x=0&z=0&heading=0`);
-  await waitForState(A.page, () => window.cyberspace?.state().connected);
+  // (generous waits: a page's first load takes tens of seconds on a loaded 2-core machine)
+  const aId = await waitForState(A.page, () => window.cyberspace?.state().connected && window.cyberspace.state().self.id, { timeoutMs: 60000, what: 'A joined' });
   await B.page.goto(`${server.url}/r/gaze?name=Ben&x=${B_AT[0]}&z=${B_AT[2]}&heading=${B_HEADING}`);
-  const aId = await waitForState(A.page, () => window.cyberspace.state().self.id);
-  const bId = await waitForState(B.page, () => window.cyberspace.state().self.id);
+  const bId = await waitForState(B.page, () => window.cyberspace?.state().connected && window.cyberspace.state().self.id, { timeoutMs: 60000, what: 'B joined' });
   // Both faces drawn with the standard face model, each seeing the other.
   await waitForState(B.page, (id) => {
     const s = window.cyberspace.state();
@@ -128,12 +128,12 @@ test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they
   const ahead = await waitForState(A.page, () => {
     const g = window.cyberspace.state().self.gaze;
     return g.target === null && g.yaw === 0 && g.pitch === 0 && g;
-  }, { what: 'A looking ahead, at nobody' });
+  }, { what: 'A looking ahead, at nobody', timeoutMs: 30000 });
   t.diagnostic(`A's own gaze, looking ahead: ${JSON.stringify(ahead)}`);
   await waitForState(B.page, (id) => {
     const a = window.cyberspace.state().peers.find((p) => p.id === id);
     return a.gaze.target === null && a.eyes.offCameraDeg > 15;
-  }, { arg: aId, what: 'B seeing A\'s eyes pointed away from B\'s camera' });
+  }, { arg: aId, what: 'B seeing A\'s eyes pointed away from B\'s camera', timeoutMs: 30000 });
   const away = await eyesShot(B, aId, 'gaze-away');
   t.diagnostic(`A looks away, in B's view: eyes ${JSON.stringify(away.peer.eyes)} pupils ${JSON.stringify(away.pupils)}`);
   assert.ok(away.peer.eyes.offCameraDeg > 15, `A's eyes point ${away.peer.eyes.offCameraDeg} degrees from B's camera`);
@@ -146,13 +146,13 @@ test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they
   const looking = await waitForState(A.page, (id) => {
     const g = window.cyberspace.state().self.gaze;
     return g.target === id && g;
-  }, { arg: bId, what: 'A\'s gaze on B once the pointer rests on B' });
+  }, { arg: bId, what: 'A\'s gaze on B once the pointer rests on B', timeoutMs: 30000 });
   t.diagnostic(`A's own gaze, pointer on B: ${JSON.stringify(looking)}`);
   assert.ok(Math.abs(looking.yaw - OFF_AXIS_DEG) <= 2, `gaze yaw ${looking.yaw} toward B, ${OFF_AXIS_DEG} degrees to the left`);
   await waitForState(B.page, ([id, me]) => {
     const a = window.cyberspace.state().peers.find((p) => p.id === id);
     return a.gaze.target === me && a.eyes.offCameraDeg < 4;
-  }, { arg: [aId, bId], what: 'B seeing A\'s eyes on B\'s camera (within 4 degrees, saccades included)' });
+  }, { arg: [aId, bId], what: 'B seeing A\'s eyes on B\'s camera (within 4 degrees, saccades included)', timeoutMs: 30000 });
   const at = await eyesShot(B, aId, 'gaze-at-viewer');
   t.diagnostic(`A looks at B, in B's view: eyes ${JSON.stringify(at.peer.eyes)} pupils ${JSON.stringify(at.pupils)}`);
   assert.ok(at.peer.eyes.offCameraDeg < 4, `A's eyes ${at.peer.eyes.offCameraDeg} degrees from B's camera`);
@@ -172,7 +172,7 @@ test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they
   await waitForState(B.page, (id) => {
     const a = window.cyberspace.state().peers.find((p) => p.id === id);
     return a.gaze.target === null && a.eyes.offCameraDeg > 15;
-  }, { arg: aId, what: 'A looking away again in B\'s view' });
+  }, { arg: aId, what: 'A looking away again in B\'s view', timeoutMs: 30000 });
 
   // 4. Blinks: on an emotion change at once, and on their own every 2-6 s.
   const before = await B.page.evaluate((id) => window.cyberspace.state().peers.find((p) => p.id === id).blink.count, aId);
