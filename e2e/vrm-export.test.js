@@ -13,7 +13,7 @@ import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
 import { launchUser, screenshot, waitForState, framesDrawn, ARTIFACTS } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
-import { parseGlb, imageBytes } from '../web/vrm/glb.js';
+import { parseGlb, imageBytes } from '../protocol/glb.js';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 const PHOTO = path.resolve(HERE, 'fixtures/astronaut.png');

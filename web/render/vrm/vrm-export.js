@@ -2,7 +2,7 @@
  * Writes an avatar as a VRM 1.0 file or a plain binary glTF (.glb) (issue 21): the scene of
  * vrm-scene.js written by three.js's GLTFExporter (served from /vendor/three/examples/jsm/), then,
  * for VRM, the thumbnail and the VRMC_vrm extension (web/vrm/vrm-meta.js) added to the GLB it
- * wrote (web/vrm/glb.js). The .glb is the same file without VRMC_vrm and thumbnail: the
+ * wrote (protocol/glb.js). The .glb is the same file without VRMC_vrm and thumbnail: the
  * expressions are its morph targets, by name (mesh extras.targetNames), for any glTF tool.
  * @module web/render/vrm/vrm-export
  */
@@ -11,7 +11,7 @@ import { GLTFExporter } from 'three/addons/exporters/GLTFExporter.js';
 import { buildVrmScene, EYE_MAX_YAW_DEG, EYE_MAX_PITCH_DEG, BALLOON, PLAIN_HEAD } from './vrm-scene.js';
 import { vrmExpressionDefs } from '../../vrm/vrm-expressions.js';
 import { buildVrmExtension, vrmMeta, VrmExportError } from '../../vrm/vrm-meta.js';
-import { parseGlb, buildGlb, appendImage } from '../../vrm/glb.js';
+import { parseGlb, buildGlb, appendImage } from '../../../protocol/glb.js';
 
 /** The three.js namespace, for callers that build textures without importing three.js (web/fit/). */
 export { THREE as three };

@@ -9,7 +9,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { VRMLoaderPlugin, VRMMetaLoaderPlugin, VRMUtils } from '@pixiv/three-vrm';
-import { parseGlb } from '../../vrm/glb.js';
+import { parseGlb } from '../../../protocol/glb.js';
 
 /** Largest file the viewer opens (bytes). */
 export const MAX_VRM_BYTES = 64 * 1024 * 1024;

@@ -1,9 +1,9 @@
-// The GLB container (web/vrm/glb.js): round trip, padding, appended images, refusals with codes,
+// The GLB container (protocol/glb.js): round trip, padding, appended images, refusals with codes,
 // and a packed file the Khronos validator (npm gltf-validator) accepts.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import validator from 'gltf-validator';
-import { parseGlb, buildGlb, appendImage, imageBytes, GLB_MAGIC } from '../../../web/vrm/glb.js';
+import { parseGlb, buildGlb, appendImage, imageBytes, GLB_MAGIC } from '../../protocol/glb.js';
 
 // a 1x1 PNG (red), written by hand: signature, IHDR, IDAT (zlib of 00 ff 00 00), IEND
 const PNG = Uint8Array.from(Buffer.from('89504e470d0a1a0a0000000d49484452000000010000000108020000009077' +

@@ -2,9 +2,10 @@
  * The binary glTF container (GLB, glTF 2.0 §4.4): a 12-byte header (magic `glTF`, version 2,
  * total length), a JSON chunk (padded with spaces to 4 bytes) and an optional BIN chunk (padded
  * with zeros). Read and written here so the VRM exporter can add what three.js's GLTFExporter does
- * not write (the VRMC_vrm extension, a thumbnail image) to the file it produced. Plain data, no
- * DOM: runs in the browser and in Node.
- * @module web/vrm/glb
+ * not write (the VRMC_vrm extension, a thumbnail image) to the file it produced, and so that the
+ * server and the browser read an uploaded VRM the same way. Plain data, no DOM: runs in the
+ * browser and in Node.
+ * @module protocol/glb
  */
 
 /** `glTF` as a little-endian u32. */
