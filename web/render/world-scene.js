@@ -3,6 +3,7 @@ import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import { FOUNTAIN, PILLARS, TOWER, TREES } from '../world/scenery.js';
 import { seededRandom } from '../../protocol/seeded-random.js';
 import { paintedTexture, softShadowTexture } from './canvas-texture.js';
+import { SUN_DIRECTION, bakeRoomLight, createRoomLights, lambertLight } from './room-light.js';
 
 /** Radius of the paved square around the fountain, metres (the pillars stand on its edge). */
 export const PLAZA_RADIUS_M = 15.5;
@@ -12,7 +13,9 @@ export const PLAZA_RADIUS_M = 15.5;
  * a paved square and paths, the fountain, a ring of columns, trees and the clock tower, each with
  * a soft shadow. Built for software WebGL: a handful of draw calls (geometries merged by
  * material), no shadow maps (shadows are textured decals), vertex colours instead of textures
- * where they do the job.
+ * where they do the job, and no lighting per pixel for what never moves: the room's light is
+ * baked into the ground's, the paving's and the landmarks' colours (web/render/room-light.js),
+ * drawn unlit; the sky is drawn last, only where nothing else covers it.
  * @param {{anisotropy?: number}} [o] ground texture filtering; anisotropic filtering is the most
  *   expensive thing in the scene on software WebGL (measured: 4x cost a 4-avatar room half its fps)
  * @returns {THREE.Scene}
@@ -22,20 +25,20 @@ export function createWorldScene({ anisotropy = 1 } = {}) {
   scene.background = new THREE.Color(0x9cc7ee);
   scene.fog = new THREE.Fog(0xc4dcf0, 45, 140);
 
-  const sunDirection = new THREE.Vector3(0.45, 0.62, -0.64).normalize();
+  const sunDirection = SUN_DIRECTION;
   scene.add(createSky(sunDirection));
   scene.add(createHills());
   scene.add(createGround(anisotropy));
   scene.add(createPlaza(anisotropy));
 
-  scene.add(new THREE.HemisphereLight(0xe4f1ff, 0x5d6e3c, 1.35));
-  const sun = new THREE.DirectionalLight(0xfff0d6, 1.9);
-  sun.position.copy(sunDirection).multiplyScalar(60);
-  scene.add(sun);
+  for (const light of createRoomLights()) scene.add(light);
 
   addLandmarks(scene, sunDirection);
   return scene;
 }
+
+/** The normal of the ground and the paving. */
+const UP = new THREE.Vector3(0, 1, 0);
 
 function createSky(sunDirection) {
   const geometry = new THREE.SphereGeometry(150, 48, 24);
@@ -43,6 +46,9 @@ function createSky(sunDirection) {
     side: THREE.BackSide,
     depthWrite: false,
     fog: false,
+    // At the far plane (z = w below) and drawn after everything opaque (renderOrder): the depth
+    // test leaves it only the pixels nothing else covers, instead of shading the whole screen
+    // first and then painting the ground and the rest over it (issue 20).
     uniforms: {
       top: { value: new THREE.Color(0x2f6fc8) },
       horizon: { value: new THREE.Color(0xd6e9f8) },
@@ -59,12 +65,15 @@ function createSky(sunDirection) {
         float s = max(dot(n, sunDir), 0.0);
         c += sunColour * (0.3 * pow(s, 12.0) + 0.5 * pow(s, 120.0));
         gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+        gl_Position.z = gl_Position.w;
       }`,
     fragmentShader: 'varying vec3 c; void main() { gl_FragColor = vec4(c, 1.0); }',
   });
   const sky = new THREE.Mesh(geometry, material);
   sky.name = 'sky';
-  sky.renderOrder = -1;
+  sky.renderOrder = 1;
+  // Drawn whenever the camera is inside it (it moves with nobody: the bounds would not say so).
+  sky.frustumCulled = false;
   return sky;
 }
 
@@ -94,7 +103,11 @@ function createHills() {
   geometry.setAttribute('color', new THREE.Float32BufferAttribute(colours, 3));
   geometry.setIndex(index);
   geometry.computeVertexNormals();
-  const hills = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide }));
+  // Lit on the side that faces the room (the centre).
+  bakeRoomLight(geometry, (normal, i) => {
+    if (normal.x * positions[i * 3] + normal.z * positions[i * 3 + 2] > 0) normal.negate();
+  });
+  const hills = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.DoubleSide }));
   hills.name = 'hills';
   return hills;
 }
@@ -134,7 +147,7 @@ function createGround(anisotropy) {
     g.strokeRect(0, 0, size, size);
   }, { anisotropy, repeat: 60 });
   // Pushed back in depth, so that the paving and the shadows on it never fight with it.
-  const ground = new THREE.Mesh(new THREE.PlaneGeometry(240, 240), new THREE.MeshLambertMaterial({ map: texture, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
+  const ground = new THREE.Mesh(new THREE.PlaneGeometry(240, 240), new THREE.MeshBasicMaterial({ map: texture, color: lambertLight(UP), polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
   ground.rotation.x = -Math.PI / 2;
   ground.name = 'ground';
   return ground;
@@ -157,7 +170,7 @@ function createPlaza(anisotropy) {
       }
     }
   }, { anisotropy, repeat: 1 });
-  const material = new THREE.MeshLambertMaterial({ map: stones });
+  const material = new THREE.MeshBasicMaterial({ map: stones, color: lambertLight(UP) });
   const parts = [new THREE.CircleGeometry(PLAZA_RADIUS_M, 48).rotateX(-Math.PI / 2)];
   for (const [a, len] of [[0, 40], [Math.PI / 2, 60], [Math.PI, 60], [-Math.PI / 2, 60]]) {
     const path = new THREE.PlaneGeometry(3, len).rotateX(-Math.PI / 2).translate(0, 0, -(PLAZA_RADIUS_M + len / 2 - 1));
@@ -238,7 +251,7 @@ function addLandmarks(scene, sunDirection) {
     tinted(new THREE.CylinderGeometry(0.9, 0.3, 0.35, 20).translate(fx, fh + 1.3, fz), 0xd8cfbc),
   );
   shadows.push([fx, fz, fr + 1.4]);
-  const world = new THREE.Mesh(mergeGeometries(solid), new THREE.MeshLambertMaterial({ vertexColors: true }));
+  const world = new THREE.Mesh(bakeRoomLight(mergeGeometries(solid)), new THREE.MeshBasicMaterial({ vertexColors: true }));
   world.name = 'landmarks';
   scene.add(world);
 
