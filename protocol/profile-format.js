@@ -33,6 +33,13 @@ export const DEFAULT_PROFILE_LIMITS = Object.freeze({
   // What the whole store may hold: profiles, and bytes of images and JSON together
   maxProfiles: 100000,
   maxTotalBytes: 4 * 1024 * 1024 * 1024,
+  // A VRM avatar (PUT /api/profiles/<id>/vrm, issue 21): the file, its JSON chunk, the vertices of
+  // all its meshes together, and each embedded texture's sides (a VRoid avatar has 20-70 k
+  // vertices and 2048 px textures)
+  maxVrmBytes: 16 * 1024 * 1024,
+  maxVrmJsonBytes: 4 * 1024 * 1024,
+  maxVrmVertices: 200000,
+  maxVrmTextureSide: 4096,
 });
 
 /** Image types a texture may have (sniffed from the bytes, never trusted from the client). */
@@ -50,7 +57,7 @@ export const PROFILE_ERRORS = Object.freeze({
   ERR_METHOD: { status: 405, message: 'method not allowed on this route' },
   ERR_UNAUTHORIZED: { status: 401, message: 'this change needs "Authorization: Bearer <token>"' },
   ERR_FORBIDDEN: { status: 403, message: 'the token does not own this profile' },
-  ERR_CONTENT_TYPE: { status: 415, message: 'request body must be application/json' },
+  ERR_CONTENT_TYPE: { status: 415, message: 'request body must be application/json (a VRM upload: model/gltf-binary)' },
   ERR_BODY_TOO_LARGE: { status: 413, message: 'request body is larger than the limit' },
   ERR_JSON: { status: 400, message: 'request body is not valid JSON' },
   ERR_JSON_DEPTH: { status: 400, message: 'request body is nested deeper than the limit' },
@@ -69,6 +76,12 @@ export const PROFILE_ERRORS = Object.freeze({
   ERR_LOOK: { status: 422, message: 'look must be {balloonColor: "#rrggbb", faceStyle: one of the face styles}' },
   ERR_VERSION_CONFLICT: { status: 412, message: 'If-Match version is not the current version' },
   ERR_RATE_LIMITED: { status: 429, message: 'too many profiles created from this address; try again later (Retry-After)' },
+  ERR_VRM_TOO_LARGE: { status: 413, message: 'VRM file is larger than the limit' },
+  ERR_VRM_FORMAT: { status: 422, message: 'not a well-formed binary glTF (.vrm) file' },
+  ERR_VRM_NOT_VRM: { status: 422, message: 'the glTF file has no VRM data (VRMC_vrm 1.0 or VRM 0.x)' },
+  ERR_VRM_EXTERNAL: { status: 422, message: 'the VRM file refers to other files or URLs; only self-contained files are taken' },
+  ERR_VRM_VERTICES: { status: 422, message: 'the VRM has more vertices than the limit' },
+  ERR_VRM_TEXTURE: { status: 422, message: 'a texture of the VRM is too large, damaged, or not PNG or JPEG' },
   ERR_QUOTA: { status: 507, message: 'the server holds as many profiles, or bytes of profiles, as it may; no new ones for now' },
 });
 

@@ -10,10 +10,14 @@
  *   DELETE /api/profiles/<id>           delete               (Authorization: Bearer <token>)
  *   GET    /api/profiles/<id>/face      fitted face JSON     (ETag, ?v=<version> is immutable)
  *   GET    /api/profiles/<id>/texture   texture image        (ETag, ?v=<version> is immutable)
+ *   PUT    /api/profiles/<id>/vrm       a VRM avatar (model/gltf-binary; Bearer token; checked by vrm-check.js)
+ *   GET    /api/profiles/<id>/vrm       the VRM file         (ETag, ?v=<version> is immutable)
+ *   DELETE /api/profiles/<id>/vrm       remove it            (Bearer token)
  * @module signaling-server/profiles/api
  */
 import { ProfileStore, PROFILE_ID_RE } from './store.js';
 import { checkImage } from './image-check.js';
+import { checkVrm } from './vrm-check.js';
 import { parseRequestTarget } from '../request-target.js';
 import { BucketMap } from '../rate-limiter.js';
 import { addressKey } from '../admission.js';
@@ -35,7 +39,7 @@ function sendJson(res, status, body, headers = {}) {
 function sendError(res, err) {
   const body = { error: err.code, message: err.message };
   if (err.detail) body.detail = err.detail;
-  const headers = err.code === 'ERR_BODY_TOO_LARGE' ? { Connection: 'close' } : {};
+  const headers = err.code === 'ERR_BODY_TOO_LARGE' || err.code === 'ERR_VRM_TOO_LARGE' ? { Connection: 'close' } : {};
   if (err.retryAfterS) headers['Retry-After'] = String(err.retryAfterS);
   sendJson(res, err.status, body, headers);
 }
@@ -69,6 +73,35 @@ async function readJsonBody(req, limits) {
   checkJsonDepth(body, limits.maxJsonDepth);
   for (const k of Object.keys(body)) if (!BODY_FIELDS.has(k)) throw new ProfileError('ERR_FIELD', `unknown field "${k}"`);
   return body;
+}
+
+/** Content types a VRM upload may declare (a .vrm is a binary glTF). */
+const VRM_UPLOAD_TYPES = new Set(['model/gltf-binary', 'model/vrm', 'application/octet-stream']);
+const VRM_TYPE = 'model/gltf-binary';
+
+/** Reads a binary body of at most `maxBytes`, refusing it on Content-Length before buffering. */
+async function readVrmBody(req, limits) {
+  const type = String(req.headers['content-type'] ?? '').split(';')[0].trim().toLowerCase();
+  if (!VRM_UPLOAD_TYPES.has(type)) {
+    req.resume();
+    throw new ProfileError('ERR_CONTENT_TYPE', `got ${JSON.stringify(type || null)}, expected ${VRM_TYPE}`);
+  }
+  const declared = Number(req.headers['content-length']);
+  if (Number.isFinite(declared) && declared > limits.maxVrmBytes) {
+    req.resume();
+    throw new ProfileError('ERR_VRM_TOO_LARGE', `Content-Length ${declared}, limit ${limits.maxVrmBytes}`);
+  }
+  const chunks = [];
+  let size = 0;
+  for await (const chunk of req) {
+    size += chunk.length;
+    if (size > limits.maxVrmBytes) {
+      req.resume();
+      throw new ProfileError('ERR_VRM_TOO_LARGE', `more than ${limits.maxVrmBytes} bytes`);
+    }
+    chunks.push(chunk);
+  }
+  return new Uint8Array(Buffer.concat(chunks));
 }
 
 /**
@@ -157,6 +190,11 @@ function bearer(req) {
 
 function urls(id, version) {
   return { face: `/api/profiles/${id}/face?v=${version}`, texture: `/api/profiles/${id}/texture?v=${version}` };
+}
+
+/** The versioned (immutable) URL of a profile's VRM avatar. */
+function vrmUrl(id, version) {
+  return `/api/profiles/${id}/vrm?v=${version}`;
 }
 
 /** Conditional GET: 304 when the ETag matches; immutable caching when ?v= names this version. */
@@ -251,7 +289,8 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
     [/^\/api\/profiles\/([^/]+)$/, {
       GET(req, res, id) {
         const meta = needProfile(id);
-        sendJson(res, 200, { ...meta, urls: meta.hasFace ? urls(id, meta.version) : null });
+        const vrm = meta.vrm && { ...meta.vrm, url: vrmUrl(id, meta.version) };
+        sendJson(res, 200, { ...meta, vrm, urls: meta.hasFace ? urls(id, meta.version) : null });
       },
       PATCH: update,
       DELETE(req, res, id) {
@@ -266,6 +305,26 @@ export function createApi({ dbPath, log = () => {}, limits = {}, standard } = {}
         const row = store.face(id);
         if (!row?.face) throw new ProfileError('ERR_NOT_FOUND', row ? `profile ${id} has no fitted face` : `profile ${id}`);
         sendVersioned(req, res, url, { etag: `"${id}-v${row.version}-face"`, version: row.version, type: JSON_TYPE, body: Buffer.from(row.face) });
+      },
+    }],
+    [/^\/api\/profiles\/([^/]+)\/vrm$/, {
+      GET(req, res, id, url) {
+        const v = store.vrm(id);
+        if (!v?.bytes) throw new ProfileError('ERR_NOT_FOUND', v ? `profile ${id} has no VRM avatar` : `profile ${id}`);
+        sendVersioned(req, res, url, { etag: `"${id}-v${v.version}-vrm"`, version: v.version, type: VRM_TYPE, body: v.bytes });
+      },
+      async PUT(req, res, id) {
+        const token = bearer(req);
+        store.authorise(id, token); // 401/403/404 before reading up to 16 MB
+        const bytes = await readVrmBody(req, lim);
+        const info = checkVrm(bytes, lim); // parsed as data, never executed; refused: nothing stored
+        const { version } = store.setVrm(id, token, { bytes, info }, quota);
+        log(`profiles: ${id} has a VRM avatar (${info.specVersion}, ${info.vertices} vertices, ${bytes.byteLength} bytes)`);
+        sendJson(res, 200, { id, version, vrm: { ...info, url: vrmUrl(id, version) } });
+      },
+      DELETE(req, res, id) {
+        const { version } = store.setVrm(id, bearer(req), null, quota);
+        sendJson(res, 200, { id, version, vrm: null });
       },
     }],
     [/^\/api\/profiles\/([^/]+)\/texture$/, {

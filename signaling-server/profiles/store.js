@@ -15,8 +15,9 @@ import { PROFILE_PROOF_CONTEXT, PROFILE_PROOF_CHARS } from '../../protocol/profi
 /**
  * 2: `listed` (profiles are unlisted unless their owner opts in, issue 16 item 8).
  * 3: `look` (balloon colour and face style, chosen in the lobby; issue 18 item 1).
+ * 4: `vrm`, `vrm_info` (a VRM avatar and what its check found; issue 21).
  */
-const SCHEMA_VERSION = 3;
+const SCHEMA_VERSION = 4;
 
 const SCHEMA = `
 CREATE TABLE IF NOT EXISTS profiles (
@@ -33,6 +34,8 @@ CREATE TABLE IF NOT EXISTS profiles (
   balloon TEXT,
   speaker TEXT,
   look TEXT,
+  vrm BLOB,
+  vrm_info TEXT,
   version INTEGER NOT NULL,
   created_at INTEGER NOT NULL,
   updated_at INTEGER NOT NULL,
@@ -45,7 +48,7 @@ const INDEXES = 'CREATE INDEX IF NOT EXISTS profiles_listed ON profiles(listed, 
 /** Bytes a profile holds: its blobs and JSON texts (what the total quota counts). */
 const SIZE_SQL = `(COALESCE(octet_length(texture), 0) + COALESCE(octet_length(face), 0) + COALESCE(octet_length(expressions), 0)
   + COALESCE(octet_length(balloon), 0) + COALESCE(octet_length(speaker), 0) + COALESCE(octet_length(look), 0)
-  + octet_length(name) + octet_length(avatar))`;
+  + COALESCE(octet_length(vrm), 0) + COALESCE(octet_length(vrm_info), 0) + octet_length(name) + octet_length(avatar))`;
 
 const hashToken = (token) => createHash('sha256').update(token).digest();
 /** Profile ids: 16 characters of base64url (96 random bits). */
@@ -88,6 +91,9 @@ export class ProfileStore {
     const columns = new Set(this.db.prepare('SELECT name FROM pragma_table_info(\'profiles\')').all().map((c) => c.name));
     if (!columns.has('listed')) this.db.exec('ALTER TABLE profiles ADD COLUMN listed INTEGER NOT NULL DEFAULT 0');
     if (!columns.has('look')) this.db.exec('ALTER TABLE profiles ADD COLUMN look TEXT');
+    // 1-3 had no VRM avatars
+    if (!columns.has('vrm')) this.db.exec('ALTER TABLE profiles ADD COLUMN vrm BLOB');
+    if (!columns.has('vrm_info')) this.db.exec('ALTER TABLE profiles ADD COLUMN vrm_info TEXT');
     this.db.exec(INDEXES);
     this.db.pragma(`user_version = ${SCHEMA_VERSION}`);
     this.q = {
@@ -96,10 +102,12 @@ export class ProfileStore {
         VALUES (@id, @token_hash, @name, @avatar, @face, @texture, @texture_type, @texture_width, @texture_height,
         @expressions, @balloon, @speaker, @look, 1, @now, @now, @listed)`),
       meta: this.db.prepare(`SELECT id, name, avatar, version, created_at, updated_at, listed, face IS NOT NULL AS has_face,
-        texture IS NOT NULL AS has_texture, texture_type, texture_width, texture_height, expressions, balloon, speaker, look
-        FROM profiles WHERE id = ?`),
+        texture IS NOT NULL AS has_texture, texture_type, texture_width, texture_height, expressions, balloon, speaker, look,
+        vrm_info FROM profiles WHERE id = ?`),
       face: this.db.prepare('SELECT face, version FROM profiles WHERE id = ?'),
       texture: this.db.prepare('SELECT texture, texture_type, version FROM profiles WHERE id = ?'),
+      vrm: this.db.prepare('SELECT vrm, version FROM profiles WHERE id = ?'),
+      setVrm: this.db.prepare('UPDATE profiles SET vrm = @vrm, vrm_info = @info, version = version + 1, updated_at = @now WHERE id = @id'),
       token: this.db.prepare('SELECT token_hash, version FROM profiles WHERE id = ?'),
       list: this.db.prepare(`SELECT id, name, avatar, version, updated_at, face IS NOT NULL AS has_face
         FROM profiles WHERE listed = 1 ORDER BY updated_at DESC, id LIMIT ? OFFSET ?`),
@@ -270,7 +278,35 @@ export class ProfileStore {
       balloon: r.balloon ? JSON.parse(r.balloon) : null,
       speaker: r.speaker ? JSON.parse(r.speaker) : null,
       look: r.look ? JSON.parse(r.look) : null,
+      vrm: r.vrm_info ? JSON.parse(r.vrm_info) : null,
     };
+  }
+
+  /**
+   * Stores (or with null removes) the profile's VRM avatar, in one transaction with the token check.
+   * @param {string} id
+   * @param {string} token
+   * @param {{bytes: Uint8Array, info: object}|null} vrm the checked file and what the check found
+   *   (signaling-server/profiles/vrm-check.js)
+   * @param {{maxTotalBytes?: number}} [quota] refused with ERR_QUOTA when the store would hold more
+   * @returns {{version: number}}
+   */
+  setVrm(id, token, vrm, quota = {}) {
+    return this.db.transaction(() => {
+      const version = this.authorise(id, token);
+      this.q.setVrm.run({ id, vrm: vrm?.bytes ?? null, info: vrm ? JSON.stringify(vrm.info) : null, now: this.now() });
+      this.checkQuota({ maxTotalBytes: quota.maxTotalBytes });
+      return { version: version + 1 };
+    }).immediate();
+  }
+
+  /**
+   * @param {string} id
+   * @returns {{bytes: Buffer|null, version: number}|null} the stored VRM file
+   */
+  vrm(id) {
+    const r = this.q.vrm.get(id);
+    return r ? { bytes: r.vrm, version: r.version } : null;
   }
 
   /**

@@ -28,7 +28,7 @@ test('create, read, update with the token, delete', () => {
   assert.equal(version, 1);
   assert.equal(token.length, 43);
   const meta = store.meta(id);
-  assert.deepEqual({ ...meta }, { id, name: 'Aiko', avatar: { kind: 'cartoon', style: 'cartoon' }, version: 1, createdAt: 1000, updatedAt: 1000, listed: false, hasFace: false, texture: null, expressions: null, balloon: null, speaker: { weightSet: 12 }, look: null });
+  assert.deepEqual({ ...meta }, { id, name: 'Aiko', avatar: { kind: 'cartoon', style: 'cartoon' }, version: 1, createdAt: 1000, updatedAt: 1000, listed: false, hasFace: false, texture: null, expressions: null, balloon: null, speaker: { weightSet: 12 }, look: null, vrm: null });
   assert.deepEqual(store.update(id, token, { name: 'Aiko 2', balloon: '{"x":1}' }), { version: 2 });
   assert.equal(store.meta(id).name, 'Aiko 2');
   assert.deepEqual(store.meta(id).balloon, { x: 1 });
@@ -100,7 +100,7 @@ test('schema 1 databases are migrated: their profiles become unlisted', () => {
   store.db.pragma('user_version = 1');
   store.close();
   const reopened = new ProfileStore(file);
-  assert.equal(reopened.db.pragma('user_version', { simple: true }), 3);
+  assert.equal(reopened.db.pragma('user_version', { simple: true }), 4);
   assert.equal(reopened.usage().count, 1);
   assert.equal(reopened.list().total, 0);
   reopened.close();
@@ -117,10 +117,36 @@ test('schema 2 databases get the look column; their profiles have no look', () =
   store.db.pragma('user_version = 2');
   store.close();
   const reopened = new ProfileStore(file);
-  assert.equal(reopened.db.pragma('user_version', { simple: true }), 3);
+  assert.equal(reopened.db.pragma('user_version', { simple: true }), 4);
   assert.equal(reopened.meta(id).look, null);
   reopened.update(id, token, { look: '{"balloonColor":"#aa0000","faceStyle":"cartoon"}' });
   assert.deepEqual(reopened.meta(id).look, { balloonColor: '#aa0000', faceStyle: 'cartoon' });
+  reopened.close();
+  rmSync(dir, { recursive: true, force: true });
+});
+
+test('schema 3 databases get the vrm columns; a VRM is stored and removed with the token', () => {
+  const dir = tmp();
+  const file = path.join(dir, 'v3.sqlite');
+  const store = new ProfileStore(file);
+  const { id, token } = store.create({ name: 'old', avatar: { kind: 'cartoon', style: 'cartoon' } });
+  store.db.exec('ALTER TABLE profiles DROP COLUMN vrm');
+  store.db.exec('ALTER TABLE profiles DROP COLUMN vrm_info');
+  store.db.pragma('user_version = 3');
+  store.close();
+  const reopened = new ProfileStore(file);
+  assert.equal(reopened.db.pragma('user_version', { simple: true }), 4);
+  assert.equal(reopened.meta(id).vrm, null);
+  const bytes = Uint8Array.from([1, 2, 3]);
+  assert.throws(() => reopened.setVrm(id, 'wrong-token-wrong-token', { bytes, info: {} }), code('ERR_FORBIDDEN'));
+  assert.deepEqual(reopened.setVrm(id, token, { bytes, info: { vertices: 3 } }), { version: 2 });
+  assert.deepEqual(reopened.meta(id).vrm, { vertices: 3 });
+  assert.deepEqual([...reopened.vrm(id).bytes], [1, 2, 3]);
+  assert.throws(() => reopened.setVrm(id, token, { bytes: new Uint8Array(100), info: {} }, { maxTotalBytes: 50 }), code('ERR_QUOTA'));
+  assert.deepEqual([...reopened.vrm(id).bytes], [1, 2, 3], 'a refused write changes nothing');
+  reopened.setVrm(id, token, null);
+  assert.equal(reopened.vrm(id).bytes, null);
+  assert.equal(reopened.meta(id).vrm, null);
   reopened.close();
   rmSync(dir, { recursive: true, force: true });
 });
