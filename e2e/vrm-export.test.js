@@ -214,6 +214,18 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     assert.deepEqual(Object.keys(again.extensions.VRMC_vrm.expressions.custom).sort(), [...CUSTOM].sort(), 'the profile\'s saved emotion set');
     const againFace = again.meshes[again.nodes.find((n) => n.name === 'face').mesh];
     assert.equal(again.accessors[againFace.primitives[0].attributes.POSITION].count, FACE_VERTICES);
+
+    // 5. the server's VRM check (import) takes the exported file as this profile's VRM avatar
+    const token = await page.evaluate((id) => JSON.parse(localStorage.getItem('cyberspace.profileTokens'))[id], saved.profileId);
+    const stored = await fetch(`${server.url}/api/profiles/${saved.profileId}/vrm`, {
+      method: 'PUT', headers: { 'Content-Type': 'model/gltf-binary', Authorization: `Bearer ${token}` }, body: vrmFile.bytes,
+    });
+    const storedBody = await stored.json();
+    assert.equal(stored.status, 200, JSON.stringify(storedBody));
+    assert.equal(storedBody.vrm.specVersion, '1.0');
+    assert.equal(storedBody.vrm.name, 'Eileen');
+    assert.deepEqual(storedBody.vrm.images.map((i) => [i.type, i.width, i.height]), [['image/jpeg', photoSize.width, photoSize.height], ['image/jpeg', 512, 512]]);
+    console.log(`# stored as the profile's VRM: ${storedBody.vrm.vertices} vertices, ${storedBody.vrm.bytes} bytes`);
     assert.deepEqual(user.consoleErrors, []);
   } finally {
     await user.close();
