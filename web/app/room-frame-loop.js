@@ -3,7 +3,8 @@
  * (never into the scenery or another avatar),
  * sends the state (15 Hz while moving or while the own gaze changes, once a second when idle), samples the others' interpolated
  * states, draws their mouths for the sound heard when the frame reaches the screen, and renders;
- * the microphone button follows the level the others hear.
+ * the microphone button follows the level the others hear, and a note says when the room is drawn
+ * below the page's resolution.
  * @module web/app/room-frame-loop
  */
 import { step } from '../world/movement.js';
@@ -112,6 +113,7 @@ export function startFrameLoop(ctx, controls) {
     voice?.update(world.self, shown);
     ctx.hud.showMicLevel(micLevelShown(voice));
     renderer.render(list);
+    ctx.hud.showResolution(renderer.resolutionScale, renderer.selfViewRect());
     frames++;
     if (nowMs - fpsWindowStart >= 1000) {
       fps = (frames * 1000) / (nowMs - fpsWindowStart);

@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { createWorldScene } from './world-scene.js';
-import { AvatarView, EYE_HEIGHT } from './avatar-view.js';
+import { AvatarView, BALLOON_CENTRE_Y, EYE_HEIGHT } from './avatar-view.js';
 import { ResolutionGovernor } from './resolution-governor.js';
 import { LABEL_PLACES, placeLabels } from './label-declutter.js';
 
@@ -242,13 +242,25 @@ export class SceneRenderer {
 
   /** How many avatars (yours included in Fly Mode) are inside the camera's view now. */
   avatarsInView() {
-    const frustum = new THREE.Frustum().setFromProjectionMatrix(new THREE.Matrix4().multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse));
+    return this.countInView(true);
+  }
+
+  /**
+   * How many avatars have their balloon (a 0.8 m sphere round its centre) inside the camera's
+   * view, as placed now; without allocating (it runs every frame, for the resolution governor).
+   * @param {boolean} withSelf count your own avatar when it is drawn (Fly Mode)
+   */
+  countInView(withSelf) {
+    const cam = this.camera;
+    cam.updateMatrixWorld();
+    const frustum = this.tmpFrustum ??= new THREE.Frustum();
+    frustum.setFromProjectionMatrix((this.tmpMatrix ??= new THREE.Matrix4()).multiplyMatrices(cam.projectionMatrix, cam.matrixWorldInverse));
+    const sphere = this.tmpSphere ??= new THREE.Sphere(new THREE.Vector3(), 0.8);
     let n = 0;
     for (const v of this.avatars.values()) {
-      if (!v.root.visible) continue;
-      const p = new THREE.Vector3();
-      v.body.getWorldPosition(p);
-      if (frustum.containsPoint(p)) n++;
+      if (!v.root.visible || (!withSelf && v.id === this.selfId)) continue;
+      sphere.center.set(v.root.position.x, v.root.position.y + BALLOON_CENTRE_Y, v.root.position.z);
+      if (frustum.intersectsSphere(sphere)) n++;
     }
     return n;
   }
@@ -399,6 +411,8 @@ export class SceneRenderer {
     for (const view of this.avatars.values()) view.fadeLabel(this.camera.position);
     this.declutterLabels(nowS - (this.lastRenderS ?? nowS));
     this.lastRenderS = nowS;
+    // With a few people in view the resolution stays at 75 % or more (issue 20).
+    if (this.governor.setAvatarsInView(this.countInView(false))) this.resize();
     this.renderer.render(this.scene, this.camera);
     const info = this.renderer.info.render;
     this.lastFrameInfo = { drawCalls: info.calls, triangles: info.triangles };
@@ -412,6 +426,11 @@ export class SceneRenderer {
     const r = this.renderer.info.render;
     const self = this.selfView.rect ? { drawCalls: r.calls, triangles: r.triangles } : { drawCalls: 0, triangles: 0 };
     return { ...main, selfView: self };
+  }
+
+  /** The governor's scale now: 1 = the page's full resolution, 0.75 = 75 % of its width and height. */
+  get resolutionScale() {
+    return this.governor.scale;
   }
 
   /** Internal render size in pixels, and the governor's scale (1 = full resolution). */

@@ -101,7 +101,10 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
   const micNoticeText = el('span', { class: 'mic-notice-text' });
   const micRetry = el('button', { type: 'button', class: 'mic-retry', id: 'mic-retry', text: 'Retry', hidden: '', onclick: () => voiceHandlers?.onRetry?.() });
   const micNotice = el('div', { class: 'mic-notice', id: 'mic-notice', role: 'alert', hidden: '' }, micNoticeText, micRetry);
-  root.append(menu, help, banner, micNotice, enableAudio);
+  // A small note while the room is drawn below the page's resolution (showResolution).
+  const renderNote = el('p', { class: 'render-note', id: 'render-note', role: 'status', hidden: '' });
+  let renderNotePercent = 100;
+  root.append(menu, help, banner, micNotice, enableAudio, renderNote);
   const compact = createCompactMenu({ root, bar: menu, items, pinned: muteButton });
   // On a small or narrow window the help starts folded away (the Help button brings it back): on
   // a phone it would cover the scene, the chat and the emotion buttons.
@@ -185,6 +188,28 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
       micNotice.hidden = !v.error;
       micNoticeText.textContent = v.error ?? '';
       micRetry.hidden = !v.error || !v.onRetry;
+    },
+    /**
+     * Says (a small note) that the room is drawn below the page's resolution, and how far: the
+     * resolution governor's scale (web/render/resolution-governor.js); hidden at 1. It stands just
+     * below the self-view, right-aligned with it (or where the self-view would be). Cheap to call
+     * every frame (the page changes only when what is shown does).
+     * @param {number} scale 0..1 of the page's width and height
+     * @param {{x:number, y:number, width:number, height:number}|null} [selfView] the self-view's
+     *   place on the canvas (CSS px), null while it is hidden
+     */
+    showResolution(scale, selfView = null) {
+      const percent = Math.round(Math.min(1, Math.max(0, scale)) * 100);
+      if (percent !== renderNotePercent) {
+        renderNotePercent = percent;
+        renderNote.hidden = percent >= 100;
+        renderNote.textContent = `Resolution lowered to ${percent} %`;
+        renderNote.title = 'This computer cannot draw the room at full resolution fast enough, so it is drawn with fewer pixels; the resolution goes back up when there is time to spare.';
+      }
+      const right = selfView ? `${Math.max(0, window.innerWidth - selfView.x - selfView.width)}px` : '12px';
+      const top = selfView ? `${selfView.y + selfView.height + 6}px` : '52px';
+      if (renderNote.style.right !== right) renderNote.style.right = right;
+      if (renderNote.style.top !== top) renderNote.style.top = top;
     },
     /**
      * Shows on the microphone button the level the others hear and whether push-to-talk is live;
