@@ -203,6 +203,16 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     // the face is about 220 px high here: /a/ changes the mouth, well below the eyes that blink closes
     assert.ok(aa.meanY - blink.meanY > 40, `/a/ changes pixels at row ${aa.meanY}, blink at row ${blink.meanY}`);
 
+    // driven as the room drives a face (web/render/vrm/vrm-face-driver.js): happiness's AU
+    // envelope gives happy; fear (by its AUs) mostly surprised, with /a/ held aa
+    await page.evaluate(() => window.cyberspace.vrmView.drive({ emotion: 'happiness' }));
+    const happyDriven = await waitForState(page, () => { const d = window.cyberspace.vrmView.state().driven; return d && d.happy > 0.95 && d; }, { what: 'happiness drives happy' });
+    assert.ok(happyDriven.angry < 0.02 && happyDriven.sad < 0.02, JSON.stringify(happyDriven));
+    await page.evaluate(() => window.cyberspace.vrmView.drive({ emotion: 'fear', vowel: 'a' }));
+    const fearDriven = await waitForState(page, () => { const d = window.cyberspace.vrmView.state().driven; return d && d.aa > 0.95 && d.surprised > 0.5 && d.happy < 0.1 && d; }, { what: 'fear and /a/ drive surprised and aa' });
+    console.log(`# driven: happiness -> ${JSON.stringify(happyDriven)}; fear + /a/ -> ${JSON.stringify(fearDriven)}`);
+    await screenshot(page, 'vrm-04-driven-fear-a');
+
     // 4. the profile page downloads the saved profile the same way
     await page.goto(`${server.url}/fit/profiles.html`);
     await waitForState(page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmExport);

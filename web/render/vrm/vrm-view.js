@@ -24,7 +24,7 @@ export class VrmView {
     scene.add(sun);
     const camera = new THREE.PerspectiveCamera(30, renderer.domElement.width / renderer.domElement.height, 0.05, 50);
     this.controls = new OrbitControls(camera, renderer.domElement);
-    Object.assign(this, { renderer, scene, camera, vrm: null, root: null, hold: null, clock: new THREE.Clock() });
+    Object.assign(this, { renderer, scene, camera, vrm: null, root: null, hold: null, drive: null, clock: new THREE.Clock() });
   }
 
   /**
@@ -63,16 +63,29 @@ export class VrmView {
     this.hold = name ? { name, until: performance.now() / 1000 + seconds } : null;
   }
 
+  /**
+   * Hands the avatar to a per-frame driver (e.g. a VrmFaceDriver fed as the room feeds the built-in
+   * face), or with null back to play().
+   * @param {((dtS: number) => void)|null} drive called every frame instead of the expression hold
+   */
+  setDrive(drive) {
+    this.drive = drive;
+  }
+
   /** Starts rendering every animation frame. */
   start() {
     this.renderer.setAnimationLoop(() => {
       const dt = Math.min(0.1, this.clock.getDelta());
       const m = this.vrm?.expressionManager;
-      if (m) {
-        for (const e of m.expressions) m.setValue(e.expressionName, 0);
-        if (this.hold && performance.now() / 1000 < this.hold.until) m.setValue(this.hold.name, 1);
+      if (this.drive && this.vrm) {
+        this.drive(dt); // sets the expressions and runs vrm.update
+      } else {
+        if (m) {
+          for (const e of m.expressions) m.setValue(e.expressionName, 0);
+          if (this.hold && performance.now() / 1000 < this.hold.until) m.setValue(this.hold.name, 1);
+        }
+        this.vrm?.update(dt);
       }
-      this.vrm?.update(dt);
       this.renderer.render(this.scene, this.camera);
     });
   }
