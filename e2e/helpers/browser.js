@@ -25,7 +25,9 @@ export const CHROMIUM_ARGS = [
  * @param {boolean} [opts.mobile=false] a phone: a touch screen (hasTouch: pointer coarse, touch
  *   points), a mobile viewport (isMobile: the page's meta viewport is honoured) and
  *   deviceScaleFactor 2
- * @returns {Promise<{browser, context, page, consoleErrors:string[], close:() => Promise<void>}>}
+ * @returns {Promise<{browser, context, page, consoleErrors:string[], userDataDir:string, close:() => Promise<void>}>}
+ *   userDataDir: the browser's own profile folder (it names the browser process, e.g. to read
+ *   its CPU time in a benchmark)
  */
 export async function launchUser({ extraArgs = [], viewport = { width: 1280, height: 720 }, mobile = false } = {}) {
   if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: run npm test (it installs Debian's chromium)`);
@@ -47,6 +49,7 @@ export async function launchUser({ extraArgs = [], viewport = { width: 1280, hei
     context,
     page,
     consoleErrors,
+    userDataDir,
     async close() {
       await context.close().catch(() => {});
       await rm(userDataDir, { recursive: true, force: true });

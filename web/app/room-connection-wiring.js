@@ -9,6 +9,7 @@ import { chosenProfile, tokenFor } from '../fit/profile-client.js';
 import { profileJoinProof } from '../../protocol/profile-proof.js';
 import { passcodeKey } from '../../protocol/storage-keys.js';
 import { askPasscode } from '../ui/passcode-prompt.js';
+import { PAGE_MARKS, markOnce } from './page-marks.js';
 
 /**
  * Creates the connection (not yet connected) and sets `ctx.conn`.
@@ -48,6 +49,7 @@ export async function openRoomConnection(ctx) {
 export function wireRoomConnection(ctx) {
   const { conn, name, world, renderer, hud } = ctx;
   conn.on('welcome', (w) => {
+    markOnce(PAGE_MARKS.joined);
     const now = performance.now();
     const { removed } = world.applySnapshot(w.selfId, w.users, now);
     for (const id of removed) renderer.removeAvatar(id);

@@ -11,6 +11,7 @@ import { step } from '../world/movement.js';
 import { meterFraction } from '../audio/level-meter.js';
 import { AVATAR_RADIUS_M } from '../world/scenery.js';
 import { shownBubble, shownReaction } from '../world/world-state.js';
+import { PAGE_MARKS, markOnce } from './page-marks.js';
 import { sameGaze } from '../world/gaze.js';
 import { gazeFrame, ownGaze, trackPointer } from './room-gaze.js';
 
@@ -114,6 +115,7 @@ export function startFrameLoop(ctx, controls) {
     ctx.hud.showMicLevel(micLevelShown(voice));
     renderer.render(list);
     ctx.hud.showResolution(renderer.resolutionScale, renderer.selfViewRect());
+    if (frames === 0 && fps === 0) markOnce(PAGE_MARKS.firstFrame);
     frames++;
     if (nowMs - fpsWindowStart >= 1000) {
       fps = (frames * 1000) / (nowMs - fpsWindowStart);
