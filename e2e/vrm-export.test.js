@@ -6,7 +6,7 @@
 // texture. Then "Download as glTF" on a plain head, and a download refused with its error.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync, readFileSync, mkdirSync } from 'node:fs';
+import { mkdtempSync, rmSync, readFileSync, mkdirSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -225,18 +225,28 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     const againFace = again.meshes[again.nodes.find((n) => n.name === 'face').mesh];
     assert.equal(again.accessors[againFace.primitives[0].attributes.POSITION].count, FACE_VERTICES);
 
-    // 5. the server's VRM check (import) takes the exported file as this profile's VRM avatar
-    const token = await page.evaluate((id) => JSON.parse(localStorage.getItem('cyberspace.profileTokens'))[id], saved.profileId);
-    const stored = await fetch(`${server.url}/api/profiles/${saved.profileId}/vrm`, {
-      method: 'PUT', headers: { 'Content-Type': 'model/gltf-binary', Authorization: `Bearer ${token}` }, body: vrmFile.bytes,
-    });
-    const storedBody = await stored.json();
-    assert.equal(stored.status, 200, JSON.stringify(storedBody));
-    assert.equal(storedBody.vrm.specVersion, '1.0');
-    assert.equal(storedBody.vrm.name, 'Eileen');
-    assert.deepEqual(storedBody.vrm.images.map((i) => [i.type, i.width, i.height]), [['image/jpeg', photoSize.width, photoSize.height], ['image/jpeg', 512, 512]]);
-    console.log(`# stored as the profile's VRM: ${storedBody.vrm.vertices} vertices, ${storedBody.vrm.bytes} bytes`);
-    assert.deepEqual(user.consoleErrors, []);
+    // 5. "Use a VRM avatar" (import): a damaged file is refused and nothing stored; the exported
+    // file is stored with the profile (the server's check takes it) and served back unchanged
+    const truncated = path.join(ARTIFACTS, 'vrm-export-truncated.vrm');
+    writeFileSync(truncated, vrmFile.bytes.subarray(0, 100000));
+    await page.setInputFiles('#vrm-upload-file', truncated);
+    const refusedUpload = await waitForState(page, () => { const s = window.cyberspace.vrmUpload.state(); return !s.busy && s.error && s; });
+    assert.equal(refusedUpload.error.code, 'ERR_VRM_FORMAT');
+    assert.equal(refusedUpload.stored, null);
+    assert.match(await page.locator('#vrm-upload-error').textContent(), /^That is not a VRM file, or it is damaged/);
+    await page.setInputFiles('#vrm-upload-file', vrmFile.file);
+    const uploaded = await waitForState(page, () => { const s = window.cyberspace.vrmUpload.state(); return !s.busy && s.stored && s; }, { timeoutMs: 30000 });
+    assert.equal(uploaded.error, null);
+    assert.equal(uploaded.stored.specVersion, '1.0');
+    assert.equal(uploaded.stored.name, 'Eileen');
+    assert.deepEqual(uploaded.stored.images.map((i) => [i.type, i.width, i.height]), [['image/jpeg', photoSize.width, photoSize.height], ['image/jpeg', 512, 512]]);
+    assert.match(await page.locator('#vrm-upload-status').textContent(), /^Stored: Eileen \(VRM 1\.0, 1,935 vertices, 246 KB\)\.$/);
+    const served = await fetch(`${server.url}${uploaded.stored.url}`);
+    assert.deepEqual(new Uint8Array(await served.arrayBuffer()), new Uint8Array(vrmFile.bytes), 'served back byte for byte');
+    console.log(`# stored as the profile's VRM: ${uploaded.stored.vertices} vertices, ${uploaded.stored.bytes} bytes`);
+    await screenshot(page, 'vrm-05-profile-page');
+    // the browser itself logs the refused upload's answer; nothing else went wrong
+    assert.deepEqual(user.consoleErrors, ['Failed to load resource: the server responded with a status of 422 (Unprocessable Entity)']);
   } finally {
     await user.close();
   }

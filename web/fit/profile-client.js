@@ -5,7 +5,7 @@
  * result into an avatar with web/render/face/.
  * @module web/fit/profile-client
  */
-import { validateFace, PROFILE_ERRORS } from '../../protocol/profile-format.js';
+import { validateFace, PROFILE_ERRORS, DEFAULT_PROFILE_LIMITS } from '../../protocol/profile-format.js';
 import { STORAGE_KEYS } from '../../protocol/storage-keys.js';
 import { personalModel } from './profile-face.js';
 
@@ -94,6 +94,35 @@ export async function createProfile(body, storage = localStorage) {
   const created = await (await call(API, jsonInit('POST', body))).json();
   storage.setItem(STORAGE_KEYS.PROFILE_TOKENS, JSON.stringify({ ...tokens(storage), [created.id]: created.token }));
   return created;
+}
+
+/**
+ * Stores a VRM avatar with an own profile (PUT /api/profiles/<id>/vrm, issue 21). A file over the
+ * server's size limit is refused here, before any upload; the server checks the rest
+ * (signaling-server/profiles/vrm-check.js) and stores nothing it refuses.
+ * @param {string} id
+ * @param {Blob} file the .vrm file
+ * @param {{storage?: Storage, maxBytes?: number}} [o]
+ * @returns {Promise<{id: string, version: number, vrm: {specVersion: string, vertices: number, images: object[], bytes: number, name: string|null, url: string}}>}
+ * @throws {ProfileApiError} ERR_VRM_TOO_LARGE, the server's ERR_VRM_* codes, ERR_UNAUTHORIZED
+ */
+export async function uploadVrm(id, file, { storage = localStorage, maxBytes = DEFAULT_PROFILE_LIMITS.maxVrmBytes } = {}) {
+  if (file.size > maxBytes) throw new ProfileApiError('ERR_VRM_TOO_LARGE', `${PROFILE_ERRORS.ERR_VRM_TOO_LARGE.message}: ${file.size} bytes, limit ${maxBytes}`, 413);
+  const token = tokenFor(id, storage);
+  if (!token) throw new ProfileApiError('ERR_UNAUTHORIZED', 'this browser does not hold the token of that profile', 401);
+  const init = { method: 'PUT', headers: { 'Content-Type': 'model/gltf-binary', Authorization: `Bearer ${token}` }, body: file };
+  return (await call(`${API}/${id}/vrm`, init)).json();
+}
+
+/**
+ * Removes an own profile's VRM avatar.
+ * @param {string} id
+ * @param {{storage?: Storage}} [o]
+ * @returns {Promise<{id: string, version: number, vrm: null}>}
+ */
+export async function removeVrm(id, { storage = localStorage } = {}) {
+  const init = { method: 'DELETE', headers: { Authorization: `Bearer ${tokenFor(id, storage) ?? ''}` } };
+  return (await call(`${API}/${id}/vrm`, init)).json();
 }
 
 /**

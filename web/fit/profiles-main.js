@@ -2,11 +2,12 @@
  * /fit/profiles.html: the lobby picker (web/fit/lobby-picker.js) on a page of its own, so it is
  * usable and tested before the lobby mounts it, and the chosen face's VRM and glTF download
  * (web/fit/vrm-download.js, issue 21): a saved profile as the rooms draw it, or with no profile
- * chosen the standard face in the lobby's look.
+ * chosen the standard face in the lobby's look; and "Use a VRM avatar" (web/fit/vrm-upload.js).
  * @module web/fit/profiles-main
  */
 import { mountProfilePicker } from './lobby-picker.js';
 import { mountVrmDownload, partsFromProfile, paintedParts, emotionSetFor, storedBalloonColour } from './vrm-download.js';
+import { mountVrmUpload } from './vrm-upload.js';
 import { chosenProfile } from './profile-client.js';
 import { loadStandardFace } from '../render/face/face-fields.js';
 import { normaliseLook, DEFAULT_LOOK } from '../../protocol/look.js';
@@ -30,8 +31,9 @@ mountVrmDownload(document.getElementById('vrm-host'), {
     return { parts, name: profile.name, emotionSet: emotionSetFor(standard, profile.expressions), mouth: standard.mouth, balloonColour };
   },
 });
+const upload = mountVrmUpload(document.getElementById('vrm-upload-host'));
 mountProfilePicker(document.getElementById('profile-picker'), {
-  onChange: (id, profile) => { status.textContent = id ? `Rooms will show your face "${profile.name}".` : 'Rooms will show the standard face.'; },
+  onChange: (id, profile) => { upload.refresh(); status.textContent = id ? `Rooms will show your face "${profile.name}".` : 'Rooms will show the standard face.'; },
 }).then(({ profiles }) => {
   status.textContent = profiles.length === 1 ? 'One face of yours is saved in this browser.' : `${profiles.length || 'No'} faces of yours are saved in this browser.`;
   document.body.dataset.ready = 'true';
