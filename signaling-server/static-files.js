@@ -2,6 +2,8 @@ import { createHash } from 'node:crypto';
 import { readFile, stat } from 'node:fs/promises';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { promisify } from 'node:util';
+import { gzip } from 'node:zlib';
 import { parseRequestTarget } from './request-target.js';
 
 /** Repository root (one level above this folder). */
@@ -26,6 +28,56 @@ const MIME = {
   '.txt': 'text/plain; charset=utf-8',
   '.md': 'text/markdown; charset=utf-8',
 };
+
+/**
+ * Types sent gzip-compressed to browsers that accept it (issue 20, page weight: three.js alone is
+ * 2 MB of source, about a quarter of that compressed). Fonts, images and sounds are compressed
+ * already.
+ */
+const COMPRESSIBLE = new Set(['.html', '.js', '.mjs', '.css', '.json', '.wasm', '.svg', '.txt', '.md', '.bin']);
+/** Smaller bodies go as they are: the gzip header and a round of deflate gain nothing. */
+const COMPRESS_MIN_BYTES = 1024;
+/** Compressed bodies kept (by file and ETag), so that each file is compressed once per version. */
+const COMPRESSED_CACHE_MAX_BYTES = 64 * 1024 * 1024;
+const compressedCache = new Map();
+let compressedCacheBytes = 0;
+const gzipAsync = promisify(gzip);
+
+/**
+ * The gzip body of `file` at version `etag`, compressed once and kept (least recently used
+ * dropped beyond COMPRESSED_CACHE_MAX_BYTES).
+ * @param {string} file @param {string} etag @param {Buffer} body
+ * @returns {Promise<Buffer>}
+ */
+async function compressedBody(file, etag, body) {
+  const key = `${file}\0${etag}`;
+  const hit = compressedCache.get(key);
+  if (hit) {
+    compressedCache.delete(key);
+    compressedCache.set(key, hit);
+    return hit;
+  }
+  const gz = await gzipAsync(body, { level: 6 });
+  compressedCache.set(key, gz);
+  compressedCacheBytes += gz.length;
+  for (const [k, v] of compressedCache) {
+    if (compressedCacheBytes <= COMPRESSED_CACHE_MAX_BYTES) break;
+    compressedCache.delete(k);
+    compressedCacheBytes -= v.length;
+  }
+  return gz;
+}
+
+/** Whether the request's Accept-Encoding allows gzip (and does not refuse it with q=0). */
+export function acceptsGzip(acceptEncoding = '') {
+  for (const part of String(acceptEncoding).toLowerCase().split(',')) {
+    const [coding, ...params] = part.trim().split(';');
+    if (coding.trim() !== 'gzip' && coding.trim() !== '*') continue;
+    const q = params.map((p) => p.trim()).find((p) => p.startsWith('q='));
+    return !q || Number(q.slice(2)) > 0;
+  }
+  return false;
+}
 
 /**
  * URL prefixes and the folders they serve. Everything the browser needs comes from the project
@@ -152,13 +204,18 @@ export async function serveStatic(req, res, url = parseRequestTarget(req.url), {
     return sendText(res, 404, `not found: ${pathname}`);
   }
   if (!info.isFile()) return sendText(res, 404, `not found: ${pathname}`);
-  const etag = `"${info.size.toString(16)}-${Math.floor(info.mtimeMs).toString(16)}"`;
+  const version = `${info.size.toString(16)}-${Math.floor(info.mtimeMs).toString(16)}`;
+  const ext = path.extname(file).toLowerCase();
+  const gzipped = COMPRESSIBLE.has(ext) && info.size >= COMPRESS_MIN_BYTES && acceptsGzip(req.headers['accept-encoding']);
+  // The compressed body is another representation: its own ETag.
+  const etag = gzipped ? `"${version}-gz"` : `"${version}"`;
   const headers = {
-    'Content-Type': MIME[path.extname(file).toLowerCase()] ?? 'application/octet-stream',
+    'Content-Type': MIME[ext] ?? 'application/octet-stream',
     'Cache-Control': 'no-cache',
     ETag: etag,
     'X-Content-Type-Options': 'nosniff',
   };
+  if (COMPRESSIBLE.has(ext)) headers.Vary = 'Accept-Encoding';
   if (req.headers['if-none-match'] === etag) {
     res.writeHead(304, headers);
     return res.end();
@@ -168,9 +225,11 @@ export async function serveStatic(req, res, url = parseRequestTarget(req.url), {
     headers['Content-Security-Policy'] = contentSecurityPolicy(body.toString('utf8'), { connectOrigins });
     headers['Referrer-Policy'] = 'no-referrer';
   }
-  headers['Content-Length'] = body.length;
+  const sent = gzipped ? await compressedBody(file, etag, body) : body;
+  if (gzipped) headers['Content-Encoding'] = 'gzip';
+  headers['Content-Length'] = sent.length;
   res.writeHead(200, headers);
-  res.end(req.method === 'HEAD' ? undefined : body);
+  res.end(req.method === 'HEAD' ? undefined : sent);
 }
 
 /** @param {import('node:http').ServerResponse} res */
