@@ -247,6 +247,25 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     await screenshot(page, 'vrm-05-profile-page');
     // the browser itself logs the refused upload's answer; nothing else went wrong
     assert.deepEqual(user.consoleErrors, ['Failed to load resource: the server responded with a status of 422 (Unprocessable Entity)']);
+
+    // 6. the round trip: Eileen wears the imported VRM in a room; Bob, facing her, sees the VRM
+    // avatar (not her balloon) and its happy expression when she presses F3
+    await page.goto(`${server.url}/r/vrmroom?name=Eileen&x=0&z=0&heading=3.14159`);
+    await waitForState(page, () => window.cyberspace?.state().connected, { timeoutMs: 60000 });
+    const bob = await launchUser({ viewport: { width: 800, height: 500 } });
+    try {
+      await bob.page.goto(`${server.url}/r/vrmroom?name=Bob&x=0&z=2.6&heading=0`);
+      await waitForState(bob.page, () => window.cyberspace?.state().peers.find((p) => p.name === 'Eileen' && p.face === 'vrm'), { timeoutMs: 90000, what: 'Bob sees Eileen\'s VRM avatar' });
+      await bob.page.keyboard.press('Digit0');
+      await page.keyboard.press('F3');
+      const seen = await waitForState(bob.page, () => { const e = window.cyberspace.state().peers.find((p) => p.name === 'Eileen'); return e?.vrm?.happy > 0.9 && e; }, { timeoutMs: 20000, what: 'Eileen\'s VRM avatar smiles for Bob' });
+      assert.ok(seen.vrm.angry < 0.05 && seen.vrm.sad < 0.05, JSON.stringify(seen.vrm));
+      console.log(`# in the room: Bob sees Eileen's VRM avatar with ${JSON.stringify(seen.vrm)}`);
+      await screenshot(bob.page, 'vrm-06-bob-sees-eileens-vrm');
+      assert.deepEqual(bob.consoleErrors, []);
+    } finally {
+      await bob.close();
+    }
   } finally {
     await user.close();
   }

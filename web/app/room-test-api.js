@@ -48,14 +48,16 @@ export function installTestApi(ctx, loop) {
       r.self.aus = selfFace?.aus ?? {};
       r.self.blink = selfFace?.blink ?? null;
       r.self.eyes = renderer.shownEyes(world.self.id);
-      r.self.face = renderer.profileFaces.get(world.self.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
+      r.self.face = renderer.avatars.get(world.self.id)?.vrmBody ? 'vrm' : renderer.profileFaces.get(world.self.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
       if (selfFace) r.self.mouth = Array.from(selfFace.mouth);
       for (const p of r.peers) {
         const shown = renderer.shownFace(p.id);
         p.aus = shown?.aus ?? {};
         p.blink = shown?.blink ?? null;
         p.eyes = renderer.shownEyes(p.id);
-        p.face = renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
+        const vrmBody = renderer.avatars.get(p.id)?.vrmBody;
+        p.face = vrmBody ? 'vrm' : renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');
+        if (vrmBody) p.vrm = vrmBody.weights(); // the expression weights the VRM avatar shows now (issue 21)
         if (shown) p.mouthShown = Array.from(shown.mouth);
         p.labelOpacity = renderer.labelOpacity(p.id);
         Object.assign(p, renderer.labelPlacement(p.id));

@@ -271,6 +271,7 @@ export class AvatarView {
       // the eyes (and past their reach the balloon: it adds the head turn to the body's rotation)
       const eyes = this.gaze.update(this.root, this.body, frame.gaze, nowS);
       this.shown = this.faceModel.update(nowS, { mouth, gaze: eyes });
+      this.vrmBody?.update(this.shown, { gaze: eyes, nowS }); // a VRM avatar shows what the face would (issue 21)
       this.mouth.visible = false;
     } else if (mouth) {
       const m = paintedMouth(mouth, this.mouthRest);
@@ -391,6 +392,20 @@ export class AvatarView {
   }
 
   /**
+   * Wears a VRM avatar instead of the balloon (issue 21): the balloon, its face and name band are
+   * hidden, the VRM stands in their place and is driven with what the face would show (the face
+   * model keeps running unseen, so its timing and blinks are the same). null goes back to the
+   * balloon.
+   * @param {import('./vrm/vrm-avatar.js').VrmBody|null} vrmBody
+   */
+  attachVrm(vrmBody) {
+    this.vrmBody?.dispose();
+    this.vrmBody = vrmBody;
+    if (vrmBody) this.root.add(vrmBody.object);
+    this.body.visible = !vrmBody;
+  }
+
+  /**
    * Draws a new name label (a name shared by two people present gets a suffix: web/world/people.js).
    * @param {string} name
    */
@@ -414,6 +429,7 @@ export class AvatarView {
 
   dispose() {
     this.faceModel?.dispose();
+    this.vrmBody?.dispose();
     this.balloonMaterial.dispose();
     this.faceMaterial.dispose();
     this.label.material.map.dispose();

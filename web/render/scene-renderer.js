@@ -240,6 +240,18 @@ export class SceneRenderer {
     if (view && this.faceModel) view.attachFace(this.faceModel, this.renderer, parts);
   }
 
+  /**
+   * Gives an avatar its user's VRM avatar (issue 21; web/render/vrm/vrm-avatar.js), in place of
+   * the balloon; the face model still runs and drives it.
+   * @param {number} id
+   * @param {import('./vrm/vrm-avatar.js').VrmBody} vrmBody
+   */
+  setProfileVrm(id, vrmBody) {
+    const view = this.avatars.get(id);
+    if (!view) { vrmBody.dispose(); return; }
+    view.attachVrm(vrmBody);
+  }
+
   /** How many avatars (yours included in Fly Mode) are inside the camera's view now. */
   avatarsInView() {
     return this.countInView(true);
