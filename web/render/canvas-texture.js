@@ -11,10 +11,11 @@ import * as THREE from 'three';
  * @param {object} [o]
  * @param {number} [o.repeat] tiles the texture this many times over its surface (RepeatWrapping)
  * @param {number} [o.anisotropy]
+ * @param {THREE.MinificationTextureFilter} [o.minFilter] default three.js's (trilinear)
  * @param {boolean} [o.srgb=true] the pixels are colours (sRGB); false for a plain alpha mask
  * @returns {THREE.CanvasTexture}
  */
-export function paintedTexture(size, paint, { repeat, anisotropy, srgb = true } = {}) {
+export function paintedTexture(size, paint, { repeat, anisotropy, minFilter, srgb = true } = {}) {
   const canvas = document.createElement('canvas');
   const { width, height } = typeof size === 'number' ? { width: size, height: size } : size;
   canvas.width = width;
@@ -26,6 +27,7 @@ export function paintedTexture(size, paint, { repeat, anisotropy, srgb = true } 
     texture.repeat.set(repeat, repeat);
   }
   if (anisotropy !== undefined) texture.anisotropy = anisotropy;
+  if (minFilter !== undefined) texture.minFilter = minFilter;
   if (srgb) texture.colorSpace = THREE.SRGBColorSpace;
   return texture;
 }

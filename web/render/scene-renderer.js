@@ -46,7 +46,7 @@ export class SceneRenderer {
     this.governor = new ResolutionGovernor();
     this.renderer.setPixelRatio(this.basePixelRatio);
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
-    this.scene = createWorldScene({ anisotropy: high ? Math.min(8, this.renderer.capabilities.getMaxAnisotropy()) : 1 });
+    this.scene = createWorldScene({ anisotropy: high ? Math.min(8, this.renderer.capabilities.getMaxAnisotropy()) : 1, blendMipmaps: high });
     this.camera = new THREE.PerspectiveCamera(60, 1, 0.05, 400);
     /** @type {Map<number, AvatarView>} */
     this.avatars = new Map();

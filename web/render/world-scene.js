@@ -16,11 +16,14 @@ export const PLAZA_RADIUS_M = 15.5;
  * where they do the job, and no lighting per pixel for what never moves: the room's light is
  * baked into the ground's, the paving's and the landmarks' colours (web/render/room-light.js),
  * drawn unlit; the sky is drawn last, only where nothing else covers it.
- * @param {{anisotropy?: number}} [o] ground texture filtering; anisotropic filtering is the most
- *   expensive thing in the scene on software WebGL (measured: 4x cost a 4-avatar room half its fps)
+ * @param {{anisotropy?: number, blendMipmaps?: boolean}} [o] ground and paving texture filtering:
+ *   anisotropic filtering is the most expensive thing in the scene on software WebGL (measured: 4x
+ *   cost a 4-avatar room half its fps); blendMipmaps false samples one mipmap level instead of
+ *   blending two (half the texel reads of the two largest surfaces; on SwiftShader about a third
+ *   off their cost, and screenshots differ by 0.1/255 on average)
  * @returns {THREE.Scene}
  */
-export function createWorldScene({ anisotropy = 1 } = {}) {
+export function createWorldScene({ anisotropy = 1, blendMipmaps = true } = {}) {
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0x9cc7ee);
   scene.fog = new THREE.Fog(0xc4dcf0, 45, 140);
@@ -28,8 +31,9 @@ export function createWorldScene({ anisotropy = 1 } = {}) {
   const sunDirection = SUN_DIRECTION;
   scene.add(createSky(sunDirection));
   scene.add(createHills());
-  scene.add(createGround(anisotropy));
-  scene.add(createPlaza(anisotropy));
+  const filtering = { anisotropy, minFilter: blendMipmaps ? THREE.LinearMipmapLinearFilter : THREE.LinearMipmapNearestFilter };
+  scene.add(createGround(filtering));
+  scene.add(createPlaza(filtering));
 
   for (const light of createRoomLights()) scene.add(light);
 
@@ -112,7 +116,7 @@ function createHills() {
   return hills;
 }
 
-function createGround(anisotropy) {
+function createGround(filtering) {
   // Grass: mottled greens with short blades, tiling every 4 m; faint darker bands every 4 m still
   // make movement readable at a glance.
   const texture = paintedTexture(256, (g, size) => {
@@ -145,7 +149,7 @@ function createGround(anisotropy) {
     g.strokeStyle = 'rgba(40,80,30,0.12)';
     g.lineWidth = 4;
     g.strokeRect(0, 0, size, size);
-  }, { anisotropy, repeat: 60 });
+  }, { ...filtering, repeat: 60 });
   // Pushed back in depth, so that the paving and the shadows on it never fight with it.
   const ground = new THREE.Mesh(new THREE.PlaneGeometry(240, 240), new THREE.MeshBasicMaterial({ map: texture, color: lambertLight(UP), polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
   ground.rotation.x = -Math.PI / 2;
@@ -154,7 +158,7 @@ function createGround(anisotropy) {
 }
 
 /** The paved square around the fountain and four paths out of it (north to the tower). */
-function createPlaza(anisotropy) {
+function createPlaza(filtering) {
   const stones = paintedTexture(256, (g, size) => {
     const rand = seededRandom(11);
     g.fillStyle = '#cdbfa6';
@@ -169,7 +173,7 @@ function createPlaza(anisotropy) {
         for (const dx of [0, -size]) g.fillRect(col * cell + off + dx + 2, row * cell + 2, cell - 4, cell - 4);
       }
     }
-  }, { anisotropy, repeat: 1 });
+  }, { ...filtering, repeat: 1 });
   const material = new THREE.MeshBasicMaterial({ map: stones, color: lambertLight(UP) });
   const parts = [new THREE.CircleGeometry(PLAZA_RADIUS_M, 48).rotateX(-Math.PI / 2)];
   for (const [a, len] of [[0, 40], [Math.PI / 2, 60], [Math.PI, 60], [-Math.PI / 2, 60]]) {
