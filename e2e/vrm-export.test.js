@@ -248,6 +248,11 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     // the browser itself logs the refused upload's answer; nothing else went wrong
     assert.deepEqual(user.consoleErrors, ['Failed to load resource: the server responded with a status of 422 (Unprocessable Entity)']);
 
+    // the lobby offers "Use a VRM avatar" to those with a profile, and shows what is stored
+    await page.goto(`${server.url}/`);
+    await waitForState(page, () => /^Stored: Eileen \(VRM 1\.0/.test(document.getElementById('vrm-upload-status')?.textContent ?? ''), { timeoutMs: 30000, what: 'the lobby shows the stored VRM avatar' });
+    await screenshot(page, 'vrm-07-lobby');
+
     // 6. the round trip: Eileen wears the imported VRM in a room; Bob, facing her, sees the VRM
     // avatar (not her balloon) and its happy expression when she presses F3
     await page.goto(`${server.url}/r/vrmroom?name=Eileen&x=0&z=0&heading=3.14159`);
@@ -306,5 +311,35 @@ test('a plain head as glTF; without a photo the VRM download says what to do', {
     assert.deepEqual(user.consoleErrors, []);
   } finally {
     await user.close();
+  }
+});
+
+test('a stored VRM the browser cannot show: peers see the face instead, with a notice', { timeout: 240000 }, async () => {
+  // passes the server's check (a well-formed VRMC_vrm file) but has no humanoid hips or limbs,
+  // which three-vrm requires
+  const { makeVrm } = await import('../test/profiles/vrm-fixtures.js');
+  const created = await (await fetch(`${server.url}/api/profiles`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ name: 'Vic' }) })).json();
+  const put = await fetch(`${server.url}/api/profiles/${created.id}/vrm`, { method: 'PUT', headers: { 'Content-Type': 'model/gltf-binary', Authorization: `Bearer ${created.token}` }, body: makeVrm() });
+  assert.equal(put.status, 200);
+  const vic = await launchUser({ viewport: { width: 800, height: 500 } });
+  const bob = await launchUser({ viewport: { width: 800, height: 500 } });
+  try {
+    await vic.page.goto(`${server.url}/fit/profiles.html`);
+    await vic.page.evaluate(({ id, token }) => {
+      localStorage.setItem('cyberspace.profileTokens', JSON.stringify({ [id]: token }));
+      localStorage.setItem('cyberspace.profileId', id);
+    }, created);
+    await vic.page.goto(`${server.url}/r/vrmfail?name=Vic&x=0&z=0&heading=3.14159`);
+    await waitForState(vic.page, () => window.cyberspace?.state().connected, { timeoutMs: 60000 });
+    await bob.page.goto(`${server.url}/r/vrmfail?name=Bob&x=0&z=2.6&heading=0`);
+    const notice = await waitForState(bob.page, () => document.querySelector('#toasts .toast[data-kind="vrm"]')?.textContent, { timeoutMs: 60000, what: 'the notice about Vic\'s VRM avatar' });
+    assert.match(notice, /^Vic's VRM avatar could not be shown here \(.*humanoid bones are required.*\): you see their face instead\.$/);
+    const seen = await waitForState(bob.page, () => window.cyberspace.state().peers.find((p) => p.name === 'Vic' && p.face === 'cartoon'), { timeoutMs: 30000 });
+    assert.equal(seen.vrm, undefined);
+    await screenshot(bob.page, 'vrm-08-fallback-notice');
+    assert.deepEqual(bob.consoleErrors, []);
+  } finally {
+    await vic.close();
+    await bob.close();
   }
 });

@@ -1,5 +1,6 @@
 import { normaliseName, normaliseRoomName, DEFAULT_LIMITS } from '../../protocol/wire.js';
 import { mountProfilePicker } from '../fit/lobby-picker.js';
+import { mountVrmUpload } from '../fit/vrm-upload.js';
 import { STORAGE_KEYS, passcodeKey } from '../../protocol/storage-keys.js';
 import { mountLookPicker } from './lobby-look.js';
 import { mountMicTest } from './lobby-mic-test.js';
@@ -10,8 +11,12 @@ const lookPicker = mountLookPicker(document.getElementById('look-picker'), stora
 
 // Returning users pick their saved profile (face, customisations; the room sends its id in JOIN),
 // and with it the look they saved in it.
+// Those who have a profile may wear a VRM avatar with it instead of the balloon (issue 21).
+let vrmUpload = null;
 mountProfilePicker(document.getElementById('profile-picker'), {
-  onChange: (id, profile) => { if (profile?.look) lookPicker.set(profile.look); },
+  onChange: (id, profile) => { if (profile?.look) lookPicker.set(profile.look); vrmUpload?.refresh(); },
+}).then(({ profiles }) => {
+  if (profiles.length) vrmUpload = mountVrmUpload(document.getElementById('vrm-upload-host'));
 }).catch((err) => console.warn(`profiles: ${err.message}`));
 // The microphone test (its level, the preview's mouth) and the Audio settings, before joining.
 const micTest = mountMicTest(document.getElementById('mic-test'), { storage, preview: lookPicker.preview });
