@@ -126,6 +126,38 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
     const photoSize = jpegSize(photo.bytes);
     assert.ok(photoSize.width >= 128 && photoSize.width <= 1024, `face texture ${JSON.stringify(photoSize)}`);
     assert.ok(json.images.every((img) => img.bufferView !== undefined && img.uri === undefined), 'every image embedded');
+    // ... and it is the saved profile's photo texture, upright (glTF's v runs down the image): the
+    // upper 40 % (forehead, eyes; the mouth below is painted closed in both the room and the file)
+    // matches the stored texture pixel for pixel up to JPEG re-encoding
+    const textureDiff = await page.evaluate(async ({ exported, url }) => {
+      const decode = async (blob) => {
+        const bmp = await createImageBitmap(blob);
+        const c = new OffscreenCanvas(bmp.width, bmp.height);
+        const g = c.getContext('2d');
+        g.drawImage(bmp, 0, 0);
+        return { w: bmp.width, h: bmp.height, d: g.getImageData(0, 0, bmp.width, bmp.height).data };
+      };
+      const a = await decode(new Blob([Uint8Array.from(atob(exported), (ch) => ch.charCodeAt(0))], { type: 'image/jpeg' }));
+      const b = await decode(await (await fetch(url)).blob());
+      if (a.w !== b.w || a.h !== b.h) return { size: [a.w, a.h, b.w, b.h] };
+      let sum = 0;
+      let flippedSum = 0;
+      let n = 0;
+      const rows = Math.floor(a.h * 0.4);
+      for (let y = 0; y < rows; y++) {
+        for (let x = 0; x < a.w; x++) {
+          for (let k = 0; k < 3; k++) {
+            sum += Math.abs(a.d[(y * a.w + x) * 4 + k] - b.d[(y * a.w + x) * 4 + k]);
+            flippedSum += Math.abs(a.d[((a.h - 1 - y) * a.w + x) * 4 + k] - b.d[(y * a.w + x) * 4 + k]);
+            n++;
+          }
+        }
+      }
+      return { mean: sum / n, flipped: flippedSum / n };
+    }, { exported: Buffer.from(photo.bytes).toString('base64'), url: `${server.url}/api/profiles/${saved.profileId}/texture` });
+    console.log(`# face texture vs the stored one, upper 40 %: mean difference ${textureDiff.mean?.toFixed(2)} of 255 (upside down: ${textureDiff.flipped?.toFixed(2)})`);
+    assert.ok(textureDiff.mean < 4, `exported face texture differs from the stored one by ${JSON.stringify(textureDiff)}`);
+    assert.ok(textureDiff.flipped > 4 * textureDiff.mean, 'the check tells an upside-down texture apart');
 
     // 3. loaded back with @pixiv/three-vrm in the VRM viewer
     await page.goto(`${server.url}/fit/vrm.html`);
