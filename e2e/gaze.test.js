@@ -4,13 +4,13 @@
 // pointer rests on B and A looks at B (27 degrees from A's eyes, on the balloon's front: within
 // the eyes' 30-degree reach, so only the eyes turn).
 // Checked in B's view by the eye rotation in state() (how far A's eyes point from B's camera) and
-// by screenshots of A's eyes: the pupils move by a measurable number of pixels. A blinks on an
+// by pictures of A's eyes cropped from B's canvas: the pupils move by a measurable number of pixels. A blinks on an
 // emotion change, and every 2-6 s.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFile, mkdir } from 'node:fs/promises';
 import path from 'node:path';
-import { launchUser, waitForState, framesDrawn, ARTIFACTS } from './helpers/browser.js';
+import { launchUser, waitForState, screenshot, ARTIFACTS } from './helpers/browser.js';
 import { startTestServer } from './helpers/server.js';
 
 const DEG = Math.PI / 180;
@@ -21,89 +21,93 @@ const B_AT = [-DISTANCE_M * Math.sin(OFF_AXIS_DEG * DEG), 0, -DISTANCE_M * Math.
 const B_HEADING = Math.atan2(-(0 - B_AT[0]), -(0 - B_AT[2]));
 
 /**
- * In the page: each eye's pupil in a screenshot crop, as the centroid of its dark pixels (the
- * pupil and iris are near black and brown; the eye white and skin are lighter), within an ellipse
- * round the eye's centre on the screen (the open eye between the lids). Returns offsets from those
- * centres, CSS px.
+ * In B's page, inside the animation frame after the one drawn (the WebGL drawing buffer still
+ * holds it): the state of that frame and a crop of the canvas round A's eyes, so that no blink or
+ * saccade can fall between what state() says and what the picture shows (a page.screenshot takes
+ * seconds on a loaded machine, with several blinks and saccades in between). Each eye's pupil is
+ * the centroid of its dark pixels (pupil and iris are near black and brown, the eye white and skin
+ * lighter) within an ellipse round the eye's centre on the screen (the open eye between the lids).
+ * Returns the peer's state, the pupils' offsets from the eyes' centres (CSS px), the crop as a PNG
+ * and an 8x enlargement with the ellipses (blue) and pupils (red) marked; null while A blinks.
  */
-async function pupilOffsets(page, png, clip, eyes, radiusPx) {
-  return page.evaluate(async ({ b64, clip, eyes, radiusPx }) => {
-    const img = await createImageBitmap(new Blob([Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0))], { type: 'image/png' }));
-    const c = new OffscreenCanvas(img.width, img.height);
-    const g = c.getContext('2d');
-    g.drawImage(img, 0, 0);
-    const { data, width } = g.getImageData(0, 0, img.width, img.height);
-    const scale = img.width / clip.width;
-    const found = eyes.map(([ex, ey]) => {
-      const cx = (ex - clip.x) * scale;
-      const cy = (ey - clip.y) * scale;
-      const r = radiusPx * scale;
-      // the open eye is a slit: an ellipse as wide as the eyeball, less than half as tall
-      const ry = r * 0.45;
+function grabEyes(id) {
+  return new Promise((resolve) => requestAnimationFrame(async () => {
+    const peer = window.cyberspace.state().peers.find((p) => p.id === id);
+    if (peer.blink.weight > 0) { resolve(null); return; }
+    const view = document.getElementById('view');
+    const scale = view.width / view.clientWidth; // drawing buffer px per CSS px (the resolution governor may lower it)
+    const [l, r] = peer.eyes.screen;
+    const apart = Math.hypot(r[0] - l[0], r[1] - l[1]);
+    const clip = { x: Math.min(l[0], r[0]) - apart * 0.6, y: (l[1] + r[1]) / 2 - apart * 0.45, width: apart * 2.2, height: apart * 0.9 };
+    const sx = Math.round(clip.x * scale);
+    const sy = Math.round(clip.y * scale);
+    const sw = Math.round(clip.width * scale);
+    const sh = Math.round(clip.height * scale);
+    const crop = new OffscreenCanvas(sw, sh);
+    const g = crop.getContext('2d');
+    g.drawImage(view, sx, sy, sw, sh, 0, 0, sw, sh); // now, before this frame's buffer is handed on
+    const { data, width } = g.getImageData(0, 0, sw, sh);
+    // the eyeball (12 of the 63 mm between the eyes) less a little, so the lids stay outside
+    const radius = apart * (11 / 63) * scale;
+    const found = peer.eyes.screen.map(([ex, ey]) => {
+      const cx = ex * scale - sx;
+      const cy = ey * scale - sy;
+      // the open eye is a slit: an ellipse as wide as the eyeball and a third as tall, clear of the
+      // dark line of the upper lid
+      const ry = radius * 0.35;
       const inside = [];
-      for (let y = Math.max(0, Math.floor(cy - ry)); y < Math.min(img.height, Math.ceil(cy + ry)); y++) {
-        for (let x = Math.max(0, Math.floor(cx - r)); x < Math.min(img.width, Math.ceil(cx + r)); x++) {
-          if (((x - cx) / r) ** 2 + ((y - cy) / ry) ** 2 > 1) continue;
+      for (let y = Math.max(0, Math.floor(cy - ry)); y < Math.min(sh, Math.ceil(cy + ry)); y++) {
+        for (let x = Math.max(0, Math.floor(cx - radius)); x < Math.min(sw, Math.ceil(cx + radius)); x++) {
+          if (((x - cx) / radius) ** 2 + ((y - cy) / ry) ** 2 > 1) continue;
           const i = (y * width + x) * 4;
           inside.push({ x, y, lum: 0.2126 * data[i] + 0.7152 * data[i + 1] + 0.0722 * data[i + 2] });
         }
       }
-      // dark against this eye's own light: below a third of the way from its darkest to its median
+      // dark against this eye's own light: below a quarter of the way from its darkest to its median
       const sorted = inside.map((p) => p.lum).sort((u, v) => u - v);
       const darkest = sorted[Math.floor(sorted.length * 0.03)];
       const median = sorted[Math.floor(sorted.length / 2)];
-      const threshold = darkest + (median - darkest) / 3;
-      let n = 0; let sx = 0; let sy = 0;
-      for (const p of inside) if (p.lum <= threshold) { n++; sx += p.x; sy += p.y; }
-      return n ? { dx: (sx / n - cx) / scale, dy: (sy / n - cy) / scale, x: sx / n, y: sy / n, cx, cy, r, pixels: n } : null;
+      const threshold = darkest + (median - darkest) / 4;
+      let n = 0; let mx = 0; let my = 0;
+      for (const p of inside) if (p.lum <= threshold) { n++; mx += p.x; my += p.y; }
+      return n ? { dx: (mx / n - cx) / scale, dy: (my / n - cy) / scale, x: mx / n, y: my / n, cx, cy, pixels: n } : null;
     });
-    // the crop enlarged 8x, each eye's ellipse (blue) and pupil (red) marked, for a person to look at
     const k = 8;
-    const big = new OffscreenCanvas(img.width * k, img.height * k);
+    const big = new OffscreenCanvas(sw * k, sh * k);
     const bg = big.getContext('2d');
     bg.imageSmoothingEnabled = false;
-    bg.drawImage(img, 0, 0, big.width, big.height);
+    bg.drawImage(crop, 0, 0, big.width, big.height);
     for (const p of found) {
       if (!p) continue;
       bg.strokeStyle = '#39f';
-      bg.beginPath(); bg.ellipse(p.cx * k, p.cy * k, p.r * k, p.r * 0.45 * k, 0, 0, 2 * Math.PI); bg.stroke();
+      bg.beginPath(); bg.ellipse(p.cx * k, p.cy * k, radius * k, radius * 0.35 * k, 0, 0, 2 * Math.PI); bg.stroke();
       bg.strokeStyle = '#f00';
       bg.beginPath(); bg.moveTo(p.x * k - 10, p.y * k); bg.lineTo(p.x * k + 10, p.y * k); bg.moveTo(p.x * k, p.y * k - 10); bg.lineTo(p.x * k, p.y * k + 10); bg.stroke();
     }
-    const bytes = new Uint8Array(await (await big.convertToBlob({ type: 'image/png' })).arrayBuffer());
-    let bin = '';
-    for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-    return { pupils: found.map((p) => p && { dx: p.dx, dy: p.dy, pixels: p.pixels }), enlarged: btoa(bin) };
-  }, { b64: png.toString('base64'), clip, eyes, radiusPx });
-}
-
-/** A's eyes as B sees them, and a screenshot of them with no blink between (retried until so). */
-async function eyesShot(B, aId, name) {
-  for (let attempt = 0; attempt < 10; attempt++) {
-    await framesDrawn(B.page);
-    const before = await B.page.evaluate((id) => window.cyberspace.state().peers.find((p) => p.id === id), aId);
-    const [l, r] = before.eyes.screen;
-    const apart = Math.hypot(r[0] - l[0], r[1] - l[1]);
-    const clip = {
-      x: Math.round(Math.min(l[0], r[0]) - apart * 0.6), y: Math.round((l[1] + r[1]) / 2 - apart * 0.45),
-      width: Math.round(apart * 2.2), height: Math.round(apart * 0.9),
+    const b64 = async (c) => {
+      const bytes = new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer());
+      let bin = '';
+      for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+      return btoa(bin);
     };
-    const png = await B.page.screenshot({ clip });
-    const after = await B.page.evaluate((id) => window.cyberspace.state().peers.find((p) => p.id === id), aId);
-    // no blink began or was under way around the shot
-    if (before.blink.weight > 0 || after.blink.weight > 0 || before.blink.count !== after.blink.count) continue;
-    await mkdir(ARTIFACTS, { recursive: true });
-    await writeFile(path.join(ARTIFACTS, `${name}.png`), png);
-    // the eyeball (12 of the 63 mm between the eyes) less a little, so the lids stay outside
-    const radiusPx = apart * (11 / 63);
-    const { pupils, enlarged } = await pupilOffsets(B.page, png, clip, before.eyes.screen, radiusPx);
-    await writeFile(path.join(ARTIFACTS, `${name}-x8.png`), Buffer.from(enlarged, 'base64'));
-    return { peer: before, after, pupils, apart };
-  }
-  throw new Error('A blinked through ten screenshots in a row');
+    resolve({ peer, apart, scale, pupils: found.map((p) => p && { dx: p.dx, dy: p.dy, pixels: p.pixels }), png: await b64(crop), enlarged: await b64(big) });
+  }));
 }
 
-test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they are not; the pupils move', { timeout: 180000 }, async (t) => {
+/** A's eyes as B sees them, from a frame without a blink (tried again while A blinks). */
+async function eyesShot(B, aId, name) {
+  for (let attempt = 0; attempt < 20; attempt++) {
+    const shot = await B.page.evaluate(grabEyes, aId);
+    if (!shot) continue;
+    await mkdir(ARTIFACTS, { recursive: true });
+    await writeFile(path.join(ARTIFACTS, `${name}.png`), Buffer.from(shot.png, 'base64'));
+    await writeFile(path.join(ARTIFACTS, `${name}-x8.png`), Buffer.from(shot.enlarged, 'base64'));
+    return { ...shot, attempts: attempt + 1 };
+  }
+  throw new Error(`A blinked in 20 frames of ${name} in a row`);
+}
+
+test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they are not; the pupils move', { timeout: 240000 }, async (t) => {
   const server = await startTestServer();
   const A = await launchUser();
   const B = await launchUser();
@@ -135,7 +139,7 @@ test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they
     return a.gaze.target === null && a.eyes.offCameraDeg > 15;
   }, { arg: aId, what: 'B seeing A\'s eyes pointed away from B\'s camera', timeoutMs: 30000 });
   const away = await eyesShot(B, aId, 'gaze-away');
-  t.diagnostic(`A looks away, in B's view: eyes ${JSON.stringify(away.peer.eyes)} pupils ${JSON.stringify(away.pupils)}`);
+  t.diagnostic(`A looks away, in B's view (shot ${away.attempts}): eyes ${JSON.stringify(away.peer.eyes)} pupils ${JSON.stringify(away.pupils)}`);
   assert.ok(away.peer.eyes.offCameraDeg > 15, `A's eyes point ${away.peer.eyes.offCameraDeg} degrees from B's camera`);
   assert.ok(Math.abs(away.peer.eyes.yaw) <= 6, `A's eyes ahead (${away.peer.eyes.yaw} degrees: a saccade at most)`);
 
@@ -154,18 +158,26 @@ test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they
     return a.gaze.target === me && a.eyes.offCameraDeg < 4;
   }, { arg: [aId, bId], what: 'B seeing A\'s eyes on B\'s camera (within 4 degrees, saccades included)', timeoutMs: 30000 });
   const at = await eyesShot(B, aId, 'gaze-at-viewer');
-  t.diagnostic(`A looks at B, in B's view: eyes ${JSON.stringify(at.peer.eyes)} pupils ${JSON.stringify(at.pupils)}`);
+  await screenshot(B.page, 'gaze-b-view'); // B's whole view, for a person to look at
+  t.diagnostic(`A looks at B, in B's view (shot ${at.attempts}): eyes ${JSON.stringify(at.peer.eyes)} pupils ${JSON.stringify(at.pupils)}`);
   assert.ok(at.peer.eyes.offCameraDeg < 4, `A's eyes ${at.peer.eyes.offCameraDeg} degrees from B's camera`);
   assert.ok(at.peer.eyes.yaw > 20, `A's eyes turned ${at.peer.eyes.yaw} degrees to A's left (toward B)`);
   assert.ok(Math.abs(at.peer.eyes.head.yaw) < 1, `within the eyes' reach the head does not turn (${at.peer.eyes.head.yaw})`);
 
-  // The pupils in the pictures: A's left is B's right, so they move right on B's screen.
+  // The pupils in the pictures: A's left is B's right, so they move right on B's screen. A saccade
+  // (up to 5 degrees at nobody, 1.5 on a face) can take about 1 px off one shot's shift: each eye
+  // must move more than 1 px, both together more than 2 px on average.
+  const turnedDeg = at.peer.eyes.yaw - away.peer.eyes.yaw;
+  const shifts = [];
   for (const [i, side] of [[0, 'right eye'], [1, 'left eye']]) {
     assert.ok(away.pupils[i] && at.pupils[i], `${side}: a pupil found in both crops`);
     const shift = at.pupils[i].dx - away.pupils[i].dx;
-    t.diagnostic(`${side}: pupil ${away.pupils[i].dx.toFixed(2)} -> ${at.pupils[i].dx.toFixed(2)} px from the eye's centre (shift ${shift.toFixed(2)} px; eyes ${away.apart.toFixed(1)} px apart)`);
-    assert.ok(shift > 2, `${side}: the pupil moved ${shift.toFixed(2)} px toward B (more than 2)`);
+    shifts.push(shift);
+    t.diagnostic(`${side}: pupil ${away.pupils[i].dx.toFixed(2)} -> ${at.pupils[i].dx.toFixed(2)} px from the eye's centre (shift ${shift.toFixed(2)} px for ${turnedDeg.toFixed(1)} degrees, ${(shift / turnedDeg).toFixed(3)} px per degree; eyes ${away.apart.toFixed(1)} px apart)`);
+    assert.ok(shift > 1, `${side}: the pupil moved ${shift.toFixed(2)} px toward B (more than 1)`);
   }
+  const meanShift = (shifts[0] + shifts[1]) / 2;
+  assert.ok(meanShift > 2, `the pupils moved ${meanShift.toFixed(2)} px toward B on average (more than 2)`);
 
   // 3. The pointer leaves B: A looks ahead again.
   await A.page.mouse.move(640, 80);
