@@ -63,6 +63,9 @@ test('relay-to-relay messages: junk, a 1-byte message and a forged MOUTH at x = 
     // The attack of the issue: relay 2 looped for ever in InterestGrid.forEachNear.
     ['MOUTH of A at x = 1e18, from A\'s relay', clusterSubjects.room('shared'), encodeClusterRelay(id1, MsgType.MOUTH, wa.selfId, [1e18, 0, 0], mouth), 'ERR_BAD_VALUE'],
     ['STATE of A at NaN', clusterSubjects.room('shared'), encodeClusterRelay(id1, MsgType.STATE, wa.selfId, [0, 0, 0], encodeState({ position: [NaN, 0, 0], heading: 0 })), 'ERR_BAD_VALUE'],
+    // issue 19: a relayed gaze is checked like a client's
+    ['STATE of A looking at A', clusterSubjects.room('shared'), encodeClusterRelay(id1, MsgType.STATE, wa.selfId, [0, 0, 0], encodeState({ position: [0, 0, 0], heading: 0, gaze: { target: wa.selfId, yaw: 0, pitch: 0 } })), 'ERR_BAD_VALUE'],
+    ['STATE of A without its gaze (version 4)', clusterSubjects.room('shared'), encodeClusterRelay(id1, MsgType.STATE, wa.selfId, [0, 0, 0], encodeState({ position: [0, 0, 0], heading: 0 }).subarray(0, 16)), 'ERR_BAD_PAYLOAD'],
     ['a member far outside the world', clusterSubjects.room('shared'), encodeClusterJoin(fake, { id: (fake << 20) + 1, name: 'Far', position: [0, 0, -1e18], heading: 0, expression: { emotion: 0, intensity: 0 }, profileId: '' }), 'ERR_BAD_VALUE'],
     ['truncated LEAVE', clusterSubjects.room('shared'), encodeClusterLeave(fake, 5).subarray(0, 8), 'ERR_BAD_PAYLOAD'],
     ['LEAVE of A from another relay', clusterSubjects.room('shared'), encodeClusterLeave(fake, wa.selfId), 'ERR_BAD_VALUE'],
