@@ -153,6 +153,9 @@ function createGround(filtering) {
   // Pushed back in depth, so that the paving and the shadows on it never fight with it.
   const ground = new THREE.Mesh(new THREE.PlaneGeometry(240, 240), new THREE.MeshBasicMaterial({ map: texture, color: lambertLight(UP), polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
   ground.rotation.x = -Math.PI / 2;
+  // Drawn after everything else opaque (the paving, the avatars and the landmarks cover it first:
+  // their pixels of grass fail the depth test before being shaded), before the sky.
+  ground.renderOrder = 0.5;
   ground.name = 'ground';
   return ground;
 }
@@ -189,9 +192,8 @@ function createPlaza(filtering) {
   const plaza = new THREE.Mesh(mergeGeometries(parts), material);
   // Above the grass (which is pushed back in depth, createGround), below the avatars' shadows (1 cm).
   plaza.position.y = 0.004;
-  // Drawn before the grass (after the sky), so that the grass under it fails the depth test
-  // early instead of being shaded and then painted over.
-  plaza.renderOrder = -0.5;
+  // Drawn with the avatars and landmarks, nearest first (the paving behind a balloon is not
+  // shaded), and before the grass (createGround), which then fails the depth test under it.
   plaza.name = 'plaza';
   return plaza;
 }
