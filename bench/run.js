@@ -8,6 +8,7 @@ const BENCHES = {
   voice: async () => (await import('./voice-chat/voice-latency.bench.js')).runVoiceBench(),
   'voice-speed': async () => (await import('./voice/speed.bench.js')).runSpeedBench(),
   crowd: async () => (await import('./relay/crowd.bench.js')).runCrowdBench(),
+  fanout: async () => (await import('./relay/fanout.bench.js')).runFanoutBench(),
   gaze: async () => { const g = await import('./relay/gaze-bytes.bench.js'); g.printGazeBytes(await g.runGazeBytes()); },
   fit: async () => (await import('./fit/fit.bench.js')).runFitBench(),
 };

@@ -200,9 +200,11 @@ export class Room {
         n++;
       }
     };
-    // Only a crowd-rate state goes to the whole room; everything else to the cells in range.
+    // Only a crowd-rate state goes to the whole room; everything else to the cells in range: the
+    // view range for a far-rate STATE or MOUTH, otherwise only the near radius (or hearing, for
+    // AUDIO), where anything is sent at all (most messages: a quarter of the cells' area).
     if (type === MsgType.STATE && crowd) for (const other of this.members.values()) consider(other);
-    else this.grid.forEachNear(sx, sz, type === MsgType.AUDIO ? lim.hearingRadiusM : lim.viewRangeM, consider);
+    else this.grid.forEachNear(sx, sz, type === MsgType.AUDIO ? lim.hearingRadiusM : far ? Math.max(lim.viewRangeM, lim.nearRadiusM) : lim.nearRadiusM, consider);
     sender.stats.filteredByInterest += this.members.size - (this.members.has(sender.id) ? 1 : 0) - n;
     return n;
   }

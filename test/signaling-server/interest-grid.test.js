@@ -93,3 +93,34 @@ test('forEachNear returns at once for any coordinates: huge, non-finite, huge ra
   g.remove(near);
   assert.equal(g.cells.size, 0);
 });
+
+test('a crowd that walks, joins and leaves: every query finds exactly the members in range, each once', () => {
+  const g = new InterestGrid(10);
+  let seed = 7;
+  const rand = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+  const live = new Set();
+  const all = Array.from({ length: 120 }, (_, id) => ({ id, position: [0, 0, 0] }));
+  for (let step = 0; step < 3000; step++) {
+    const m = all[Math.floor(rand() * all.length)];
+    const r = rand();
+    if (r < 0.15) { g.remove(m); live.delete(m); } else {
+      // mostly small steps (same cell), sometimes a jump across the map
+      const far = r > 0.9;
+      m.position = [far ? (rand() - 0.5) * 200 : m.position[0] + (rand() - 0.5) * 6, 0, far ? (rand() - 0.5) * 200 : m.position[2] + (rand() - 0.5) * 6];
+      g.place(m);
+      live.add(m);
+    }
+    if (step % 100 === 0) {
+      const [x, z, rad] = [(rand() - 0.5) * 150, (rand() - 0.5) * 150, 5 + rand() * 40];
+      const seen = [];
+      g.forEachNear(x, z, rad, (o) => seen.push(o));
+      assert.equal(new Set(seen).size, seen.length, 'no member visited twice');
+      for (const o of seen) assert.ok(live.has(o), `member ${o.id} left but was visited`);
+      for (const o of live) if (Math.hypot(o.position[0] - x, o.position[2] - z) <= rad) assert.ok(seen.includes(o), `member ${o.id} in range missed`);
+      assert.equal(g.size, live.size);
+    }
+  }
+  for (const m of all) g.remove(m);
+  assert.equal(g.cells.size, 0);
+  assert.equal(g.size, 0);
+});
