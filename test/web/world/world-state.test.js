@@ -21,3 +21,17 @@ test('the self avatar keeps out of the scenery and of every peer at its newest p
   w.removePeer(2);
   assert.equal(w.solids().length, SOLID_CIRCLES.length);
 });
+
+test('a peer\'s gaze comes with its STATE and is reported as received; ahead until the first', () => {
+  const w = new WorldState();
+  const expression = { emotion: 0, intensity: 1 };
+  w.applySnapshot(1, [{ id: 1, name: 'Me', position: [0, 0, 0], heading: 0, expression }, { id: 2, name: 'Bo', position: [0, 0, -3], heading: 0, expression }], 0);
+  assert.deepEqual(w.report(0).peers[0].gaze, { target: null, yaw: 0, pitch: 0 });
+  assert.deepEqual(w.report(0).self.gaze, { target: null, yaw: 0, pitch: 0 });
+  w.applyState({ id: 2, position: [0, 0, -3], heading: 0, gaze: { target: 1, yaw: -4, pitch: 2 } }, 50);
+  assert.deepEqual(w.report(60).peers[0].gaze, { target: 1, yaw: -4, pitch: 2 });
+  w.applyState({ id: 2, position: [0, 0, -3], heading: 0 }, 100);
+  assert.deepEqual(w.report(110).peers[0].gaze, { target: 1, yaw: -4, pitch: 2 }, 'a state without a gaze leaves it');
+  w.applyState({ id: 9, position: [0, 0, 0], heading: 0, gaze: { target: 1, yaw: 0, pitch: 0 } }, 120);
+  assert.equal(w.report(130).peers.length, 1, 'an unknown sender adds nobody');
+});
