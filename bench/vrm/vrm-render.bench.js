@@ -1,0 +1,119 @@
+// Render cost of VRM avatars (issue 21): the real room page in headless Chromium at 1280x720 with
+// 4 and 16 scripted people in view, once wearing the built-in face on the balloon and once wearing
+// a VRM avatar (the fitting tool's own export of the painted face, stored with each one's profile),
+// in the same scene and the same run, interleaved. Prints fps with the resolution governor held at
+// full resolution, and the GPU process's CPU ms per frame where /proc has it.
+// Run: node bench/vrm/vrm-render.bench.js   (VRM_RENDER_COUNTS=4,16, VRM_RENDER_MEASURE_MS=5000)
+import { readFileSync, readdirSync } from 'node:fs';
+import { launchUser, waitForState } from '../../e2e/helpers/browser.js';
+import { createServer } from '../../signaling-server/server.js';
+import { clientFor } from '../../test/helpers/wire-client.js';
+import { profileJoinProof } from '../../protocol/profile-proof.js';
+import { MsgType, encodeJoin } from '../../protocol/wire.js';
+
+const COUNTS = (process.env.VRM_RENDER_COUNTS ?? '4,16').split(',').map(Number);
+const MEASURE_MS = Number(process.env.VRM_RENDER_MEASURE_MS ?? 5000);
+
+/** n avatars in rows in front of the viewer (at z = 12 facing -z), all facing the viewer. */
+function placements(n) {
+  return Array.from({ length: n }, (_, i) => {
+    const row = Math.floor(i / 5);
+    return { position: [((i % 5) - 2) * 1.6 + (row % 2) * 0.8, 0, 8 - row * 2.2], heading: Math.PI };
+  });
+}
+
+/** CPU ms used so far by the GPU process of the browser with this profile folder (null off Linux). */
+function gpuProcessCpuMs(userDataDir) {
+  try {
+    for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+      let cmd;
+      try { cmd = readFileSync(`/proc/${pid}/cmdline`, 'utf8'); } catch { continue; }
+      if (!cmd.includes('--type=gpu-process')) continue;
+      const stat = readFileSync(`/proc/${pid}/stat`, 'utf8');
+      const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+      let parent;
+      try { parent = readFileSync(`/proc/${fields[1]}/cmdline`, 'utf8'); } catch { continue; }
+      if (parent.includes(userDataDir)) return (Number(fields[11]) + Number(fields[12])) * 10;
+    }
+  } catch { /* no /proc */ }
+  return null;
+}
+
+/** The painted face exported as VRM by the fitting tool (no photo needed). */
+async function exportPaintedVrm(server) {
+  const u = await launchUser({ viewport: { width: 1280, height: 800 } });
+  try {
+    await u.page.goto(`${server.url}/fit/index.html?new`);
+    await waitForState(u.page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmExport, { timeoutMs: 60000 });
+    await u.page.getByLabel('Avatar face').selectOption('cartoon');
+    await u.page.getByLabel('Profile name').fill('Bot');
+    const [dl] = await Promise.all([u.page.waitForEvent('download', { timeout: 120000 }), u.page.getByRole('button', { name: 'Download as VRM' }).click()]);
+    return readFileSync(await dl.path());
+  } finally {
+    await u.close();
+  }
+}
+
+/** A profile wearing `vrm` (null: the painted face only), and the proof its JOIN carries. */
+async function profileFor(server, name, vrm) {
+  const created = await (await fetch(`${server.url}/api/profiles`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ name, avatar: { kind: 'cartoon', style: 'cartoon' } }) })).json();
+  if (vrm) {
+    const res = await fetch(`${server.url}/api/profiles/${created.id}/vrm`, { method: 'PUT', headers: { 'Content-Type': 'model/gltf-binary', Authorization: `Bearer ${created.token}` }, body: vrm });
+    if (!res.ok) throw new Error(`VRM upload: HTTP ${res.status} ${await res.text()}`);
+  }
+  return { profileId: created.id, profileProof: await profileJoinProof(created.id, created.token) };
+}
+
+async function measure(server, n, vrm, tag) {
+  const room = `vrm-render-${tag}-${n}`;
+  const bots = [];
+  for (const [i, s] of placements(n).entries()) {
+    const c = await clientFor(server);
+    const profile = await profileFor(server, `Bot${i + 1}`, vrm);
+    c.send({ type: MsgType.JOIN, payload: encodeJoin({ room, name: `Bot${i + 1}`, ...s, expression: { emotion: (i % 6) + 1, intensity: 1 }, ...profile }) });
+    await c.waitFor(() => c.welcome, 5000, 'WELCOME');
+    bots.push(c);
+  }
+  const u = await launchUser({ viewport: { width: 1280, height: 720 } });
+  try {
+    await u.page.goto(`${server.url}/r/${room}?name=Viewer&x=0&z=12&heading=0`);
+    const face = vrm ? 'vrm' : 'cartoon';
+    await waitForState(u.page, ([k, f]) => window.cyberspace?.state().peers.filter((p) => p.face === f).length === k, { arg: [n, face], timeoutMs: 120000, what: `${n} peers with face ${face}` });
+    // full resolution held, so both kinds draw the same pixels' worth
+    await u.page.evaluate(() => {
+      const r = window.cyberspace.debug.renderer();
+      r.governor.frame = () => false;
+      r.governor.scale = 1;
+      r.resize();
+    });
+    await u.page.waitForTimeout(3000);
+    const inView = await u.page.evaluate(() => window.cyberspace.debug.avatarsInView());
+    const cpu0 = gpuProcessCpuMs(u.userDataDir);
+    const frames = await u.page.evaluate((d) => new Promise((resolve) => {
+      let count = 0;
+      const t0 = performance.now();
+      const tick = (t) => { count++; if (t - t0 < d) requestAnimationFrame(tick); else resolve({ count, elapsed: t - t0 }); };
+      requestAnimationFrame(tick);
+    }), MEASURE_MS);
+    const cpu1 = gpuProcessCpuMs(u.userDataDir);
+    return { n, kind: tag, inView, fps: (frames.count * 1000) / frames.elapsed, gpuCpuMsPerFrame: cpu0 === null || cpu1 === null ? null : (cpu1 - cpu0) / frames.count };
+  } finally {
+    await u.close();
+    for (const b of bots) b.close();
+  }
+}
+
+// many profiles from one address: the creation limit is the profile tests' business
+const server = await createServer({ port: 0, host: '127.0.0.1', log: () => {}, profileDbPath: ':memory:', profileLimits: { createsBurstPerAddress: 1000, createsPerHourPerAddress: 100000 } });
+try {
+  const vrm = await exportPaintedVrm(server);
+  console.log(`VRM of the painted face: ${vrm.length} bytes`);
+  for (const n of COUNTS) {
+    for (const [tag, file] of [['builtin', null], ['vrm', vrm]]) {
+      const r = await measure(server, n, file, tag);
+      console.log(`${String(n).padStart(2)} avatars, ${tag.padEnd(7)} (${r.inView} in view): ${r.fps.toFixed(1)} fps, GPU process ${r.gpuCpuMsPerFrame === null ? 'n/a' : `${r.gpuCpuMsPerFrame.toFixed(1)} ms`} CPU per frame`);
+    }
+  }
+} finally {
+  await server.close();
+}
