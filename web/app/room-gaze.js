@@ -11,6 +11,11 @@ import { GAZE_AHEAD } from '../../protocol/wire.js';
 
 /** The gaze is chosen again this often (ms): the state rate. */
 const CHOOSE_INTERVAL_MS = 1000 / 15;
+/**
+ * A speaker stays "the one speaking" this long (ms) after the voice stops: the pauses between
+ * words and sentences do not flick the eyes away and back (nor send a STATE each time).
+ */
+export const SPEAKER_HOLD_MS = 2000;
 
 /**
  * Follows the pointer over the canvas: where it rests (no button held: a drag turns the view), or
@@ -40,15 +45,20 @@ export function trackPointer(canvas) {
  */
 export function ownGaze(ctx, pointer) {
   let chosenAtMs = -Infinity;
+  /** When each person was last heard speaking (ms). */
+  const spokeAtMs = new Map();
   return {
     update(nowMs, people) {
       const { world } = ctx;
       if (nowMs - chosenAtMs < CHOOSE_INTERVAL_MS && world.self.gaze) return world.self.gaze;
       chosenAtMs = nowMs;
+      for (const p of people) if (p.speaking) spokeAtMs.set(p.id, nowMs);
+      for (const id of spokeAtMs.keys()) if (!world.peers.has(id)) spokeAtMs.delete(id);
+      const heard = people.map((p) => ({ id: p.id, position: p.position, speaking: nowMs - (spokeAtMs.get(p.id) ?? -Infinity) < SPEAKER_HOLD_MS }));
       const walk = ctx.mode === 'walk';
       const at = walk ? pointer.at() : null;
       const pointerTarget = at ? ctx.renderer.pickAvatar(at.x, at.y) : null;
-      world.self.gaze = chooseGaze({ self: world.self, people, view: GAZE_AHEAD, pointerTarget, eyeHeightM: EYE_HEIGHT });
+      world.self.gaze = chooseGaze({ self: world.self, people: heard, view: GAZE_AHEAD, pointerTarget, eyeHeightM: EYE_HEIGHT });
       return world.self.gaze;
     },
   };
