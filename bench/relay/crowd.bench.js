@@ -4,11 +4,17 @@
 // deliveries/s, latency p50/p99 of audio and mouth, how many audio packets reached the listeners
 // within hearing range, server CPU and memory; one process and two relays through NATS in one run.
 // Bounded: each case runs a few seconds. SOAK_MS runs one long case and samples memory.
-import { fork } from 'node:child_process';
+// Cores: with two or more, each relay is pinned to its own core (taskset) and this process, the
+// load generator, to the rest, so that the generator does not take the relay's CPU (on a 2-core
+// machine: relay on core 0, generator on core 1; two relays then share core 0, said in the row).
+// CROWD_PIN=0 leaves them unpinned. CROWD_BASE_ROOT=<another checkout> runs that checkout's relay as well, in the same run.
+import { execFileSync, fork } from 'node:child_process';
 import { readFileSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import WebSocket from 'ws';
-import { MsgType, MOUTH_BYTES, DEFAULT_LIMITS, encodeFrame, encodeMessage, encodeJoin, encodeState, decodeFrame } from '../../protocol/wire.js';
+import { MsgType, MOUTH_BYTES, DEFAULT_LIMITS, FRAME_HEADER_BYTES, MESSAGE_HEADER_BYTES, encodeFrame, encodeMessage, encodeJoin, encodeState } from '../../protocol/wire.js';
 import { startNats } from '../../test/helpers/nats.js';
 
 const HERE = fileURLToPath(new URL('.', import.meta.url));
@@ -31,19 +37,47 @@ class Histogram {
   }
 }
 
-function startRelay(limits, nats) {
-  const child = fork(`${HERE}server-process.js`, [JSON.stringify(limits)], { stdio: 'inherit', env: { ...process.env, ...(nats ? { CYBERSPACE_NATS: nats } : {}) } });
-  return new Promise((resolve) => child.once('message', (m) => resolve({ port: m.port, child })));
+const CORES = os.cpus().length;
+const canPin = process.env.CROWD_PIN !== '0' && (() => { try { execFileSync('taskset', ['-p', String(process.pid)], { stdio: 'ignore' }); return CORES >= 2; } catch { return false; } })();
+/** Core of relay `k`: relays take the first cores (all on core 0 when there are too few), the generator the rest. */
+const relayCores = (relays) => Math.max(1, Math.min(relays, CORES - 1));
+function pin(pid, cores) {
+  if (canPin) execFileSync('taskset', ['-a', '-p', '-c', cores, String(pid)], { stdio: 'ignore' });
+}
+
+function startRelay(limits, nats, core, root = path.join(HERE, '..', '..')) {
+  const child = fork(path.join(root, 'bench/relay/server-process.js'), [JSON.stringify(limits)], { stdio: 'inherit', env: { ...process.env, ...(nats ? { CYBERSPACE_NATS: nats } : {}) } });
+  return new Promise((resolve) => child.once('message', (m) => {
+    pin(child.pid, String(core));
+    resolve({ port: m.port, child });
+  }));
+}
+
+/**
+ * Calls `fn(type, view, offset)` for every message of a relayed frame, reading only the headers
+ * (no object per message: at 512 users the generator reads millions of messages a second).
+ */
+function forEachMessage(frame, fn) {
+  const view = new DataView(frame.buffer, frame.byteOffset, frame.byteLength);
+  let o = FRAME_HEADER_BYTES;
+  while (o + MESSAGE_HEADER_BYTES <= frame.length) {
+    const len = frame[o + 1] | (frame[o + 2] << 8);
+    fn(frame[o], view, o + MESSAGE_HEADER_BYTES);
+    o += MESSAGE_HEADER_BYTES + len;
+  }
 }
 
 /**
  * @param {{n:number, relays:1|2, measureMs?:number, memorySampleMs?:number}} cfg
  */
-export async function runCrowdCase({ n, relays, measureMs = 4000, memorySampleMs = 0 }) {
+export async function runCrowdCase({ n, relays, measureMs = 4000, memorySampleMs = 0, root }) {
   const nats = relays > 1 ? await startNats() : null;
   const limits = { maxUsersPerRoom: 2048, maxConnectionsPerAddress: 4096, maxSocketsPerAddress: 8192, maxConnections: 8192, maxConnectsPerMinute: 1e6, maxMessagesPerSecond: 1000, messageBurst: 2000 };
   const servers = [];
-  for (let i = 0; i < relays; i++) servers.push(await startRelay(limits, nats?.url));
+  const rc = relayCores(relays);
+  for (let i = 0; i < relays; i++) servers.push(await startRelay(limits, nats?.url, i % rc, root));
+  if (nats?.pid) pin(nats.pid, '0');
+  pin(process.pid, rc >= CORES ? '0' : `${rc}-${CORES - 1}`);
   const hear2 = DEFAULT_LIMITS.hearingRadiusM ** 2;
   const hist = new Histogram();
   const crossHist = new Histogram();
@@ -68,19 +102,19 @@ export async function runCrowdCase({ n, relays, measureMs = 4000, memorySampleMs
     new DataView(c.audio.buffer).setUint32(8, i, true);
     ws.on('message', (data) => {
       const now = clock();
-      for (const m of decodeFrame(data)) {
+      forEachMessage(data, (type, dv, at) => {
         if (measuring) delivered++;
-        if (m.type !== MsgType.AUDIO && m.type !== MsgType.MOUTH) continue;
-        const dv = new DataView(m.payload.buffer, m.payload.byteOffset + 4);
-        const t = dv.getFloat64(0, true);
-        if (t < windowStart || t >= windowEnd) continue;
+        if (type !== MsgType.AUDIO && type !== MsgType.MOUTH) return;
+        // Relayed payload: the sender's id (4 bytes), then the sender's stamp and index.
+        const t = dv.getFloat64(at + 4, true);
+        if (t < windowStart || t >= windowEnd) return;
         hist.add(now - t);
-        if (m.type === MsgType.AUDIO) {
-          const fromIndex = dv.getUint32(8, true);
+        if (type === MsgType.AUDIO) {
+          const fromIndex = dv.getUint32(at + 12, true);
           receivedPairs[c.i * n + fromIndex]++;
           (clients[fromIndex].relay !== c.relay ? crossHist : sameHist).add(now - t);
         }
-      }
+      });
     });
     ws.send(encodeFrame([encodeMessage(MsgType.JOIN, encodeJoin({ room: 'crowd', name: `u${i}`, position: [c.x, 0, c.z], heading: 0 }))]));
     clients.push(c);
@@ -135,6 +169,7 @@ export async function runCrowdCase({ n, relays, measureMs = 4000, memorySampleMs
   for (const c of clients) c.ws.terminate();
   for (const s of servers) await new Promise((resolve) => { s.child.once('exit', resolve); s.child.send('stop'); });
   await nats?.stop();
+  pin(process.pid, `0-${CORES - 1}`);
   let expectedSum = 0;
   let deliveredSum = 0;
   for (let k = 0; k < n * n; k++) {
@@ -142,7 +177,8 @@ export async function runCrowdCase({ n, relays, measureMs = 4000, memorySampleMs
     deliveredSum += Math.min(expectedPairs[k], receivedPairs[k]);
   }
   return {
-    n, relays,
+    n, relays, build: root ? 'base' : 'this tree',
+    pinned: canPin ? `relay${relays > 1 ? 's' : ''} on core ${relays > rc ? '0 (shared)' : [...Array(relays).keys()].join('+')}, generator on ${rc >= CORES ? 'core 0 too' : `core${CORES - rc > 1 ? 's' : ''} ${rc}-${CORES - 1}`}` : 'not pinned',
     deliveriesPerS: (delivered * 1000) / elapsedMs,
     // Listeners 10% inside the radius at send time (positions drift a little before delivery).
     audioInRangeFraction: expectedSum ? deliveredSum / expectedSum : 1,
@@ -159,18 +195,24 @@ export async function runCrowdCase({ n, relays, measureMs = 4000, memorySampleMs
 }
 
 export function formatCrowdRow(r) {
-  return `crowd: N=${String(r.n).padStart(3)} ${r.relays === 1 ? 'one process   ' : 'two relays+NATS'} ${Math.round(r.deliveriesPerS).toLocaleString('en').padStart(9)} deliveries/s, `
+  return `crowd: N=${String(r.n).padStart(4)} ${r.build === 'base' ? '[base] ' : ''}${r.relays === 1 ? 'one process   ' : 'two relays+NATS'} ${Math.round(r.deliveriesPerS).toLocaleString('en').padStart(9)} deliveries/s, `
     + `audio to listeners in range ${(r.audioInRangeFraction * 100).toFixed(1)}% (${r.audioReceived}/${r.audioExpected}), `
     + `latency p50 ${r.p50Ms.toFixed(1)} ms p99 ${r.p99Ms.toFixed(1)} ms${r.crossP50Ms !== null ? `, audio p50 same relay ${r.sameP50Ms.toFixed(1)} ms vs across relays ${r.crossP50Ms.toFixed(1)} ms (+${(r.crossP50Ms - r.sameP50Ms).toFixed(1)} ms)` : ''}, `
-    + `server CPU ${r.cpuPct.map((c) => `${c.toFixed(0)}%`).join(' + ')}, RSS ${r.rssMB.map((m) => `${m.toFixed(0)} MB`).join(' + ')}`;
+    + `server CPU ${r.cpuPct.map((c) => `${c.toFixed(0)}%`).join(' + ')}, RSS ${r.rssMB.map((m) => `${m.toFixed(0)} MB`).join(' + ')} (${r.pinned})`;
 }
 
 export async function runCrowdBench({ sizes = [128, 256, 512] } = {}) {
   const rows = [];
+  const base = process.env.CROWD_BASE_ROOT ? path.resolve(process.env.CROWD_BASE_ROOT) : null;
   for (const n of sizes) {
     const r = await runCrowdCase({ n, relays: 1 });
     rows.push(r);
     console.log(formatCrowdRow(r));
+    if (base) {
+      const b = await runCrowdCase({ n, relays: 1, root: base });
+      rows.push(b);
+      console.log(formatCrowdRow(b));
+    }
   }
   const r2 = await runCrowdCase({ n: 256, relays: 2 });
   rows.push(r2);
