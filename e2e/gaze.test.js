@@ -186,16 +186,23 @@ test('gaze: A looks at B -> B sees A\'s eyes on its camera; A looks away -> they
     return a.gaze.target === null && a.eyes.offCameraDeg > 15;
   }, { arg: aId, what: 'A looking away again in B\'s view', timeoutMs: 30000 });
 
-  // 4. Blinks: on an emotion change at once, and on their own every 2-6 s.
-  const before = await B.page.evaluate((id) => window.cyberspace.state().peers.find((p) => p.id === id).blink.count, aId);
+  // 4. Blinks: on an emotion change at once (the blink begins in the frame the new emotion is
+  // first drawn in), and on their own every 2-6 s.
   await A.page.keyboard.press('F3');
-  const afterChange = await waitForState(B.page, ([id, n]) => {
+  const changed = await waitForState(B.page, (id) => {
     const a = window.cyberspace.state().peers.find((p) => p.id === id);
-    return a.emotion === 'happiness' && a.blink.count > n && a.blink.count;
-  }, { arg: [aId, before], timeoutMs: 8000, what: 'A blinking as its emotion changes, in B\'s view' });
+    return a.emotion === 'happiness' && a.emotionAtS !== null && a;
+  }, { arg: aId, timeoutMs: 30000, what: 'A happy in B\'s view' });
+  t.diagnostic(`A's emotion changed in B's view at ${changed.emotionAtS.toFixed(3)} s; recent blinks began at ${changed.blink.recentAtS.map((s) => s.toFixed(3)).join(', ')} s`);
+  // the change's own blink, or (one time in twenty) a natural one under way that it does not interrupt
+  assert.ok(changed.blink.recentAtS.some((s) => s <= changed.emotionAtS + 1e-6 && s > changed.emotionAtS - 0.18), 'a blink began with the emotion change');
+  // the natural blinks before it came 2-6 s apart
+  const natural = changed.blink.recentAtS.filter((s) => s < changed.emotionAtS - 1e-6);
+  const gaps = natural.slice(1).map((s, i) => s - natural[i]);
+  assert.ok(gaps.length >= 3 && gaps.every((g) => g > 2 - 1e-6 && g < 6 + 1e-6), `natural blinks ${gaps.map((g) => g.toFixed(2)).join(', ')} s apart`);
   const t0 = Date.now();
-  await waitForState(B.page, ([id, n]) => window.cyberspace.state().peers.find((p) => p.id === id).blink.count > n, { arg: [aId, afterChange], timeoutMs: 12000, what: 'A\'s next natural blink' });
-  t.diagnostic(`blinks seen: ${before} before F3, ${afterChange} after it, the next ${((Date.now() - t0) / 1000).toFixed(1)} s later`);
+  await waitForState(B.page, ([id, n]) => window.cyberspace.state().peers.find((p) => p.id === id).blink.count > n, { arg: [aId, changed.blink.count], timeoutMs: 12000, what: 'A\'s next natural blink' });
+  t.diagnostic(`the next blink ${((Date.now() - t0) / 1000).toFixed(1)} s later (2-6 s after the one of the change, as B drew it)`);
   assert.deepEqual(A.consoleErrors, []);
   assert.deepEqual(B.consoleErrors, []);
 });

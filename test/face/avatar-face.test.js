@@ -37,6 +37,8 @@ test('an emotion change blinks; state reports the blink and the eyes\' rotation,
   f.setEmotion('surprise', t);
   const shown = f.update(t + 0.09);
   assert.equal(shown.blink.count, n + 1, 'one blink more');
+  assert.equal(shown.blink.recentAtS.at(-1), t, 'it began with the change');
+  assert.equal(shown.emotionAtS, t);
   assert.ok(shown.blink.weight > 0.9 && shown.aus.AU43 >= shown.blink.weight - 1e-9, `lids closing: ${shown.blink.weight}`);
   f.setEmotion('surprise', t + 0.5, {});
   assert.equal(f.update(t + 0.6).blink.count, n + 1, 'the same emotion again is no change');

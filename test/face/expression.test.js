@@ -110,6 +110,9 @@ test('blinker: every 2-6 s (AU45), counted; an emotion change blinks at once and
   assert.ok(Math.min(...gaps) >= 2 - 2 * dt && Math.max(...gaps) <= 6 + 2 * dt, `gaps ${Math.min(...gaps).toFixed(2)}..${Math.max(...gaps).toFixed(2)} s`);
   assert.ok(Math.max(...gaps) - Math.min(...gaps) > 3, 'irregular: gaps spread over the range');
   assert.equal(blink.count(300), starts.length, 'count: the blinks begun');
+  const recent = blink.recent(300);
+  assert.equal(recent.length, 8, 'the last eight kept');
+  recent.forEach((s, i) => assert.ok(Math.abs(s - starts.at(i - 8)) <= dt, `recent[${i}] ${s} vs ${starts.at(i - 8)}`));
   // a trigger between blinks closes the lids at once and starts a new interval
   const b = createBlinker({ seed: 11 });
   let t = 0;

@@ -54,6 +54,7 @@ export function installTestApi(ctx, loop) {
         const shown = renderer.shownFace(p.id);
         p.aus = shown?.aus ?? {};
         p.blink = shown?.blink ?? null;
+        p.emotionAtS = shown?.emotionAtS ?? null;
         p.eyes = renderer.shownEyes(p.id);
         const vrmBody = renderer.avatars.get(p.id)?.vrmBody;
         p.face = vrmBody ? 'vrm' : renderer.profileFaces.get(p.id)?.kind ?? (renderer.faceModel ? 'standard' : 'painted');

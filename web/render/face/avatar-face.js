@@ -69,7 +69,10 @@ export class AvatarFace {
       this.timeline.trigger(scaleAus(base, intensity), nowS, { apexS: Infinity });
     }
     // An emotion change comes with a blink (issue 19); the first emotion set is no change.
-    if (key !== this.emotion && this.shownOnce) this.blink.trigger(nowS);
+    if (key !== this.emotion && this.shownOnce) {
+      this.blink.trigger(nowS);
+      this.emotionAtS = nowS;
+    }
     this.emotion = key;
   }
 
@@ -82,9 +85,10 @@ export class AvatarFace {
    *   (web/render/avatar-gaze.js), clamped to what eyes can do (gazeAt's limits)
    * @param {ArrayLike<number>} [o.viewerInHead] or a point to look at in the head's frame (x to the
    *   subject's left, y up, z out of the face); eyes look ahead when neither is given
-   * @returns {{aus: Record<string, number>, mouth: number[], blink: {weight:number, count:number}}}
+   * @returns {{aus: Record<string, number>, mouth: number[], blink: {weight:number, count:number, recentAtS:number[]}, emotionAtS:number|null}}
    *   what is shown (for state()); blink: the lids' blink weight now (0 open, 1 closed; AU45, drawn
-   *   with AU43's field) and the blinks begun so far
+   *   with AU43's field), the blinks begun so far and when the last few began (s, nowS's clock);
+   *   emotionAtS: when the emotion last changed (null: not since the face was made)
    */
   update(nowS, { mouth, gaze, viewerInHead } = {}) {
     this.shownOnce = true;
@@ -93,7 +97,10 @@ export class AvatarFace {
     const aus = addAus(blendWithSpeech(this.timeline.sample(nowS), mouthOpenness(m, this.face.mouth)), { AU43: blink });
     const eyes = gaze ? clampGaze(gaze) : viewerInHead ? gazeAt(viewerInHead) : { yawDeg: 0, pitchDeg: 0 };
     this.avatar.setExpression({ aus, mouth: m, gaze: eyes });
-    this.shown = { ...this.avatar.getExpression(), blink: { weight: blink, count: this.blink.count(nowS) }, eyes };
+    this.shown = {
+      ...this.avatar.getExpression(), eyes, emotionAtS: this.emotionAtS ?? null,
+      blink: { weight: blink, count: this.blink.count(nowS), recentAtS: this.blink.recent(nowS) },
+    };
     return this.shown;
   }
 

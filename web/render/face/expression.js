@@ -158,7 +158,12 @@ export const BLINK_INTERVAL_S = Object.freeze({ min: 2, max: 6 });
  * @property {(nowS: number) => void} trigger blinks now (an emotion change), unless a blink is
  *   under way; the next natural blink comes 2-6 s after this one
  * @property {(nowS: number) => number} count blinks begun up to nowS
+ * @property {(nowS: number) => number[]} recent when the last KEPT_BLINKS blinks up to nowS began
+ *   (s, oldest first)
  */
+
+/** Blinks whose start times a blinker keeps for `recent`. */
+export const KEPT_BLINKS = 8;
 
 /**
  * Natural blinking: the eyes-closed weight over time. Blinks come at intervals drawn uniformly from
@@ -180,9 +185,11 @@ export function createBlinker({ minIntervalS = BLINK_INTERVAL_S.min, maxInterval
   let counted = 0; // blinks dropped from `starts` that had begun
   const extend = (nowS) => {
     while (starts[starts.length - 1] < nowS + durationS) starts.push(starts[starts.length - 1] + interval());
-    // keep the list short: blinks that ended more than one duration ago are only counted
-    let drop = 0;
-    while (drop < starts.length - 1 && starts[drop] + 2 * durationS < nowS) drop++;
+    // keep the list short: of the blinks that ended more than one duration ago, the last
+    // KEPT_BLINKS are kept (recent), the rest only counted
+    let past = 0;
+    while (past < starts.length - 1 && starts[past] + 2 * durationS < nowS) past++;
+    const drop = Math.max(0, past - KEPT_BLINKS);
     if (drop) { counted += drop; starts = starts.slice(drop); }
   };
   const sample = (nowS) => {
@@ -206,6 +213,10 @@ export function createBlinker({ minIntervalS = BLINK_INTERVAL_S.min, maxInterval
   blinker.count = (nowS) => {
     extend(nowS);
     return counted + starts.filter((t) => t <= nowS).length;
+  };
+  blinker.recent = (nowS) => {
+    extend(nowS);
+    return starts.filter((t) => t <= nowS).slice(-KEPT_BLINKS);
   };
   return blinker;
 }
