@@ -10,6 +10,29 @@ import * as THREE from 'three';
 import { VRMUtils } from '@pixiv/three-vrm';
 import { VrmFaceDriver } from './vrm-face-driver.js';
 
+/**
+ * glTF PBR materials (MeshStandardMaterial: our own exports, most non-VRoid files) become Lambert,
+ * as the room's faces are: per pixel they cost a fraction on software WebGL, and a room draws many
+ * avatars. MToon and unlit materials are left as the file has them.
+ * @param {THREE.Object3D} root
+ */
+function cheapenMaterials(root) {
+  const swap = (m) => {
+    if (!m?.isMeshStandardMaterial) return m;
+    const lambert = new THREE.MeshLambertMaterial({
+      name: m.name, color: m.color, map: m.map, vertexColors: m.vertexColors, side: m.side,
+      transparent: m.transparent, opacity: m.opacity, alphaTest: m.alphaTest,
+      emissive: m.emissive, emissiveMap: m.emissiveMap, emissiveIntensity: m.emissiveIntensity,
+    });
+    m.dispose();
+    return lambert;
+  };
+  root.traverse((o) => {
+    if (!o.isMesh) return;
+    o.material = Array.isArray(o.material) ? o.material.map(swap) : swap(o.material);
+  });
+}
+
 /** One user's VRM body. */
 export class VrmBody {
   /**
@@ -22,6 +45,7 @@ export class VrmBody {
     this.object.name = 'vrm-avatar';
     this.object.rotation.y = Math.PI;
     this.object.add(loaded.scene);
+    cheapenMaterials(loaded.scene);
     this.driver = new VrmFaceDriver(this.vrm, { mouthJson, emotionSet });
     this.lastS = null;
   }
