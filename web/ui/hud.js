@@ -200,10 +200,13 @@ export function createHud({ root, room, roomLink, onMode, onSelfView = () => {},
      */
     showResolution(scale, selfView = null) {
       const percent = Math.round(Math.min(1, Math.max(0, scale)) * 100);
-      if (percent !== renderNotePercent) {
+      // Under a small self-view (a phone) the short words, which stay within its width and so clear
+      // of the notice beside it.
+      const text = selfView && selfView.width < 160 ? `Resolution ${percent} %` : `Resolution lowered to ${percent} %`;
+      if (percent !== renderNotePercent || text !== renderNote.textContent) {
         renderNotePercent = percent;
         renderNote.hidden = percent >= 100;
-        renderNote.textContent = `Resolution lowered to ${percent} %`;
+        renderNote.textContent = text;
         renderNote.title = 'This computer cannot draw the room at full resolution fast enough, so it is drawn with fewer pixels; the resolution goes back up when there is time to spare.';
       }
       const right = selfView ? `${Math.max(0, window.innerWidth - selfView.x - selfView.width)}px` : '12px';
