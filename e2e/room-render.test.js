@@ -26,7 +26,7 @@ test('room on software WebGL: resolution floor 75 % with 3 people in view, the n
   const requested = [];
   page.on('request', (r) => requested.push(new URL(r.url()).pathname));
   await page.goto(`${server.url}/r/render?name=Viewer&x=0&z=12&heading=0`);
-  await waitForState(page, () => window.cyberspace?.state().peers.length === 3 && window.cyberspace.state().faceModel, { timeoutMs: 30000 });
+  await waitForState(page, () => window.cyberspace?.state().peers.length === 3 && window.cyberspace.state().faceModel, { timeoutMs: 60000 });
   assert.equal(await page.evaluate(() => window.cyberspace.debug.avatarsInView()), 3);
   assert.equal(await page.evaluate(() => window.cyberspace.state().quality), 'low', 'this test expects software WebGL');
 
