@@ -41,6 +41,22 @@ const CONFIG = {
   segmentation: { enabled: false },
 };
 
+/**
+ * The configuration for a Human instance, for the fitting tool's photos or for camera frames.
+ * @param {{video?: boolean}} [o] video=false: a photo (the detector also looks for rotated faces);
+ *   video: consecutive camera frames (web/camera/camera-worker.js): an upright face, the detector
+ *   re-run only every few frames (the mesh follows the face between)
+ * @returns {object} a fresh copy
+ */
+export function humanConfig({ video = false } = {}) {
+  const c = structuredClone(CONFIG);
+  if (video) {
+    Object.assign(c.face.detector, { rotation: false, skipFrames: 10, skipTime: 1000 });
+    c.cacheSensitivity = 0; // every frame is analysed: the rate reported is the real one
+  }
+  return c;
+}
+
 let humanPromise = null;
 
 /**
