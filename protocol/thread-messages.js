@@ -103,3 +103,24 @@ export const MSG = Object.freeze({
 export function errorMessage(e, during) {
   return { type: MSG.ERROR, code: e.code ?? -1, errorName: e.errorName ?? 'ERR_WORKLET', message: String(e.message), detail: e.detail ?? null, during };
 }
+
+/**
+ * The room page <-> the camera worker (web/camera/camera-expression.js <-> camera-worker.js,
+ * issue 19). Frames go one way, page to worker, as transferred ImageBitmaps; only numbers come back.
+ */
+export const CAMERA_MSG = Object.freeze({
+  /** page -> worker: {type, bitmap: ImageBitmap, timeS}; the bitmap is transferred, the worker closes it */
+  FRAME: 'frame',
+  /** page -> worker: {type, timeS} starts the one-second "look neutral" step */
+  CALIBRATE: 'calibrate',
+  /** worker -> page: {type, loadMs, backend} once the face mesh is loaded */
+  READY: 'ready',
+  /**
+   * worker -> page, one per FRAME: {type, timeS, aus, head, calibrating, calibrated,
+   * calibrationProgress, face, detectMs, estimateMs} (AuEstimator.update, web/camera/au-from-landmarks.js,
+   * plus the ms the face mesh and the estimate took)
+   */
+  ESTIMATE: 'estimate',
+  /** worker -> page: {type, code, message}: the worker cannot go on (ERR_CAMERA_MODEL) */
+  ERROR: 'error',
+});

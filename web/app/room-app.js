@@ -26,6 +26,7 @@ import { createEmotionBar } from '../ui/emotion-bar.js';
 import { keepHudLayout } from '../ui/hud-layout.js';
 import { createJoystick } from '../ui/joystick.js';
 import { hasTouchScreen } from '../input/controls.js';
+import { startRoomCamera } from './room-camera.js';
 
 /**
  * What the room page's modules share; each reads and sets only the fields named for it.
@@ -62,6 +63,8 @@ import { hasTouchScreen } from '../input/controls.js';
  * @property {() => void} saveView keeps `view`
  * @property {ReturnType<typeof import('../ui/audio-settings.js').createAudioSettings>|null} audioSettings
  *   the Audio settings panel (set by startVoice)
+ * @property {ReturnType<typeof startRoomCamera>|null} camera camera-driven expression (issue 19;
+ *   off until the user turns it on in the camera panel)
  */
 
 /**
@@ -107,7 +110,7 @@ export async function startRoomApp() {
     room, name, canvas, renderer, world, hud: null, mode: 'walk', setMode, refreshPeople: () => {},
     conn: null, loadProfile: null, emotionSet: null, voice: null, chat: null, react: null,
     people: null, emotionBar: null, joystick: null, chooseEmotionNamed: () => false, layoutHud: () => {},
-    storage, view: null, saveView: () => {}, audioSettings: null,
+    storage, view: null, saveView: () => {}, audioSettings: null, camera: null,
   };
   const roomLink = `${location.origin}/r/${encodeURIComponent(room)}`;
   // Walk or Fly Mode and the self-view are kept across reloads (web/app/view-choices.js).
@@ -167,6 +170,7 @@ export async function startRoomApp() {
   loadFaces(ctx);
   startVoice(ctx);
   const controls = bindRoomInput(ctx);
+  ctx.camera = startRoomCamera(ctx);
   const loop = startFrameLoop(ctx, controls);
   installTestApi(ctx, loop);
   const { mode: savedMode, selfView: savedSelfView } = view;

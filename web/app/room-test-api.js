@@ -70,7 +70,7 @@ export function installTestApi(ctx, loop) {
       const emotionBar = { choices: [...ctx.emotionBar.element.children].map((b) => b.dataset.emotion), current: ctx.emotionBar.current };
       const { yaw, pitch, distance } = renderer.orbit;
       const joystick = { shown: !ctx.joystick.element.hidden, ...ctx.joystick.vector() };
-      return { ...r, people, emotionBar, room, connected: conn.connected, mode: ctx.mode, orbit: { yaw, pitch, distance }, joystick, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio };
+      return { ...r, people, emotionBar, room, connected: conn.connected, mode: ctx.mode, orbit: { yaw, pitch, distance }, joystick, fps: loop.fps(), faceModel: Boolean(renderer.faceModel), quality: renderer.quality, renderSize: renderer.renderSize(), audio, camera: ctx.camera?.report() ?? null };
     },
     setMode: ctx.setMode,
     /**

@@ -3,10 +3,10 @@
  * transfers (ImageBitmap) and turns the landmarks into AU weights and head angles
  * (web/camera/au-from-landmarks.js), off the main thread. One frame is processed at a time; the
  * page sends the next one when the estimate of the last comes back, so the rate is what this
- * machine allows. Messages: web/camera/camera-messages.js.
+ * machine allows. Messages: protocol/thread-messages.js CAMERA_MSG.
  * @module web/camera/camera-worker
  */
-import { CameraMsg } from './camera-messages.js';
+import { CAMERA_MSG as CameraMsg } from '../../protocol/thread-messages.js';
 import { AuEstimator } from './au-from-landmarks.js';
 import { HUMAN_URLS, humanConfig } from '../fit/landmarks.js';
 
