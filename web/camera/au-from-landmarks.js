@@ -248,7 +248,8 @@ export class AuEstimator {
   update(points, nowS) {
     const ff = points ? faceFeatures(points) : null;
     const c = this.collect;
-    if (c) {
+    if (c && nowS >= c.startS) {
+      // only frames taken after the step began: one still in flight from before may show anything
       if (ff) {
         for (let i = 0; i < ff.features.length; i++) c.sum[i] += ff.features[i];
         c.nose[0] += ff.nose[0]; c.nose[1] += ff.nose[1]; c.roll += ff.rollDeg; c.n++;

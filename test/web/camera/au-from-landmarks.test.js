@@ -115,6 +115,8 @@ test('the user\'s own neutral face is the zero: a face that differs from the sta
 test('calibration takes calibrationS of frames, and reports its progress', () => {
   const est = new AuEstimator({ model, au, calibrationS: 1 });
   est.calibrate(10);
+  // a smiling frame taken before the step began (still in flight) does not enter the neutral face
+  est.update(camera({ AU12: 1 }), 9.9);
   const half = est.update(camera(), 10.5);
   assert.equal(half.calibrating, true);
   assert.equal(half.calibrationProgress, 0.5);
@@ -122,6 +124,8 @@ test('calibration takes calibrationS of frames, and reports its progress', () =>
   assert.equal(done.calibrating, false);
   assert.equal(done.calibrated, true);
   assert.equal(done.calibrationProgress, 1);
+  const neutral = faceFeatures(camera()).features;
+  est.neutral.features.forEach((v, i) => assert.ok(Math.abs(v - neutral[i]) < 1e-9, `neutral feature ${i}: ${v} vs ${neutral[i]}`));
 });
 
 test('head yaw, pitch and roll relative to the neutral pose', () => {
