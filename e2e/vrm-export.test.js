@@ -7,13 +7,12 @@
 // on a plain head, and a download refused with its error. (Import: e2e/vrm-import.test.js.)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync, readFileSync, mkdirSync } from 'node:fs';
-import os from 'node:os';
+import { readFileSync, mkdirSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
 import { launchUser, screenshot, waitForState, framesDrawn, ARTIFACTS } from './helpers/browser.js';
-import { startTestServer } from './helpers/server.js';
+import { startServerWithProfileStore } from './helpers/server.js';
 import { parseGlb, imageBytes } from '../protocol/glb.js';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
@@ -24,19 +23,13 @@ const FACE_VERTICES = model.parts.filter((p) => p.material !== 'eye').reduce((n,
 const EYE_VERTICES = model.parts.find((p) => p.name === 'eyeball_l').vertexCount;
 const PRESETS = ['aa', 'ih', 'ou', 'ee', 'oh', 'blink', 'blinkLeft', 'blinkRight', 'happy', 'angry', 'sad', 'relaxed', 'surprised', 'neutral'];
 const CUSTOM = ['disgust', 'fear', 'wink'];
-const tmp = mkdtempSync(path.join(os.tmpdir(), 'vrm-e2e-'));
 let server;
 
 before(async () => {
-  process.env.CYBERSPACE_DB = path.join(tmp, 'profiles.sqlite');
-  server = await startTestServer();
+  server = await startServerWithProfileStore('vrm-e2e-');
   mkdirSync(ARTIFACTS, { recursive: true });
 });
-after(async () => {
-  await server?.close();
-  delete process.env.CYBERSPACE_DB;
-  rmSync(tmp, { recursive: true, force: true });
-});
+after(() => server?.close());
 
 /** The Khronos validator's report on a file; its errors listed in the message when there are any. */
 async function validate(bytes, name) {

@@ -6,27 +6,20 @@
 // peers see the face instead, with a notice.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
-import os from 'node:os';
+import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchUser, screenshot, waitForState, ARTIFACTS } from './helpers/browser.js';
-import { startTestServer } from './helpers/server.js';
+import { startServerWithProfileStore } from './helpers/server.js';
 
 const PHOTO = path.resolve(path.dirname(fileURLToPath(import.meta.url)), 'fixtures/astronaut.png');
-const tmp = mkdtempSync(path.join(os.tmpdir(), 'vrm-import-e2e-'));
 let server;
 
 before(async () => {
-  process.env.CYBERSPACE_DB = path.join(tmp, 'profiles.sqlite');
-  server = await startTestServer();
+  server = await startServerWithProfileStore('vrm-import-e2e-');
   mkdirSync(ARTIFACTS, { recursive: true });
 });
-after(async () => {
-  await server?.close();
-  delete process.env.CYBERSPACE_DB;
-  rmSync(tmp, { recursive: true, force: true });
-});
+after(() => server?.close());
 
 test('fit, export, Use a VRM avatar, and in the room: Bob sees the VRM avatar smile', { timeout: 230000 }, async () => {
   const user = await launchUser({ viewport: { width: 1280, height: 800 } });

@@ -3,28 +3,21 @@
 // bad uploads get their errors.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync, readFileSync } from 'node:fs';
-import os from 'node:os';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchUser, screenshot, waitForState, framesDrawn } from '../helpers/browser.js';
-import { startTestServer } from '../helpers/server.js';
+import { startServerWithProfileStore } from '../helpers/server.js';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 const PHOTO = path.resolve(HERE, '../fixtures/astronaut.png');
 const LIP = 0; // upper outer lip, centre (canonical index 0)
-const tmp = mkdtempSync(path.join(os.tmpdir(), 'fit-e2e-'));
 let server;
 
 before(async () => {
-  process.env.CYBERSPACE_DB = path.join(tmp, 'profiles.sqlite');
-  server = await startTestServer();
+  server = await startServerWithProfileStore('fit-e2e-');
 });
-after(async () => {
-  await server?.close();
-  delete process.env.CYBERSPACE_DB;
-  rmSync(tmp, { recursive: true, force: true });
-});
+after(() => server?.close());
 
 const state = (page) => page.evaluate(() => window.cyberspace.fit.state());
 

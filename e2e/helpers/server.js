@@ -1,3 +1,6 @@
+import { mkdtempSync, rmSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
 import { createServer } from '../../signaling-server/server.js';
 
 /**
@@ -10,4 +13,22 @@ export async function startTestServer(limits = {}, port = 0, { profileDbPath = p
   const logs = [];
   const server = await createServer({ profileDbPath, port, host: '127.0.0.1', limits, log: (m) => logs.push(m) });
   return { ...server, logs };
+}
+
+/**
+ * Starts the real server with a profile store of its own: a SQLite file in a temporary folder,
+ * removed by `close()` (profile tests: what one file stores, no other file sees).
+ * @param {string} prefix name of the temporary folder, e.g. 'fit-e2e-'
+ * @param {object} [limits] overrides of DEFAULT_LIMITS
+ */
+export async function startServerWithProfileStore(prefix, limits = {}) {
+  const dir = mkdtempSync(path.join(os.tmpdir(), prefix));
+  const server = await startTestServer(limits, 0, { profileDbPath: path.join(dir, 'profiles.sqlite') });
+  return {
+    ...server,
+    close: async () => {
+      await server.close();
+      rmSync(dir, { recursive: true, force: true });
+    },
+  };
 }
