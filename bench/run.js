@@ -11,6 +11,7 @@ const BENCHES = {
   fanout: async () => (await import('./relay/fanout.bench.js')).runFanoutBench(),
   gaze: async () => { const g = await import('./relay/gaze-bytes.bench.js'); g.printGazeBytes(await g.runGazeBytes()); },
   fit: async () => (await import('./fit/fit.bench.js')).runFitBench(),
+  camera: async () => (await import('./camera/camera.bench.js')).runCameraBench(),
 };
 
 const chosen = (process.env.BENCH ?? Object.keys(BENCHES).join(',')).split(',').filter(Boolean);

@@ -1,5 +1,5 @@
 /**
- * Camera-driven expression in the room (issue 19): the camera panel (menu item "Cam"), the camera
+ * Camera-driven expression in the room (issue 19): the camera panel (its button "Camera" on the self-view), the camera
  * controller, and the rule that puts its estimate on this user's avatar and on the wire. Off by
  * default and until the user turns it on; nothing here runs before that but the panel's DOM.
  * While an emotion key or button holds an emotion, the camera stays quiet (the key wins); once the
@@ -16,7 +16,7 @@ import { createCameraPanel } from '../ui/camera-panel.js';
 const CAMERA_EMOTION_NAME = `custom${CAMERA_EMOTION_ID}`;
 
 /**
- * @param {import('./room-app.js').RoomContext} ctx reads hud, world, conn, emotionBar
+ * @param {import('./room-app.js').RoomContext} ctx reads renderer, world, conn, emotionBar, layoutHud
  * @returns {{report: () => object, stop: () => void}} report: window.cyberspace.state().camera
  */
 export function startRoomCamera(ctx) {
@@ -49,7 +49,12 @@ export function startRoomCamera(ctx) {
     onCalibrate: () => camera.calibrate(),
     onToggle: (open) => { if (open) panel.show(camera.report()); ctx.layoutHud?.(); },
   });
-  ctx.hud.addMenuItem(panel.toggleButton);
+  // the button follows the self-view (its size and place change with the window and the C key)
+  const follow = () => {
+    panel.placeToggle(ctx.renderer.selfViewRect());
+    requestAnimationFrame(follow);
+  };
+  requestAnimationFrame(follow);
 
   /** Camera off: the face it drove goes back to neutral, here and for the others. */
   function switchOff() {

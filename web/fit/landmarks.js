@@ -51,8 +51,10 @@ const CONFIG = {
 export function humanConfig({ video = false } = {}) {
   const c = structuredClone(CONFIG);
   if (video) {
-    Object.assign(c.face.detector, { rotation: false, skipFrames: 10, skipTime: 1000 });
-    c.cacheSensitivity = 0; // every frame is analysed: the rate reported is the real one
+    Object.assign(c.face.detector, { skipFrames: 10, skipTime: 1000 });
+    // Human's input cache is off: at its default it took a smile (a change round the mouth only)
+    // for the same picture as the neutral face before it and returned the neutral mesh again.
+    c.cacheSensitivity = 0;
   }
   return c;
 }

@@ -44,18 +44,36 @@ export function createCameraPanel({ root, video, aus, onSwitch, onCalibrate, onT
     status, list, figures,
     el('button', { type: 'button', class: 'camera-close', id: 'camera-close', onclick: () => toggle(false) }, 'Close'));
   root.append(panel);
-  const toggleButton = el('button', { type: 'button', role: 'menuitemcheckbox', 'aria-checked': 'false', 'aria-controls': 'camera-panel', id: 'toggle-camera', title: 'Camera expression', 'aria-label': 'Camera', text: 'Cam', onclick: () => toggle() });
+  // Not in the menu bar: the whole bar must still fit a 1280 px window (e2e/menu-fit.test.js), and
+  // it has no room left. The button sits on the self-view (placeToggle), the mirror it belongs to.
+  const toggleButton = el('button', { type: 'button', 'aria-pressed': 'false', 'aria-controls': 'camera-panel', id: 'toggle-camera', class: 'camera-toggle', title: 'Camera expression: your camera drives your face (off until you turn it on)', text: 'Camera' });
+  toggleButton.addEventListener('click', () => toggle());
+  root.append(toggleButton);
 
   function toggle(open = panel.hidden) {
     panel.hidden = !open;
-    toggleButton.setAttribute('aria-checked', String(open));
+    toggleButton.setAttribute('aria-pressed', String(open));
     onToggle(open);
+  }
+
+  let placed = '';
+  /**
+   * Puts the panel's button at the bottom left of the self-view, or under the menu bar at the
+   * right while the self-view is hidden.
+   * @param {{x:number, y:number, width:number, height:number}|null} rect the self-view on the page (CSS px)
+   */
+  function placeToggle(rect) {
+    const at = rect ? `left:${Math.round(rect.x + 6)}px;top:${Math.round(rect.y + rect.height - 32)}px` : 'right:12px;top:52px';
+    if (at === placed) return;
+    placed = at;
+    toggleButton.style.cssText = at;
   }
 
   return {
     element: panel,
     toggleButton,
     toggle,
+    placeToggle,
     isOpen: () => !panel.hidden,
     /**
      * Shows the controller's report (web/camera/camera-expression.js report()).
