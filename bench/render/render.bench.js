@@ -24,7 +24,7 @@ const MEASURE_MS = Number(process.env.RENDER_MEASURE_MS ?? 5000);
 const HELD_SCALE = 0.75;
 
 /** Places n avatars in rows in front of the viewer (at z = 12 facing -z), all facing the viewer. */
-function placements(n) {
+export function placements(n) {
   const out = [];
   for (let i = 0; i < n; i++) {
     const row = Math.floor(i / 5);
@@ -35,7 +35,7 @@ function placements(n) {
 }
 
 /** CPU time (ms) used so far by the GPU process under the browser started with `userDataDir`, or null off Linux. */
-function gpuProcessCpuMs(userDataDir) {
+export function gpuProcessCpuMs(userDataDir) {
   try {
     const procs = readdirSync('/proc').filter((d) => /^\d+$/.test(d));
     for (const pid of procs) {

@@ -4,40 +4,17 @@
 // in the same scene and the same run, interleaved. Prints fps with the resolution governor held at
 // full resolution, and the GPU process's CPU ms per frame where /proc has it.
 // Run: node bench/vrm/vrm-render.bench.js   (VRM_RENDER_COUNTS=4,16, VRM_RENDER_MEASURE_MS=5000)
-import { readFileSync, readdirSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { launchUser, waitForState } from '../../e2e/helpers/browser.js';
 import { createServer } from '../../signaling-server/server.js';
 import { clientFor } from '../../test/helpers/wire-client.js';
 import { profileJoinProof } from '../../protocol/profile-proof.js';
 import { MsgType, encodeJoin } from '../../protocol/wire.js';
+// The render bench's scene (the same rows of people in front of the viewer) and its GPU-process clock.
+import { gpuProcessCpuMs, placements } from '../render/render.bench.js';
 
 const COUNTS = (process.env.VRM_RENDER_COUNTS ?? '4,16').split(',').map(Number);
 const MEASURE_MS = Number(process.env.VRM_RENDER_MEASURE_MS ?? 5000);
-
-/** n avatars in rows in front of the viewer (at z = 12 facing -z), all facing the viewer. */
-function placements(n) {
-  return Array.from({ length: n }, (_, i) => {
-    const row = Math.floor(i / 5);
-    return { position: [((i % 5) - 2) * 1.6 + (row % 2) * 0.8, 0, 8 - row * 2.2], heading: Math.PI };
-  });
-}
-
-/** CPU ms used so far by the GPU process of the browser with this profile folder (null off Linux). */
-function gpuProcessCpuMs(userDataDir) {
-  try {
-    for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
-      let cmd;
-      try { cmd = readFileSync(`/proc/${pid}/cmdline`, 'utf8'); } catch { continue; }
-      if (!cmd.includes('--type=gpu-process')) continue;
-      const stat = readFileSync(`/proc/${pid}/stat`, 'utf8');
-      const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
-      let parent;
-      try { parent = readFileSync(`/proc/${fields[1]}/cmdline`, 'utf8'); } catch { continue; }
-      if (parent.includes(userDataDir)) return (Number(fields[11]) + Number(fields[12])) * 10;
-    }
-  } catch { /* no /proc */ }
-  return null;
-}
 
 /** The painted face exported as VRM by the fitting tool (no photo needed). */
 async function exportPaintedVrm(server) {
