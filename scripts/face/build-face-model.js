@@ -11,7 +11,7 @@ import { readFileSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
 import { loadCanonicalMesh, loadOpenTriangles } from './canonical-mesh.js';
-import { eyeball, dentalArch, tongue, mouthCavity } from './face-parts.js';
+import { eyeball, eyeSocket, dentalArch, tongue, mouthCavity } from './face-parts.js';
 import { EXPRESSION_MARKERS, MOUTH_MARKERS, mouthRules } from './markers.js';
 import { MOUTH_PARAMETERS, buildMouthJson } from './mouth-params.js';
 import { formatJson } from './json-format.js';
@@ -23,6 +23,8 @@ export const FACE_MODEL_VERSION = 1;
 
 const round2 = (v) => Math.round(v * 100) / 100;
 const GAP_TAPER_MM = 10;
+/** The eye socket cup's radius beyond the eyeball's (mm): behind the lids, clear of the eyeball as it turns. */
+const SOCKET_MARGIN_MM = 1;
 const round4 = (v) => Math.round(v * 1e4) / 1e4;
 
 /** Cylinder (vertical axis) through the cheeks' outline and the upper lip, in the x-z plane. */
@@ -102,6 +104,8 @@ export function buildFaceModel() {
     dentalArch({ name: 'teeth_lower', zFront: P[13 * 3 + 2] - 5.2, yRoot: contactY - 9, yEdge: contactY + 1.6, edgeRise: 0.006, jawWeight: 1 }),
     tongue(contactY - 3, P[13 * 3 + 2] - 10),
     mouthCavity(contactY),
+    eyeSocket('socket_r', er.c, er.R + SOCKET_MARGIN_MM, RINGS.eyeR.map(pos)),
+    eyeSocket('socket_l', el.c, el.R + SOCKET_MARGIN_MM, RINGS.eyeL.map(pos)),
   ];
 
   // skin triangles, wound counter-clockwise seen from outside (normal away from the head axis)

@@ -60,6 +60,59 @@ export function eyeball(name, centre, radius, segments = 8) {
 }
 
 /**
+ * The eye socket behind an eye opening: a band whose rim follows the opening (every other vertex
+ * of `ring`, the eye ring's skin vertices, pushed out from the eyeball's axis and back under the
+ * skin) and whose other edge runs round the eyeball, a little larger than it, behind its equator;
+ * wound to face the inside. Seen through the opening at an oblique angle, the line of sight passes
+ * beside the eyeball (a front cap, {@link eyeball}) and meets the band's tissue instead of whatever
+ * lies behind the face (the balloon). Pinkish at the rim (the inner corner's caruncle), dark
+ * behind. Sixteen vertices and sixteen triangles an eye, inside the face's vertex budget.
+ * @param {string} name
+ * @param {number[]} centre the eyeball's centre, mm
+ * @param {number} radius mm (the eyeball's radius plus a margin)
+ * @param {number[][]} ring the eye opening's skin vertices in order round it, mm
+ * @param {object} [o]
+ * @param {number} [o.spread=1.2] the rim's distance from the eyeball's axis, times the opening's
+ * @param {number} [o.backMm=0.5] how far the rim lies behind the opening
+ * @param {number} [o.backDeg=110] the back edge's angle from the gaze axis (+z)
+ * @returns {Part}
+ */
+export function eyeSocket(name, centre, radius, ring, { spread = 1.2, backMm = 0.5, backDeg = 110 } = {}) {
+  const rimColour = [0.45, 0.26, 0.24];
+  const backColour = [0.12, 0.06, 0.06];
+  const rim = ring.filter((_, k) => k % 2 === 0);
+  const n = rim.length;
+  const positions = [];
+  const colors = [];
+  for (const q of rim) {
+    positions.push(centre[0] + (q[0] - centre[0]) * spread, centre[1] + (q[1] - centre[1]) * spread, q[2] - backMm);
+    colors.push(...rimColour);
+  }
+  const th = (backDeg * Math.PI) / 180;
+  for (const q of rim) {
+    const ph = Math.atan2(q[1] - centre[1], q[0] - centre[0]);
+    positions.push(
+      centre[0] + radius * Math.sin(th) * Math.cos(ph),
+      centre[1] + radius * Math.sin(th) * Math.sin(ph),
+      centre[2] + radius * Math.cos(th),
+    );
+    colors.push(...backColour);
+  }
+  // Winding: the ring's direction round the axis decides which order faces the centre.
+  const turn = Math.sign(rim.reduce((acc, q, k) => {
+    const r = rim[(k + 1) % n];
+    return acc + (q[0] - centre[0]) * (r[1] - centre[1]) - (q[1] - centre[1]) * (r[0] - centre[0]);
+  }, 0)) || 1;
+  const tri = (a, b, c) => (turn > 0 ? [a, c, b] : [a, b, c]);
+  const triangles = [];
+  for (let s = 0; s < n; s++) {
+    const b = (s + 1) % n;
+    triangles.push(...tri(s, s + n, b + n), ...tri(s, b + n, b));
+  }
+  return { name, positions, triangles, colors, jawWeight: new Array(positions.length / 3).fill(0) };
+}
+
+/**
  * One dental arch as a curved slab: front surface, biting edge and back surface, columns along a
  * parabola z = zFront - k x^2.
  * @param {object} o

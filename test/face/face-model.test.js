@@ -6,6 +6,7 @@ import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
 import { checkModel } from '../../web/render/face/face-fields.js';
+import { RINGS } from '../../protocol/face-topology.js';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const load = (f) => JSON.parse(readFileSync(join(ROOT, 'static/models', f), 'utf8'));
@@ -39,7 +40,7 @@ test('within the paper budget: 480-700 vertices, 850-1200 triangles', () => {
 
 test('parts: skin keeps MediaPipe indices 0..467, authored parts follow, groups tile the index buffer', () => {
   const names = model.parts.map((p) => p.name);
-  assert.deepEqual(names, ['skin', 'eyeball_r', 'eyeball_l', 'teeth_upper', 'teeth_lower', 'tongue', 'cavity']);
+  assert.deepEqual(names, ['skin', 'eyeball_r', 'eyeball_l', 'teeth_upper', 'teeth_lower', 'tongue', 'cavity', 'socket_r', 'socket_l']);
   assert.equal(model.parts[0].vertexCount, 468);
   assert.equal(model.parts[0].triangleCount, 852);
   let v = 0;
@@ -139,4 +140,81 @@ test('extraction from the npm packages: 468 vertices, 898 closed and 852 open tr
   assert.deepEqual([mesh.source.start, mesh.source.end], [3737848, 3757224]);
   // MediaPipe cm vs our mm, before the lips are closed: the nose tip is unchanged
   assert.ok(Math.abs(mesh.positions[4 * 3 + 2] * 10 - P(4)[2]) < 0.006);
+});
+
+/**
+ * The first triangle a ray meets (Moller-Trumbore over the whole model): its part and whether the
+ * ray meets its front (the side its winding faces).
+ */
+function firstHit(m, origin, dir) {
+  const p = m.positions;
+  let best = Infinity;
+  let hit = null;
+  for (const part of m.parts) {
+    for (let t = part.triangleStart; t < part.triangleStart + part.triangleCount; t++) {
+      const [a, b, c] = [0, 1, 2].map((k) => m.triangles[t * 3 + k] * 3);
+      const e1 = [p[b] - p[a], p[b + 1] - p[a + 1], p[b + 2] - p[a + 2]];
+      const e2 = [p[c] - p[a], p[c + 1] - p[a + 1], p[c + 2] - p[a + 2]];
+      const h = [dir[1] * e2[2] - dir[2] * e2[1], dir[2] * e2[0] - dir[0] * e2[2], dir[0] * e2[1] - dir[1] * e2[0]];
+      const det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
+      if (Math.abs(det) < 1e-9) continue;
+      const s = [origin[0] - p[a], origin[1] - p[a + 1], origin[2] - p[a + 2]];
+      const u = (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]) / det;
+      if (u < 0 || u > 1) continue;
+      const q = [s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]];
+      const v = (dir[0] * q[0] + dir[1] * q[1] + dir[2] * q[2]) / det;
+      if (v < 0 || u + v > 1) continue;
+      const dist = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) / det;
+      if (dist > 1e-6 && dist < best) {
+        best = dist;
+        // n = e1 x e2; the ray meets the front when n . dir < 0, i.e. det (= e1 . (dir x e2)) > 0.
+        hit = { part: part.name, front: det > 0 };
+      }
+    }
+  }
+  return hit;
+}
+
+/** Lines of sight through both eye openings from 20-70 degrees to either side: what does each meet first? */
+function eyeSightLines(m) {
+  const misses = [];
+  let rays = 0;
+  for (const [ringName, eye] of [['eyeR', m.eyes[0]], ['eyeL', m.eyes[1]]]) {
+    const ring = RINGS[ringName].map((v) => m.positions.slice(v * 3, v * 3 + 3));
+    const mid = [0, 1, 2].map((k) => ring.reduce((s, q) => s + q[k], 0) / ring.length);
+    for (const yaw of [-70, -55, -40, -20, 20, 40, 55, 70]) {
+      const a = (yaw * Math.PI) / 180;
+      const eyePos = [eye.centre[0] + 400 * Math.sin(a), eye.centre[1], eye.centre[2] + 400 * Math.cos(a)];
+      for (const q of ring) {
+        for (const f of [0.05, 0.15, 0.3]) {
+          const target = [0, 1, 2].map((k) => q[k] + (mid[k] - q[k]) * f);
+          const d = target.map((x, k) => x - eyePos[k]);
+          const len = Math.hypot(...d);
+          const hit = firstHit(m, eyePos, d.map((x) => x / len));
+          rays++;
+          const ok = hit && (hit.part !== 'skin' || hit.front);
+          if (!ok) misses.push({ yaw, ring: ringName, hit });
+        }
+      }
+    }
+  }
+  return { rays, misses };
+}
+
+test('eye sockets: every line of sight through an eye opening, 20-70 degrees off to either side, meets the eyeball, the socket or the skin\'s outside', () => {
+  const { rays, misses } = eyeSightLines(model);
+  assert.ok(rays >= 700, `${rays} rays`);
+  assert.deepEqual(misses, [], `${misses.length} of ${rays} lines of sight go through to what lies behind the face`);
+  const noSockets = {
+    ...model,
+    parts: model.parts.filter((p) => !p.name.startsWith('socket')),
+  };
+  // The same lines of sight without the sockets: the test sees the gap they close.
+  assert.ok(eyeSightLines(noSockets).misses.length > 0, 'without the sockets some lines of sight pass beside the eyeballs');
+  const part = (n) => model.parts.find((p) => p.name === n);
+  for (const n of ['socket_r', 'socket_l']) {
+    assert.equal(part(n).material, 'mouth');
+    const s = part(n);
+    assert.ok(model.jawWeight.slice(s.vertexStart, s.vertexStart + s.vertexCount).every((w) => w === 0), `${n} fixed to the skull`);
+  }
 });

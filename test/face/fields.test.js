@@ -21,7 +21,7 @@ test('blob header: magic, version, counts', () => {
   const u = new Uint32Array(blob, 0, 6);
   assert.deepEqual(Array.from(u), [0x47495246, 1, N, 3, 1, 152]);
   assert.equal(blob.byteLength, RIG_HEADER_BYTES + 4 * (5 * N + 3 + 9));
-  assert.throws(() => buildRigBlob({ model, positions: [1, 2], markerVertices: [0], displacements: [] }), /positions must hold 2001 numbers, got 2/);
+  assert.throws(() => buildRigBlob({ model, positions: [1, 2], markerVertices: [0], displacements: [] }), new RegExp(`positions must hold ${model.counts.vertices * 3} numbers, got 2`));
 });
 
 test('every mouth key shape is reproduced exactly at the 13 control points', () => {

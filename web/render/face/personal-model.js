@@ -143,7 +143,7 @@ export function fitPersonalModel(model, landmarks, { imageWidth, imageHeight }) 
   closeLips(P, SKIN);
   // authored parts follow their anchors: eyeballs the eye rings, mouth parts the inner lip loop
   const mouthRing = [...RINGS.innerUpper, ...RINGS.innerLower];
-  const anchors = { eyeball_r: RINGS.eyeR, eyeball_l: RINGS.eyeL, teeth_upper: mouthRing, teeth_lower: mouthRing, tongue: mouthRing, cavity: mouthRing };
+  const anchors = { eyeball_r: RINGS.eyeR, eyeball_l: RINGS.eyeL, socket_r: RINGS.eyeR, socket_l: RINGS.eyeL, teeth_upper: mouthRing, teeth_lower: mouthRing, tongue: mouthRing, cavity: mouthRing };
   const mouthWidth = (Q) => Q[291 * 3] - Q[61 * 3];
   const kx = mouthWidth(P) / mouthWidth(std);
   for (const part of model.parts) {
@@ -151,7 +151,7 @@ export function fitPersonalModel(model, landmarks, { imageWidth, imageHeight }) 
     if (!ring) continue;
     const c0 = centroid(std, ring);
     const c1 = centroid(P, ring);
-    const sx = part.name.startsWith('eyeball') ? 1 : kx;
+    const sx = part.name.startsWith('eyeball') || part.name.startsWith('socket') ? 1 : kx;
     for (let v = part.vertexStart; v < part.vertexStart + part.vertexCount; v++) {
       P[v * 3] = c1[0] + (std[v * 3] - c0[0]) * sx;
       P[v * 3 + 1] = std[v * 3 + 1] + (c1[1] - c0[1]);
