@@ -12,6 +12,7 @@ const BENCHES = {
   gaze: async () => { const g = await import('./relay/gaze-bytes.bench.js'); g.printGazeBytes(await g.runGazeBytes()); },
   fit: async () => (await import('./fit/fit.bench.js')).runFitBench(),
   camera: async () => (await import('./camera/camera.bench.js')).runCameraBench(),
+  prosody: async () => { const p = await import('./voice/prosody.bench.js'); p.printProsodyBench(await p.runProsodyBench()); },
 };
 
 const chosen = (process.env.BENCH ?? Object.keys(BENCHES).join(',')).split(',').filter(Boolean);

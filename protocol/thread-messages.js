@@ -33,6 +33,8 @@ export const MEDIA_TO_WORKER = Object.freeze({
   TRACE: 'trace',
   /** {type} stop everything */
   STOP: 'stop',
+  /** {type, on} send the voice's pitch with each mouth frame (prosody shared, issue 19) or not */
+  PROSODY: 'prosody',
 });
 
 /** Media worker -> main thread. */
@@ -106,19 +108,33 @@ export function errorMessage(e, during) {
 
 /**
  * The room page <-> the camera worker (web/camera/camera-expression.js <-> camera-worker.js,
- * issue 19). Frames go one way, page to worker, as transferred ImageBitmaps; only numbers come back.
+ * issue 19). Frames go one way, page to worker, as a transferred stream of the camera's frames or
+ * as transferred ImageBitmaps; only numbers come back.
  */
 export const CAMERA_MSG = Object.freeze({
-  /** page -> worker: {type, bitmap: ImageBitmap, timeS}; the bitmap is transferred, the worker closes it */
+  /**
+   * page -> worker: {type, readable: ReadableStream<VideoFrame>, frameWidth, timeOrigin}: the camera
+   * track's frames (MediaStreamTrackProcessor, transferred); the worker reads them until the stream
+   * ends. timeOrigin: the page's performance.timeOrigin (ESTIMATE's timeS are on the page's clock)
+   */
+  STREAM: 'stream',
+  /** page -> worker: {type, bitmap: ImageBitmap, timeS, frameWidth}; the bitmap is transferred, the worker closes it */
   FRAME: 'frame',
   /** page -> worker: {type, timeS} starts the one-second "look neutral" step */
   CALIBRATE: 'calibrate',
+  /**
+   * page -> worker: {type, rect: {x, y, w, h} | null}: a test's probe (fractions of the frame): the
+   * mean green level (0-255) of that part of each frame comes back as ESTIMATE's `probe` (the e2e
+   * reads the clip's segment marker from the very frame each estimate was made from)
+   */
+  PROBE: 'probe',
   /** worker -> page: {type, loadMs, backend} once the face mesh is loaded */
   READY: 'ready',
   /**
-   * worker -> page, one per FRAME: {type, timeS, aus, head, calibrating, calibrated,
-   * calibrationProgress, face, detectMs, estimateMs} (AuEstimator.update, web/camera/au-from-landmarks.js,
-   * plus the ms the face mesh and the estimate took)
+   * worker -> page, one per frame: {type, timeS, aus, head, calibrating, calibrated,
+   * calibrationProgress, face, detectMs, estimateMs, detected, probe} (AuEstimator.update,
+   * web/camera/au-from-landmarks.js, plus the ms the face mesh and the estimate took; detected: the
+   * face detector ran on this frame (web/camera/face-tracker.js); probe: see PROBE, null without one)
    */
   ESTIMATE: 'estimate',
   /** worker -> page: {type, code, message}: the worker cannot go on (ERR_CAMERA_MODEL) */

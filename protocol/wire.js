@@ -17,9 +17,10 @@ import { DEFAULT_LOOK, FACE_STYLES, normaliseLook } from './look.js';
  * mediaToken, MEDIA_READY with the next media token (issue 16 items 7 and 12). 3: WELCOME carries
  * the hearing radius after maxUsersPerRoom (issue 17 §2). 4: user records and JOIN end with the
  * look and the presence flags; PRESENCE, CHAT and REACTION (issue 18). 5: STATE ends with the
- * sender's gaze (issue 19, eye contact).
+ * sender's gaze (issue 19, eye contact). 6: MOUTH ends with the voice's pitch (issue 19, expression
+ * from the voice).
  */
-export const PROTOCOL_VERSION = 5;
+export const PROTOCOL_VERSION = 6;
 
 /** Bytes before the first message: the version byte. */
 export const FRAME_HEADER_BYTES = 1;
@@ -42,7 +43,7 @@ export const MsgType = Object.freeze({
   STATE: 0x05,
   /** C2S: emotion, intensity and optional AU weights. S2C: sender id + the same. */
   EXPRESSION: 0x06,
-  /** C2S: capture time + 13 quantised mouth values, vowel, level. S2C: sender id + the same. */
+  /** C2S: capture time + 13 quantised mouth values, vowel, level, pitch. S2C: sender id + the same. */
   MOUTH: 0x07,
   /** C2S: capture time + one Opus packet. S2C: sender id + the same. */
   AUDIO: 0x08,
@@ -878,8 +879,15 @@ export function decodeError(p) {
 
 /** Mouth parameters per MOUTH message (static/models/mouth.json). */
 export const MOUTH_VALUES = 13;
-/** MOUTH payload size: capture sample (u32), 13 values (u8), vowel (u8), level (u8). */
-export const MOUTH_BYTES = 4 + MOUTH_VALUES + 2;
+/** MOUTH payload size: capture sample (u32), 13 values (u8), vowel (u8), level (u8), pitch (u8). */
+export const MOUTH_BYTES = 4 + MOUTH_VALUES + 3;
+/**
+ * The pitch byte of MOUTH (issue 19): OFF (0) when the sender does not share its prosody (the
+ * option is off: receivers show none), UNVOICED (1) for a frame without pitch, else the voice's
+ * F0 as `MOUTH_PITCH_BASE_HZ * 2 ** ((q - 2) / MOUTH_PITCH_STEPS_PER_OCTAVE)` (quarter
+ * semitones from 50 Hz: 2..255 cover 50-1932 Hz). web/voice-chat/mouth-codec.js quantises it.
+ */
+export const MOUTH_PITCH = Object.freeze({ OFF: 0, UNVOICED: 1, BASE_HZ: 50, STEPS_PER_OCTAVE: 48 });
 /** Key shapes in wire order (the vowel byte indexes it). */
 export { VOWELS };
 /** Capture timestamps count samples at this rate on the sender's audio clock (u32, wraps after 74 h). */
@@ -889,13 +897,14 @@ export const MAX_OPUS_BYTES = 1275;
 
 /**
  * MOUTH payload. Values are already quantised to u8 (see web/voice-chat/mouth-codec.js).
- * @param {{captureSample:number, values:Uint8Array|number[], vowel:number, level:number}} m
+ * @param {{captureSample:number, values:Uint8Array|number[], vowel:number, level:number, pitch?:number}} m
+ *   pitch: the MOUTH_PITCH byte (default OFF)
  */
 export function encodeMouth(m) {
   if (m.values.length !== MOUTH_VALUES) throw new RangeError(`expected ${MOUTH_VALUES} mouth values, got ${m.values.length}`);
   const w = new ByteWriter(MOUTH_BYTES).u32(m.captureSample >>> 0);
   for (const v of m.values) w.u8(v);
-  return w.u8(m.vowel).u8(m.level).finish();
+  return w.u8(m.vowel).u8(m.level).u8(m.pitch ?? MOUTH_PITCH.OFF).finish();
 }
 /** @param {Uint8Array} p */
 export function decodeMouth(p) {
@@ -905,8 +914,9 @@ export function decodeMouth(p) {
   const values = r.raw(MOUTH_VALUES, 'mouth values');
   const vowel = r.u8('vowel');
   const level = r.u8('level');
+  const pitch = r.u8('pitch');
   if (vowel >= VOWELS.length) throw new ProtocolError('ERR_BAD_PAYLOAD', `vowel ${vowel} is not 0..${VOWELS.length - 1}`);
-  return { captureSample, values, vowel, level };
+  return { captureSample, values, vowel, level, pitch };
 }
 
 /**

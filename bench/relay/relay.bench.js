@@ -1,5 +1,5 @@
 // Relay benchmark: N simulated clients in one room on loopback, each sending state at 20 Hz,
-// a 100 B AUDIO payload every 20 ms and a MOUTH payload (19 B, its real size) every 32 ms.
+// a 100 B AUDIO payload every 20 ms and a MOUTH payload (MOUTH_BYTES, its real size: 20 B) every 32 ms.
 // Measures deliveries per second, one-way latency (p50/p99) and server CPU, in the same run, with
 // per-recipient bundling; with bundling and media connections (audio and mouth on a second
 // WebSocket per client, MEDIA_ATTACH, flushed every 10 ms: what the browser client does); and with

@@ -15,7 +15,7 @@ export { seededRandom as mulberry32 } from '../../protocol/seeded-random.js';
  * @param {object} p
  * @param {number} p.rateHz output rate
  * @param {number} p.seconds duration
- * @param {number} p.f0 fundamental, Hz
+ * @param {number|((tS: number) => number)} p.f0 fundamental, Hz, or its contour over the vowel's time
  * @param {number[]} p.formants F1, F2, F3 in Hz (F4, F5 derived)
  * @param {() => number} p.rand PRNG
  * @param {number} [p.amp=0.3] peak amplitude
@@ -31,8 +31,9 @@ export function vowel({ rateHz, seconds, f0, formants, rand, amp = 0.3 }) {
     return { b: 2 * r * Math.cos(2 * Math.PI * Math.min(fr, rateHz * 0.45) / rateHz), c: -r * r, y1: 0, y2: 0 };
   });
   const out = new Float32Array(n);
+  const f0At = typeof f0 === 'function' ? f0 : () => f0;
   let phase = 0;
-  let period = 1 / f0;
+  let period = 1 / f0At(0);
   const oq = 0.5 + 0.2 * rand();
   let peak = 0;
   for (let i = 0; i < n; i++) {
@@ -41,7 +42,7 @@ export function vowel({ rateHz, seconds, f0, formants, rand, amp = 0.3 }) {
     phase += 1 / rateHz;
     if (phase >= period) {
       phase -= period;
-      period = 1 / (f0 * vib * (1 + 0.01 * (rand() - 0.5)));
+      period = 1 / (f0At(t) * vib * (1 + 0.01 * (rand() - 0.5)));
     }
     const u = phase / period;
     // LF-like derivative: growing sinusoid in the open phase, exponential return after closure.

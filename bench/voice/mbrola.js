@@ -277,6 +277,9 @@ function synth(v, phones) {
   return { samples, lengthErrorMs: (1000 * err) / v.rateHz };
 }
 
+/** The synthesis of a phone list, for other benches (bench/voice/prosody.bench.js). */
+export { synth as synthPlan };
+
 /**
  * Diphones of the voice that MBROLA does not know, among all pairs of the pause, the voice's five
  * vowels and its consonants (found by one `mbrola -e` run over every pair; cached). E.g. German

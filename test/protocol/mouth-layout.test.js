@@ -21,8 +21,8 @@ test('the layout has MOUTH_LEN names, each once, and MOUTH_INDEX is their positi
   MOUTH_PARAM_NAMES.forEach((name, i) => assert.equal(MOUTH_INDEX[name], i, name));
   // The indices the painted face used to write as numbers (web/render/avatar-view.js, before issue 17 §2).
   assert.deepEqual([MOUTH_INDEX.upper_inner_y, MOUTH_INDEX.lower_inner_y, MOUTH_INDEX.corner_r_x, MOUTH_INDEX.corner_l_x, MOUTH_INDEX.jaw_y], [2, 3, 6, 8, 12]);
-  // MOUTH carries captureSample u32, one byte per parameter, vowel u8, level u8.
-  assert.equal(MOUTH_BYTES, 4 + MOUTH_LEN + 2);
+  // MOUTH carries captureSample u32, one byte per parameter, vowel u8, level u8, pitch u8.
+  assert.equal(MOUTH_BYTES, 4 + MOUTH_LEN + 3);
 });
 
 test('static/models/mouth.json lists the same parameters in the same order, with rest values and key shapes of that length', () => {

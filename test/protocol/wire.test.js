@@ -197,13 +197,18 @@ test('cluster subjects: one token per room, plain names as they are, others hex-
 
 test('MOUTH and AUDIO layouts', async () => {
   const { encodeMouth, decodeMouth, encodeAudio, decodeAudio, MOUTH_BYTES } = await import('../../protocol/wire.js');
-  const m = encodeMouth({ captureSample: 0xfffffff0, values: Array.from({ length: 13 }, (_, i) => i * 19), vowel: 4, level: 200 });
+  const m = encodeMouth({ captureSample: 0xfffffff0, values: Array.from({ length: 13 }, (_, i) => i * 19), vowel: 4, level: 200, pitch: 137 });
   assert.equal(m.length, MOUTH_BYTES);
+  assert.equal(MOUTH_BYTES, 20);
   const d = decodeMouth(m);
   assert.equal(d.captureSample, 0xfffffff0);
   assert.deepEqual([...d.values], Array.from({ length: 13 }, (_, i) => i * 19));
   assert.equal(d.vowel, 4);
   assert.equal(d.level, 200);
+  assert.equal(d.pitch, 137);
+  // without a pitch: OFF (the sender does not share its prosody)
+  assert.equal(decodeMouth(encodeMouth({ captureSample: 1, values: new Uint8Array(13), vowel: 0, level: 0 })).pitch, 0);
+  assert.throws(() => decodeMouth(m.subarray(0, MOUTH_BYTES - 1)), /ERR_BAD_PAYLOAD/);
   const a = decodeAudio(encodeAudio({ captureSample: 320, opus: new Uint8Array([1, 2, 3]) }));
   assert.equal(a.captureSample, 320);
   assert.deepEqual([...a.opus], [1, 2, 3]);

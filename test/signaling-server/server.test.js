@@ -109,7 +109,7 @@ const violations = [
   ['gaze at oneself', (c) => c.send({ type: MsgType.STATE, payload: encodeState({ position: [0, 0, 0], heading: 0, gaze: { target: c.welcome.selfId, yaw: 0, pitch: 0 } }) }), 'ERR_BAD_VALUE', /gaze target \d+ is the sender itself/],
   ['second join', (c) => c.send({ type: MsgType.JOIN, payload: encodeJoin({ room: 'calm', name: 'X', position: [0, 0, 0], heading: 0 }) }), 'ERR_ALREADY_JOINED'],
   ['mouth of the wrong size', (c) => c.send({ type: MsgType.MOUTH, payload: new Uint8Array(MOUTH_BYTES + 1) }), 'ERR_BAD_PAYLOAD'],
-  ['mouth with a bad vowel', (c) => c.send({ type: MsgType.MOUTH, payload: encodeMouth({ captureSample: 1, values: new Uint8Array(13), vowel: 0, level: 0 }).map((b, i) => (i === MOUTH_BYTES - 2 ? 9 : b)) }), 'ERR_BAD_PAYLOAD'],
+  ['mouth with a bad vowel', (c) => c.send({ type: MsgType.MOUTH, payload: encodeMouth({ captureSample: 1, values: new Uint8Array(13), vowel: 0, level: 0 }).map((b, i) => (i === MOUTH_BYTES - 3 ? 9 : b)) }), 'ERR_BAD_PAYLOAD'], // the vowel byte (then level, pitch)
   ['empty audio', (c) => c.send({ type: MsgType.AUDIO, payload: new Uint8Array(4) }), 'ERR_BAD_PAYLOAD'],
   ['oversized audio', (c) => c.send({ type: MsgType.AUDIO, payload: new Uint8Array(4 + 1276) }), 'ERR_BAD_PAYLOAD'],
   ['oversized frame', (c) => c.sendRaw(new Uint8Array(4096)), 'ERR_FRAME_TOO_LARGE'],

@@ -98,9 +98,11 @@ export function startFrameLoop(ctx, controls) {
     const positionOf = (id) => (id === world.self.id ? world.self.position : shown.get(id)?.position ?? null);
     const selfMouth = voice?.localFrame && voice.transmitting ? { mouth: voice.localFrame.mouth, speaking: voice.localSpeaking } : null;
     const self = world.self;
+    // The voice's prosody on the balloon (issue 19): the own at once, the others' as heard.
     const list = [{
       id: self.id, state: self, pose: self.animator.pose(nowS), emotion: self.expression.emotion, aus: self.expression.aus, mouth: selfMouth?.mouth, speaking: selfMouth?.speaking,
       muted: self.muted, reaction: shownReaction(self, nowMs), bubble: shownBubble(self, nowMs), gaze: gazeFrame(selfGaze, positionOf),
+      prosody: voice?.selfProsody().frame ?? null,
     }];
     lastDrawn = { frameMs: nowMs, heardS: heard };
     for (const p of world.peers.values()) {
@@ -109,6 +111,7 @@ export function startFrameLoop(ctx, controls) {
       list.push({
         id: p.id, state, pose: p.animator.pose(nowS), emotion: p.expression.emotion, aus: p.expression.aus, mouth: v?.mouth, speaking: v?.speaking,
         muted: p.muted, reaction: shownReaction(p, nowMs), bubble: shownBubble(p, nowMs), gaze: gazeFrame(p.gaze, positionOf),
+        prosody: v?.prosody?.frame ?? null,
       });
     }
     voice?.update(world.self, shown);

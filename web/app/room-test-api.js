@@ -33,14 +33,17 @@ export function installTestApi(ctx, loop) {
         for (const p of r.peers) {
           const v = voice.peerVoice(p.id, heard);
           Object.assign(p, { audible: v.audible, gain: v.gain, distanceGain: v.distanceGain, mouth: v.mouth, vowel: v.vowel, playoutDelayMs: v.playoutDelayMs, speaking: v.speaking, audioStats: v.stats ?? null });
+          // the voice's prosody as heard and the motion it gives (issue 19; docs/prosody.md)
+          p.prosody = v.prosody ? v.prosody.report() : null;
         }
         const f = voice.localFrame;
-        Object.assign(r.self, { mouth: f ? Array.from(f.mouth) : voice.mouthModel.rest.slice(), vowel: f?.vowel ?? 'closed', speaking: voice.localSpeaking, muted: voice.muted });
+        Object.assign(r.self, { mouth: f ? Array.from(f.mouth) : voice.mouthModel.rest.slice(), vowel: f?.vowel ?? 'closed', f0Hz: f?.f0Hz ?? 0, speaking: voice.localSpeaking, muted: voice.muted });
+        r.self.prosody = voice.selfProsody().report();
       }
       const audio = voice ? {
         outputLevelDb: voice.outputLevelDb(), needsGesture: voice.needsGesture, micError: voice.micError,
         transmitting: voice.transmitting, upstreamKbps: voice.upstreamKbps(), sender: voice.sender ? { ...voice.sender.stats } : null,
-        voiceLabel: voice.voiceLabel ?? null, mediaAttached: voice.mediaAttached, sent: { ...voice.sent },
+        voiceLabel: voice.voiceLabel ?? null, mediaAttached: voice.mediaAttached, sent: { ...voice.sent }, voiceMotion: voice.voiceMotion,
         muteButton: ctx.hud.muteButtonShown(),
         ...audioSettingsState(ctx),
       } : null;

@@ -2,8 +2,8 @@
  * The room page's voice: loads the mouth model, starts the voice session (the microphone is asked
  * for at once; playback may wait for a click, the autoplay policy) and the voice setup panel, and
  * binds the HUD's voice controls and the keys M (mute) and V (push-to-talk). Also the Audio
- * settings panel (menu: Audio): microphone, speaker, output volume and the ambient sound, kept
- * across reloads; and the microphone notice: what went wrong, with Retry, the controls that need
+ * settings panel (menu: Audio): microphone, speaker, output volume, the ambient sound and "my
+ * voice moves my balloon" (issue 19, prosody), kept across reloads; and the microphone notice: what went wrong, with Retry, the controls that need
  * a microphone hidden meanwhile.
  * @module web/app/room-voice
  */
@@ -35,11 +35,13 @@ export function startVoice(ctx) {
     root: hudRoot,
     choices: audio,
     ambience: view.ambience,
+    voiceMotion: audio.voiceMotion,
     speakerSupported: typeof AudioContext !== 'undefined' && typeof AudioContext.prototype.setSinkId === 'function',
     onMicrophone: (id) => { audio.microphoneId = id; saveAudioChoices(storage, audio); ctx.voice?.setMicrophone(id); },
     onSpeaker: (id) => { audio.speakerId = id; saveAudioChoices(storage, audio); ctx.voice?.setSpeaker(id); },
     onVolume: (v) => { audio.outputVolume = v; saveAudioChoices(storage, audio); ctx.voice?.setOutputVolume(v); },
     onAmbience: (on) => { view.ambience = on; ctx.saveView(); ctx.voice?.setAmbience(on); },
+    onVoiceMotion: (on) => { audio.voiceMotion = on; saveAudioChoices(storage, audio); ctx.voice?.setVoiceMotion(on); },
     onTestSound: () => { const v = ctx.voice; if (v) { v.resume(); playTestSound(v.playback, v.master); } },
     onToggle: (open) => {
       menuButton.setAttribute('aria-checked', String(open));

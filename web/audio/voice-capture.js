@@ -22,6 +22,7 @@ import { MSG, PROCESSOR_NAME } from '../../protocol/thread-messages.js';
  * @property {Float32Array} cepstrum 20 LPC cepstrum coefficients
  * @property {number} gate voice-activity gate 0..1
  * @property {number} levelDb frame level, dBFS
+ * @property {number} f0Hz the voice's pitch around the frame centre, Hz (0: unvoiced; protocol/prosody.js)
  * @property {number} index frame number
  */
 
@@ -140,7 +141,7 @@ export class VoiceCapture extends EventTarget {
           captureTime: f.captureTime,
           captureTimeMs: nowMs - (ctx.currentTime - f.captureTime) * 1000,
           mouth: f.mouth, vowel: f.vowel, rms: f.rms, cepstrum: f.cepstrum,
-          gate: f.gate, levelDb: f.levelDb, index: f.index,
+          gate: f.gate, levelDb: f.levelDb, f0Hz: f.f0Hz ?? 0, index: f.index,
         };
         this.latest = detail;
         this.dispatchEvent(new CustomEvent('frame', { detail }));

@@ -4,10 +4,13 @@
  * `{module: WebAssembly.Module, weights: ArrayBuffer, hop?: 512|256, profile?: ArrayBuffer,
  * onset?: boolean}`.
  * The module is compiled on the main thread (AudioWorkletGlobalScope has no fetch) and
- * instantiated here synchronously. Each analysed frame is posted as MSG.FRAME.
+ * instantiated here synchronously. Each analysed frame is posted as MSG.FRAME, with the pitch of
+ * the window around its centre (`f0Hz`, 0 when unvoiced; protocol/prosody.js PitchTracker, about
+ * 20 µs a frame, on the samples the core already has: no added delay).
  * @module web/audio/voice-worklet
  */
 import { VoiceCore } from '../../protocol/voice-core.js';
+import { PitchTracker } from '../../protocol/prosody.js';
 import { ENROLLED_MEAN_WEIGHT, HOP_DEFAULT } from '../../protocol/voice-constants.js';
 import { MSG, PROCESSOR_NAME, errorMessage } from '../../protocol/thread-messages.js';
 
@@ -22,6 +25,7 @@ class VoiceProcessor extends AudioWorkletProcessor {
     this.mono = new Float32Array(128);
     this.samplesIn = 0;
     this.startTime = -1;
+    this.pitch = new PitchTracker(sampleRate);
     try {
       this.core = VoiceCore.fromModule(o.module, { sampleRateHz: sampleRate, hop: this.hop });
       this.core.loadWeights(new Uint8Array(o.weights));
@@ -85,6 +89,7 @@ class VoiceProcessor extends AudioWorkletProcessor {
           break;
         case MSG.RESET:
           this.core.reset();
+          this.pitch.reset();
           this.samplesIn = 0;
           this.startTime = -1;
           break;
@@ -115,11 +120,14 @@ class VoiceProcessor extends AudioWorkletProcessor {
     try {
       while (this.enrolPlan.length && this.enrolPlan[0].at <= currentTime) this.beginEnrol(this.enrolPlan.shift().vowel);
       let produced = 0;
+      this.pitch.push(x);
       this.core.push(x, (f) => {
         f.captureTime = this.startTime + f.t;
+        // The speaker model decides a frame 32 ms after its centre: the window around it is here.
+        f.f0Hz = this.pitch.at(f.t).f0Hz;
         this.port.postMessage({ type: MSG.FRAME, frame: f });
         // The media worker gets the frame straight from the audio thread, to send with the voice.
-        this.framePort?.postMessage({ captureTime: f.captureTime, mouth: f.mouth, vowel: f.vowel, levelDb: f.levelDb, gate: f.gate });
+        this.framePort?.postMessage({ captureTime: f.captureTime, mouth: f.mouth, vowel: f.vowel, levelDb: f.levelDb, gate: f.gate, f0Hz: f.f0Hz });
         produced++;
       });
       if (produced > 0 && this.enrolVowel !== -1) {

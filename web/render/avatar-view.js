@@ -117,6 +117,8 @@ const NO_GLOW = new THREE.Color(0x000000);
  * @property {string|null} [bubble] a chat message shown above the balloon
  * @property {Record<string, number>|null} [aus] a custom emotion's AU weights
  * @property {import('./avatar-gaze.js').AvatarGazeFrame|null} [gaze] where it looks (null: ahead)
+ * @property {import('../world/voice-liveliness.js').LivelinessFrame|null} [prosody] the voice's
+ *   sway, hop and brow raise, added to the emotion's pose and face (issue 19)
  */
 
 /** Height of a name label above the ground (m), in its own place. */
@@ -253,13 +255,14 @@ export class AvatarView {
     this.showOverhead(frame.reaction ?? null, frame.bubble ?? null);
     this.root.position.set(s.position[0], s.position[1], s.position[2]);
     this.root.rotation.y = s.heading;
-    this.body.position.set(pose.offset[0], BALLOON_CENTRE_Y + pose.offset[1], pose.offset[2]);
+    const pr = frame.prosody;
+    this.body.position.set(pose.offset[0], BALLOON_CENTRE_Y + pose.offset[1] + (pr?.liftM ?? 0), pose.offset[2]);
     this.body.scale.set(pose.scale[0], pose.scale[1], pose.scale[2]);
     // The shadow shrinks as the balloon rises.
-    const lift = Math.max(0, pose.offset[1]);
+    const lift = Math.max(0, pose.offset[1] + (pr?.liftM ?? 0));
     this.shadow.scale.setScalar(pose.scale[0] / (1 + lift * 1.5));
     // Positive pitch leans forward, i.e. the top moves towards -z: a negative rotation about x.
-    this.body.rotation.set(-pose.pitch, pose.yaw, pose.roll, 'YXZ');
+    this.body.rotation.set(-(pose.pitch + (pr?.pitchRad ?? 0)), pose.yaw, pose.roll + (pr?.rollRad ?? 0), 'YXZ');
     if (this.faceModel) {
       // Custom or redefined emotions come with their own AU weights (compared by value, without
       // building a string per avatar per frame).
@@ -270,7 +273,8 @@ export class AvatarView {
       }
       // the eyes (and past their reach the balloon: it adds the head turn to the body's rotation)
       const eyes = this.gaze.update(this.root, this.body, frame.gaze, nowS);
-      this.shown = this.faceModel.update(nowS, { mouth, gaze: eyes });
+      const brow = pr?.brow ?? 0;
+      this.shown = this.faceModel.update(nowS, { mouth, gaze: eyes, addAus: brow > 0 ? { AU1: brow, AU2: brow } : null });
       this.vrmBody?.update(this.shown, { gaze: eyes, nowS }); // a VRM avatar shows what the face would (issue 21)
       this.mouth.visible = false;
     } else if (mouth) {

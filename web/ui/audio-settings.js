@@ -2,7 +2,8 @@
  * The Audio settings panel, in the room (a menu item opens it) and in the lobby: which
  * microphone (with its live level and whether it works), which speaker (where the browser lets a
  * page choose: AudioContext.setSinkId; elsewhere a line says the system's speaker plays), the
- * output volume of every voice, a test sound, and the room's quiet ambient sound. The panel only
+ * output volume of every voice, a test sound, the room's quiet ambient sound, and whether the
+ * voice's prosody moves the own balloon (issue 19). The panel only
  * shows and reports choices: its owner applies and keeps them. Plain DOM; device labels go
  * through textContent.
  * @module web/ui/audio-settings
@@ -40,19 +41,21 @@ export function deviceOptions(devices, kind, noun) {
  * @param {HTMLElement} o.root where the panel goes
  * @param {import('../audio/audio-choices.js').AudioChoices} o.choices what is chosen now
  * @param {boolean} [o.ambience] the ambient sound switch's state; undefined: no switch
+ * @param {boolean} [o.voiceMotion] the "my voice moves my balloon" switch's state; undefined: no switch
  * @param {boolean} o.speakerSupported whether this browser can play on a chosen speaker
  * @param {(id: string|null) => void} o.onMicrophone null: the system default
  * @param {(id: string|null) => void} o.onSpeaker null: the system default
  * @param {(volume: number) => void} o.onVolume 0..1
  * @param {(on: boolean) => void} [o.onAmbience]
+ * @param {(on: boolean) => void} [o.onVoiceMotion]
  * @param {() => void} [o.onTestSound]
  * @param {(open: boolean) => void} [o.onToggle]
  * @param {boolean} [o.floating=true] a panel over the room; false: a section in the page (lobby)
  * @param {MediaDevices} [o.mediaDevices=navigator.mediaDevices]
  */
 export function createAudioSettings({
-  root, choices, ambience, speakerSupported, onMicrophone, onSpeaker, onVolume, onAmbience = () => {},
-  onTestSound, onToggle = () => {}, floating = true, mediaDevices = navigator.mediaDevices,
+  root, choices, ambience, voiceMotion, speakerSupported, onMicrophone, onSpeaker, onVolume, onAmbience = () => {},
+  onVoiceMotion = () => {}, onTestSound, onToggle = () => {}, floating = true, mediaDevices = navigator.mediaDevices,
 }) {
   const current = { ...choices, ambience };
   const micSelect = el('select', { id: 'audio-microphone', onchange: () => { current.microphoneId = micSelect.value || null; onMicrophone(current.microphoneId); } });
@@ -71,6 +74,8 @@ export function createAudioSettings({
   const testSound = onTestSound ? el('button', { type: 'button', id: 'audio-test-sound', class: 'audio-secondary', text: 'Play a test sound', onclick: () => onTestSound() }) : null;
   const ambienceBox = el('input', { type: 'checkbox', id: 'audio-ambience', onchange: () => { current.ambience = ambienceBox.checked; onAmbience(current.ambience); } });
   ambienceBox.checked = Boolean(ambience);
+  const motionBox = el('input', { type: 'checkbox', id: 'audio-voice-motion', 'aria-describedby': 'audio-voice-motion-note', onchange: () => onVoiceMotion(motionBox.checked) });
+  motionBox.checked = Boolean(voiceMotion);
   const closeButton = el('button', { type: 'button', class: 'audio-close', id: 'audio-close', text: floating ? 'Close' : 'Done', onclick: () => toggle(false) });
 
   const panel = el(floating ? 'aside' : 'section', { class: `audio-settings${floating ? ' audio-settings-floating' : ''}`, id: 'audio-settings', role: floating ? 'dialog' : 'region', 'aria-labelledby': 'audio-settings-title', hidden: '' },
@@ -81,6 +86,10 @@ export function createAudioSettings({
     el('div', { class: 'audio-row' }, el('label', { for: 'audio-volume', text: 'Output volume' }), el('span', { class: 'audio-volume' }, volume, volumeValue)),
     ...(testSound ? [el('div', { class: 'audio-buttons' }, testSound)] : []),
     ...(ambience === undefined ? [] : [el('label', { class: 'audio-check', for: 'audio-ambience' }, ambienceBox, ' Quiet ambient sound in the room (the fountain, birds far off)')]),
+    ...(voiceMotion === undefined ? [] : [
+      el('label', { class: 'audio-check', for: 'audio-voice-motion' }, motionBox, ' My voice moves my balloon'),
+      el('p', { class: 'audio-note', id: 'audio-voice-motion-note', text: 'Your pitch, loudness and pace make your balloon sway and hop, and stressed syllables raise your brows, for everyone. Only the pitch of each moment is sent; nothing guesses your feelings.' }),
+    ]),
     el('div', { class: 'audio-buttons audio-buttons-end' }, closeButton));
   root.append(panel);
   panel.addEventListener('keydown', (ev) => { if (ev.key === 'Escape' && floating) toggle(false); });
@@ -145,6 +154,7 @@ export function createAudioSettings({
       speaker: speakerSupported ? speakerSelect.value || null : null,
       volume: Number(volume.value) / 100,
       ambience: ambience === undefined ? null : ambienceBox.checked,
+      voiceMotion: voiceMotion === undefined ? null : motionBox.checked,
       level: meterFraction(meter.value),
       status: micStatus.textContent,
     }),

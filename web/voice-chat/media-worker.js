@@ -21,7 +21,7 @@ import {
   encodeMediaAttach, decodeMediaReady, encodeAudio, encodeMouth, CAPTURE_CLOCK_HZ,
 } from '../../protocol/wire.js';
 import { VoiceSender } from './voice-sender.js';
-import { quantiseMouth, quantiseLevel, vowelIndex } from './mouth-codec.js';
+import { quantiseMouth, quantiseLevel, quantisePitch, vowelIndex } from './mouth-codec.js';
 import { SAMPLE_RATE_HZ } from '../../protocol/voice-constants.js';
 import { MEDIA_FROM_WORKER, MEDIA_TO_WORKER } from '../../protocol/thread-messages.js';
 
@@ -43,6 +43,8 @@ const media = {
 let rest = null;
 let sender = null;
 let transmitting = true;
+/** Whether this user shares its voice's prosody: each mouth frame then carries its pitch (issue 19). */
+let prosody = false;
 let pendingMouth = [];
 let mouthTimer = null;
 let lastMouthSentMs = -Infinity;
@@ -233,6 +235,7 @@ function onFrame(f) {
     values: quantiseMouth(f.mouth, rest),
     vowel: vowelIndex(f.vowel),
     level: quantiseLevel(f.levelDb),
+    pitch: quantisePitch(f.f0Hz, prosody),
   });
   sent.mouthBytes += payload.length + 3;
   pendingMouth.push(encodeMessage(MsgType.MOUTH, payload));
@@ -272,6 +275,9 @@ onmessage = async (ev) => {
     case MEDIA_TO_WORKER.TRANSMITTING:
       transmitting = m.on;
       sender?.setTransmitting(m.on);
+      break;
+    case MEDIA_TO_WORKER.PROSODY:
+      prosody = Boolean(m.on);
       break;
     case MEDIA_TO_WORKER.SPEAKER_PORT:
       speaker(m.id).setPort(m.port);

@@ -1,8 +1,9 @@
 /**
  * Compact mouth frames for the wire: each of the 13 values (mm) as one byte around its rest
- * value, 0.125 mm a step (±16 mm); the level in dBFS as one byte over -90..0 dB.
+ * value, 0.125 mm a step (±16 mm); the level in dBFS as one byte over -90..0 dB; the voice's
+ * pitch as one byte in quarter semitones (MOUTH_PITCH of protocol/wire.js).
  */
-import { VOWELS } from '../../protocol/wire.js';
+import { VOWELS, MOUTH_PITCH } from '../../protocol/wire.js';
 
 /** Millimetres per quantisation step. */
 export const MOUTH_STEP_MM = 0.125;
@@ -37,6 +38,29 @@ export function quantiseLevel(db) {
 /** @param {number} q u8 @returns {number} dBFS */
 export function dequantiseLevel(q) {
   return (q / 255) * 90 - 90;
+}
+
+/**
+ * The pitch byte of a frame.
+ * @param {number} f0Hz the frame's pitch, Hz (0 or less: unvoiced)
+ * @param {boolean} [on=true] false: the sender does not share its prosody (MOUTH_PITCH.OFF)
+ * @returns {number} u8
+ */
+export function quantisePitch(f0Hz, on = true) {
+  if (!on) return MOUTH_PITCH.OFF;
+  if (!(f0Hz > 0)) return MOUTH_PITCH.UNVOICED;
+  const q = Math.round(MOUTH_PITCH.STEPS_PER_OCTAVE * Math.log2(f0Hz / MOUTH_PITCH.BASE_HZ)) + 2;
+  return q < 2 ? 2 : q > 255 ? 255 : q;
+}
+
+/**
+ * @param {number} q u8
+ * @returns {{on: boolean, f0Hz: number}} on: the sender shares its prosody; f0Hz 0: unvoiced
+ */
+export function dequantisePitch(q) {
+  if (q === MOUTH_PITCH.OFF) return { on: false, f0Hz: 0 };
+  if (q === MOUTH_PITCH.UNVOICED) return { on: true, f0Hz: 0 };
+  return { on: true, f0Hz: MOUTH_PITCH.BASE_HZ * 2 ** ((q - 2) / MOUTH_PITCH.STEPS_PER_OCTAVE) };
 }
 
 /** @param {string} vowel @returns {number} wire index */

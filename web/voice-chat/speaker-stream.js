@@ -1,7 +1,8 @@
 import { CAPTURE_CLOCK_HZ, VOWELS } from '../../protocol/wire.js';
 import { PlayoutClock } from './playout-clock.js';
-import { dequantiseMouth, dequantiseLevel, nearestVowel } from './mouth-codec.js';
+import { dequantiseMouth, dequantiseLevel, dequantisePitch, nearestVowel } from './mouth-codec.js';
 import { PLAYOUT_PROCESSOR } from '../../protocol/thread-messages.js';
+import { VoiceLiveliness } from '../world/voice-liveliness.js';
 
 /** A mouth frame older than this (capture time) with nothing newer means the speaker went quiet. */
 const MOUTH_HOLD_S = 0.15;
@@ -35,7 +36,12 @@ export class SpeakerStream {
       panningModel: 'HRTF', distanceModel: 'inverse', rolloffFactor: 0, refDistance: 1,
     });
     this.node.connect(this.gain).connect(this.panner).connect(destination);
-    this.mouthFrames = []; // {captureS, mouth: Float32Array, level}
+    this.mouthFrames = []; // {captureS, mouth: Float32Array, level, vowel, pitch: {on, f0Hz}}
+    /** The speaker's prosody as heard (issue 19): fed the frames up to the capture time heard. */
+    this.liveliness = new VoiceLiveliness();
+    this.prosodyFedS = -Infinity;
+    /** Whether the latest frame heard carried the speaker's pitch (the speaker shares its prosody). */
+    this.prosodyOn = false;
     /** Counters of this speaker's Opus decoder in the media worker. */
     this.decoderStats = { packets: 0, decoded: 0, decodeErrors: 0 };
     this.lastAudioArrivalS = -Infinity;
@@ -76,16 +82,20 @@ export class SpeakerStream {
     return { ...this.decoderStats, ...rest };
   }
 
-  /** @param {{captureSample:number, values:Uint8Array, vowel:number, level:number}} m */
+  /** @param {{captureSample:number, values:Uint8Array, vowel:number, level:number, pitch:number}} m */
   onMouth(m) {
     const captureS = m.captureSample / CAPTURE_CLOCK_HZ;
     // Without audio (out of hearing range), the mouth frames themselves drive the clock.
     if (this.context.currentTime - this.lastAudioArrivalS > 1) this.mouthClock.observe(captureS + 0.016, this.context.currentTime);
-    const frame = { captureS, mouth: dequantiseMouth(m.values, this.mouthModel.rest), level: dequantiseLevel(m.level), vowel: VOWELS[m.vowel] };
+    const frame = { captureS, mouth: dequantiseMouth(m.values, this.mouthModel.rest), level: dequantiseLevel(m.level), vowel: VOWELS[m.vowel], pitch: dequantisePitch(m.pitch) };
     const frames = this.mouthFrames;
     if (frames.length && captureS <= frames[frames.length - 1].captureS) {
-      if (captureS < frames[frames.length - 1].captureS - 5) frames.length = 0; // the speaker's clock restarted
-      else return;
+      if (captureS < frames[frames.length - 1].captureS - 5) {
+        // the speaker's clock restarted
+        frames.length = 0;
+        this.liveliness.reset();
+        this.prosodyFedS = -Infinity;
+      } else return;
     }
     frames.push(frame);
     if (frames.length > 64) frames.shift();
@@ -120,6 +130,29 @@ export class SpeakerStream {
       mouth = a.mouth;
     }
     return { mouth, vowel: nearestVowel(mouth, this.mouthModel.keyShapes), level, captureS: t };
+  }
+
+  /**
+   * The speaker's prosody and the motion it gives, at the capture time being heard: the frames up
+   * to it are fed to the prosody tracker first (each once), so the brows rise with the stressed
+   * syllable the listener hears, not with the one on the network.
+   * @param {number} heardS as for mouthAt
+   * @returns {{on: boolean, frame: import('../world/voice-liveliness.js').LivelinessFrame, report: () => object}}
+   */
+  prosodyAt(heardS) {
+    const t = heardS - this.offsetS;
+    if (Number.isFinite(t)) {
+      for (const f of this.mouthFrames) {
+        if (f.captureS <= this.prosodyFedS) continue;
+        if (f.captureS > t) break;
+        this.prosodyFedS = f.captureS;
+        this.prosodyOn = f.pitch.on;
+        // A speaker who does not share its prosody sends none: nothing to follow (it calms down).
+        if (f.pitch.on) this.liveliness.push({ t: f.captureS, levelDb: f.level, f0Hz: f.pitch.f0Hz });
+      }
+    }
+    const frame = this.liveliness.sample(Number.isFinite(t) ? t : this.liveliness.lastS ?? 0);
+    return { on: this.prosodyOn, frame, report: () => ({ on: this.prosodyOn, ...this.liveliness.report(frame) }) };
   }
 
   /**

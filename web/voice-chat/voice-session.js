@@ -7,6 +7,7 @@ import { MEDIA_FROM_WORKER, MEDIA_TO_WORKER, PCM_TAP_PROCESSOR } from '../../pro
 import { clampVolume } from '../audio/audio-choices.js';
 import { VoiceCapture } from '../audio/voice-capture.js';
 import { MicrophoneKeeper, MIC_STATE } from '../audio/microphone-keeper.js';
+import { VoiceLiveliness, STILL } from '../world/voice-liveliness.js';
 /** Height of a speaker's mouth above its avatar's feet, metres (balloon face). */
 const MOUTH_HEIGHT_M = 1.25;
 const EAR_HEIGHT_M = 1.55;
@@ -39,8 +40,9 @@ export class VoiceSession extends EventTarget {
    * @param {(id:number) => number} [opts.userGain] the listener's own volume for a speaker, 0..1
    *   (the people panel's slider and "mute for me"; 0 silences that speaker for this listener
    *   only), multiplied into the distance gain every frame
-   * @param {{microphoneId?: string|null, speakerId?: string|null, outputVolume?: number}} [opts.audio]
-   *   the Audio settings (web/audio/audio-choices.js) to start with
+   * @param {{microphoneId?: string|null, speakerId?: string|null, outputVolume?: number, voiceMotion?: boolean}} [opts.audio]
+   *   the Audio settings (web/audio/audio-choices.js) to start with; voiceMotion: share the
+   *   voice's prosody (setVoiceMotion)
    */
   constructor({ conn, mouthModel, isPeer = () => true, userGain = () => 1, audio = {} }) {
     super();
@@ -88,6 +90,10 @@ export class VoiceSession extends EventTarget {
     /** The latest own analysed frame: drives your own avatar at once. */
     this.localFrame = null;
     this.localSpeaking = false;
+    /** Whether the voice's prosody moves this user's balloon, here and for the others (setVoiceMotion). */
+    this.voiceMotion = Boolean(audio.voiceMotion);
+    /** This user's own prosody and the motion it gives (fed while voiceMotion is on and transmitting). */
+    this.selfLiveliness = new VoiceLiveliness();
     /** Whether the media connection of the worker is attached (else media use the main one). */
     this.mediaAttached = false;
     this.sent = { audioBytes: 0, mouthBytes: 0, frames: 0, viaMain: 0 };
@@ -96,6 +102,7 @@ export class VoiceSession extends EventTarget {
     this.worker.onmessage = (ev) => this.workerOnMessage(ev.data);
     this.worker.onerror = (ev) => console.error(`media worker: ${ev.message}`);
     this.worker.postMessage({ type: MEDIA_TO_WORKER.INIT, rest: mouthModel.rest });
+    this.worker.postMessage({ type: MEDIA_TO_WORKER.PROSODY, on: this.voiceMotion });
     // The media token of the latest WELCOME (single use: the worker gets the next ones from MEDIA_READY).
     const attach = () => this.worker.postMessage({ type: MEDIA_TO_WORKER.CONNECT, url: new URL(conn.url, location.href).href, token: conn.mediaToken });
     if (conn.mediaToken) attach();
@@ -317,6 +324,32 @@ export class VoiceSession extends EventTarget {
   captureOnFrame(f) {
     this.localFrame = f;
     this.localSpeaking = this.transmitting && f.vowel !== 'closed';
+    if (this.voiceMotion && this.transmitting) this.selfLiveliness.push({ t: f.captureTime, levelDb: f.levelDb, f0Hz: f.f0Hz ?? 0 });
+  }
+
+  /**
+   * Lets the voice's prosody (pitch, its range, loudness, pace: protocol/prosody.js) move this
+   * user's balloon and brows, for everyone: each mouth frame then carries the voice's pitch
+   * (one byte, MOUTH_PITCH of protocol/wire.js); off, it carries MOUTH_PITCH.OFF and receivers
+   * show no motion from the voice. Off unless the user turns it on (Audio settings).
+   * @param {boolean} on
+   */
+  setVoiceMotion(on) {
+    this.voiceMotion = Boolean(on);
+    this.worker.postMessage({ type: MEDIA_TO_WORKER.PROSODY, on: this.voiceMotion });
+    if (!this.voiceMotion) this.selfLiveliness.reset();
+    this.dispatchEvent(new Event('change'));
+  }
+
+  /**
+   * The own prosody's motion now (nothing while voiceMotion is off).
+   * @returns {{on: boolean, frame: import('../world/voice-liveliness.js').LivelinessFrame, report: () => object}}
+   */
+  selfProsody() {
+    if (!this.voiceMotion) return { on: false, frame: STILL, report: () => ({ on: false }) };
+    const t = this.capture?.context?.currentTime ?? 0;
+    const frame = this.selfLiveliness.sample(t);
+    return { on: true, frame, report: () => ({ on: true, ...this.selfLiveliness.report(frame) }) };
   }
 
   /**
@@ -390,7 +423,7 @@ export class VoiceSession extends EventTarget {
    */
   peerVoice(id, heardS = this.heardTime()) {
     const s = this.speakers.get(id);
-    if (!s) return { audible: false, gain: 0, distanceGain: 0, mouth: this.mouthModel.rest.slice(), vowel: 'closed', playoutDelayMs: null, speaking: false };
+    if (!s) return { audible: false, gain: 0, distanceGain: 0, mouth: this.mouthModel.rest.slice(), vowel: 'closed', playoutDelayMs: null, speaking: false, prosody: null };
     const m = s.mouthAt(heardS);
     return {
       audible: s.receivingAudio && s.appliedGain > 0,
@@ -401,6 +434,7 @@ export class VoiceSession extends EventTarget {
       playoutDelayMs: Number.isFinite(s.bufferDelayS) ? s.bufferDelayS * 1000 : null,
       speaking: m.level > -45 && m.vowel !== 'closed',
       stats: s.stats,
+      prosody: s.prosodyAt(heardS),
     };
   }
 

@@ -10,11 +10,16 @@ function memoryStorage(initial = {}) {
 
 test('audio choices survive a save and a load under STORAGE_KEYS.AUDIO', () => {
   const s = memoryStorage();
-  assert.deepEqual(loadAudioChoices(s), { microphoneId: null, speakerId: null, outputVolume: 1 }, 'nothing saved yet: the system devices at full volume');
+  assert.deepEqual(loadAudioChoices(s), { microphoneId: null, speakerId: null, outputVolume: 1, voiceMotion: false }, 'nothing saved yet: the system devices at full volume, no motion from the voice');
   const mic = 'cb00fbbf'.repeat(8);
-  assert.equal(saveAudioChoices(s, { microphoneId: mic, speakerId: 'default', outputVolume: 0.3 }), true);
-  assert.deepEqual(JSON.parse(s.map.get(STORAGE_KEYS.AUDIO)), { microphoneId: mic, speakerId: 'default', outputVolume: 0.3 });
-  assert.deepEqual(loadAudioChoices(s), { microphoneId: mic, speakerId: 'default', outputVolume: 0.3 });
+  assert.equal(saveAudioChoices(s, { microphoneId: mic, speakerId: 'default', outputVolume: 0.3, voiceMotion: true }), true);
+  assert.deepEqual(JSON.parse(s.map.get(STORAGE_KEYS.AUDIO)), { microphoneId: mic, speakerId: 'default', outputVolume: 0.3, voiceMotion: true });
+  assert.deepEqual(loadAudioChoices(s), { microphoneId: mic, speakerId: 'default', outputVolume: 0.3, voiceMotion: true });
+  // choices saved before the switch existed: off
+  s.map.set(STORAGE_KEYS.AUDIO, JSON.stringify({ microphoneId: mic, speakerId: null, outputVolume: 0.5 }));
+  assert.equal(loadAudioChoices(s).voiceMotion, false);
+  s.map.set(STORAGE_KEYS.AUDIO, JSON.stringify({ voiceMotion: 'yes' }));
+  assert.equal(loadAudioChoices(s).voiceMotion, false, 'only true turns it on');
 });
 
 test('unreadable or foreign audio choices give the defaults, field by field', () => {

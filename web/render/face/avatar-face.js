@@ -85,16 +85,18 @@ export class AvatarFace {
    *   (web/render/avatar-gaze.js), clamped to what eyes can do (gazeAt's limits)
    * @param {ArrayLike<number>} [o.viewerInHead] or a point to look at in the head's frame (x to the
    *   subject's left, y up, z out of the face); eyes look ahead when neither is given
+   * @param {Record<string, number>|null} [o.addAus] AU weights added on top of the expression this
+   *   frame (the voice's brow raise, web/world/voice-liveliness.js), clamped to 0..1
    * @returns {{aus: Record<string, number>, mouth: number[], blink: {weight:number, count:number, recentAtS:number[]}, emotionAtS:number|null}}
    *   what is shown (for state()); blink: the lids' blink weight now (0 open, 1 closed; AU45, drawn
    *   with AU43's field), the blinks begun so far and when the last few began (s, nowS's clock);
    *   emotionAtS: when the emotion last changed (null: not since the face was made)
    */
-  update(nowS, { mouth, gaze, viewerInHead } = {}) {
+  update(nowS, { mouth, gaze, viewerInHead, addAus: extra = null } = {}) {
     this.shownOnce = true;
     const m = sanitizeMouth(mouth ?? this.face.mouth.keyShapes.closed, this.face.mouth);
     const blink = this.blink(nowS);
-    const aus = addAus(blendWithSpeech(this.timeline.sample(nowS), mouthOpenness(m, this.face.mouth)), { AU43: blink });
+    const aus = addAus(blendWithSpeech(this.timeline.sample(nowS), mouthOpenness(m, this.face.mouth)), { AU43: blink }, extra ?? {});
     const eyes = gaze ? clampGaze(gaze) : viewerInHead ? gazeAt(viewerInHead) : { yawDeg: 0, pitchDeg: 0 };
     this.avatar.setExpression({ aus, mouth: m, gaze: eyes });
     this.shown = {
