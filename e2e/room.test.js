@@ -15,9 +15,13 @@ test('three users meet, move, emote, fly and leave', { timeout: 240000 }, async 
     for (const u of Object.values(users)) await u.close();
     await server.close();
   });
+  // Fixed places (the default is a random spot on the circle round the fountain, facing it, where
+  // Alice's walk could run into someone and slide along them): Alice faces away from the fountain
+  // and walks between Bob and Carol, who face each other 6 m apart behind her.
+  const at = { Alice: 'x=0&z=5&heading=3.14159', Bob: 'x=-3&z=9&heading=-1.5708', Carol: 'x=3&z=9&heading=1.5708' };
   for (const name of ['Alice', 'Bob', 'Carol']) {
     users[name] = await launchUser({ viewport: VIEWPORT });
-    await users[name].page.goto(`${server.url}/r/e2e-room?name=${name}`);
+    await users[name].page.goto(`${server.url}/r/e2e-room?name=${name}&${at[name]}`);
   }
   const { Alice: A, Bob: B, Carol: C } = users;
 
