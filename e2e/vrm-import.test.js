@@ -11,6 +11,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchUser, screenshot, waitForState, ARTIFACTS } from './helpers/browser.js';
 import { startServerWithProfileStore } from './helpers/server.js';
+import { parseGlb } from '../protocol/glb.js';
 
 const PHOTO = path.resolve(path.dirname(fileURLToPath(import.meta.url)), 'fixtures/astronaut.png');
 let server;
@@ -55,7 +56,13 @@ test('fit, export, Use a VRM avatar, and in the room: Bob sees the VRM avatar sm
     assert.equal(uploaded.stored.specVersion, '1.0');
     assert.equal(uploaded.stored.name, 'Eileen');
     assert.deepEqual(uploaded.stored.images.map((i) => [i.type, i.height === 512 ? 512 : 'face']), [['image/jpeg', 'face'], ['image/jpeg', 512]]);
-    assert.match(await page.locator('#vrm-upload-status').textContent(), /^Stored: Eileen \(VRM 1\.0, 1,935 vertices, \d+ KB\)\.$/);
+    // every vertex of the file (each mesh's positions once: the face mesh's three primitives share
+    // theirs): the face model's parts but the eyeballs, both eyeballs, the balloon's body, knot and string
+    const { json: fileJson } = parseGlb(vrmFile.bytes);
+    const positions = new Set(fileJson.meshes.flatMap((m) => m.primitives.map((p) => p.attributes.POSITION)));
+    const fileVertices = [...positions].reduce((n, a) => n + fileJson.accessors[a].count, 0);
+    assert.equal(uploaded.stored.vertices, fileVertices);
+    assert.equal(await page.locator('#vrm-upload-status').textContent(), `Stored: Eileen (VRM 1.0, ${fileVertices.toLocaleString('en')} vertices, ${Math.round(uploaded.stored.bytes / 1024)} KB).`);
     const served = await fetch(`${server.url}${uploaded.stored.url}`);
     assert.deepEqual(new Uint8Array(await served.arrayBuffer()), new Uint8Array(vrmFile.bytes), 'served back byte for byte');
     console.log(`# stored as the profile's VRM: ${uploaded.stored.vertices} vertices, ${uploaded.stored.bytes} bytes`);

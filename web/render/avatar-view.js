@@ -252,6 +252,7 @@ export class AvatarView {
     this.speaking.visible = speaking && !muted;
     this.mutedBadge.visible = muted;
     this.balloonMaterial.emissive.copy(speaking && !muted ? SPEAKING_GLOW : NO_GLOW);
+    this.vrmBody?.setGlow(speaking && !muted ? SPEAKING_GLOW : NO_GLOW);
     this.showOverhead(frame.reaction ?? null, frame.bubble ?? null);
     this.root.position.set(s.position[0], s.position[1], s.position[2]);
     this.root.rotation.y = s.heading;
@@ -275,7 +276,11 @@ export class AvatarView {
       const eyes = this.gaze.update(this.root, this.body, frame.gaze, nowS);
       const brow = pr?.brow ?? 0;
       this.shown = this.faceModel.update(nowS, { mouth, gaze: eyes, addAus: brow > 0 ? { AU1: brow, AU2: brow } : null });
-      this.vrmBody?.update(this.shown, { gaze: eyes, nowS }); // a VRM avatar shows what the face would (issue 21)
+      if (this.vrmBody) {
+        // a VRM avatar shows what the face would, and reacts as the balloon does (issue 21)
+        this.vrmBody.setPose(this.body, BALLOON_CENTRE_Y);
+        this.vrmBody.update(this.shown, { gaze: eyes, nowS });
+      }
       this.mouth.visible = false;
     } else if (mouth) {
       const m = paintedMouth(mouth, this.mouthRest);
@@ -289,6 +294,7 @@ export class AvatarView {
     this.balloonMaterial.color.copy(this.baseColour).lerp(tint, a);
     this.faceMaterial.color.setRGB(1, 1, 1).lerp(tint, a * 0.6);
     this.faceModel?.setTint(pose.tint, a * 0.6);
+    this.vrmBody?.setTint(pose.tint, a);
     if (emotion !== this.emotion) {
       this.emotion = emotion;
       this.faceMaterial.map = defaultFaceTexture(emotion);
@@ -398,8 +404,9 @@ export class AvatarView {
   /**
    * Wears a VRM avatar instead of the balloon (issue 21): the balloon, its face and name band are
    * hidden, the VRM stands in their place and is driven with what the face would show (the face
-   * model keeps running unseen, so its timing and blinks are the same). null goes back to the
-   * balloon.
+   * model keeps running unseen, so its timing and blinks are the same); it takes the balloon's
+   * pose every frame (swelling, bouncing, sway, tilt, head turn), its tint and speaking glow.
+   * null goes back to the balloon.
    * @param {import('./vrm/vrm-avatar.js').VrmBody|null} vrmBody
    */
   attachVrm(vrmBody) {
