@@ -16,11 +16,11 @@ export const CLIP = Object.freeze({ width: 320, height: 240, fps: 10, markerPx: 
 export const markerGrey = (i) => 40 + 30 * i;
 
 /**
- * The clip of the camera tests: neutral twice (the first for the "look neutral" step), then a
+ * The clip of the camera tests: neutral twice (6 s in all, for the "look neutral" step), then a
  * smile, raised brows and an open jaw with neutral between them.
  */
 export const CAMERA_CLIP_SEGMENTS = Object.freeze([
-  { name: 'neutral-calibrate', aus: {}, seconds: 2 },
+  { name: 'neutral-calibrate', aus: {}, seconds: 4 },
   { name: 'neutral', aus: {}, seconds: 2 },
   { name: 'smile', aus: { AU12: 1, AU6: 1 }, seconds: 3 },
   { name: 'neutral', aus: {}, seconds: 3 },
@@ -149,6 +149,7 @@ export function readClipSegment(clip) {
   const grey = sum / (data.length / 4);
   // the file's full-range greys come back as written, or stretched as if they were limited-range
   // video ((g - 16) * 255 / 219: Chromium's fake camera does that): the nearest of both
+  // (as segmentOfGrey, which this function must carry inside: page.evaluate sends its source only)
   let best = -1;
   let bestErr = Infinity;
   for (let i = 0; i < 8; i++) {
@@ -159,3 +160,26 @@ export function readClipSegment(clip) {
   }
   return best;
 }
+
+/**
+ * The segment whose marker has this grey level as a frame shows it (readClipSegment's rule: the
+ * grey as written or stretched as limited-range video, the nearest of both).
+ * @param {number|null} grey mean level of the marker block, 0-255
+ * @param {number} [count=8] segments that can be told apart
+ * @returns {number} the segment, or -1 for no grey
+ */
+export function segmentOfGrey(grey, count = 8) {
+  if (grey === null || grey === undefined || Number.isNaN(grey)) return -1;
+  let best = -1;
+  let bestErr = Infinity;
+  for (let i = 0; i < count; i++) {
+    const g = markerGrey(i);
+    for (const seen of [g, Math.min(255, ((g - 16) * 255) / 219)]) {
+      if (Math.abs(seen - grey) < bestErr) { bestErr = Math.abs(seen - grey); best = i; }
+    }
+  }
+  return best;
+}
+
+/** The marker block's inner part as fractions of the frame (CameraExpression.setProbe's rectangle). */
+export const MARKER_PROBE = Object.freeze({ x: 4 / CLIP.width, y: 4 / CLIP.height, w: (CLIP.markerPx - 8) / CLIP.width, h: (CLIP.markerPx - 8) / CLIP.height });

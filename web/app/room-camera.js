@@ -17,7 +17,8 @@ const CAMERA_EMOTION_NAME = `custom${CAMERA_EMOTION_ID}`;
 
 /**
  * @param {import('./room-app.js').RoomContext} ctx reads renderer, world, conn, emotionBar, layoutHud
- * @returns {{report: () => object, stop: () => void}} report: window.cyberspace.state().camera
+ * @returns {{report: () => object, stop: () => void, probe: (rect: object|null) => void, trace: () => object[]}}
+ *   report: window.cyberspace.state().camera; probe and trace: for tests
  */
 export function startRoomCamera(ctx) {
   const policy = new CameraSendPolicy();
@@ -70,5 +71,8 @@ export function startRoomCamera(ctx) {
   return {
     report: () => ({ ...camera.report(), panelOpen: panel.isOpen(), drives, sent, lastSent: lastSentAus }),
     stop: switchOff,
+    /** for tests (window.cyberspace.debug.camera()): see CameraExpression.setProbe */
+    probe: (rect) => camera.setProbe(rect),
+    trace: () => camera.trace,
   };
 }

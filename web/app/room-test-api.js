@@ -89,6 +89,6 @@ export function installTestApi(ctx, loop) {
      */
     react: (emoji) => ctx.react(emoji),
     /** Internals for benchmarks only (bench/voice-chat/): the voice session, or null. */
-    debug: { renderer: () => renderer, voice: () => ctx.voice, lastDrawn: () => loop.lastDrawn(), avatarsInView: () => renderer.avatarsInView(), frameStats: () => renderer.frameStats() },
+    debug: { renderer: () => renderer, voice: () => ctx.voice, lastDrawn: () => loop.lastDrawn(), avatarsInView: () => renderer.avatarsInView(), frameStats: () => renderer.frameStats(), camera: () => ctx.camera },
   };
 }

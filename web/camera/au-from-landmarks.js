@@ -50,6 +50,37 @@ export const FEATURE_NAMES = Object.freeze([
  */
 const FEATURE_WEIGHTS = Float64Array.from(FEATURE_NAMES, (n) => (n === 'browGap' || n === 'mouthWidth' ? 2 : 1));
 
+/**
+ * How much of each feature's change the face mesh reports, for the change the model's own
+ * geometry predicts (1 = all of it), by feature name; a feature and its mirror image share one
+ * value. The mesh (a network trained on real faces, regressing toward its mean face) sees about
+ * half of the brows' and the mouth's motion and hardly any of the lids' and cheeks'. Measured by
+ * `node bench/camera/au-renders.js --gains`: the standard face rendered at 0.25, 0.5 and 1 of the
+ * camera clip's mixtures and at 1 of each AU alone, played by Chromium's fake camera and run
+ * through the face mesh as the camera worker runs it, and, per feature, the least-squares gain of
+ * the measured change on the predicted one (docs/camera.md lists them with their fit). Not fitted to any assertion: a model-wide property of
+ * the face mesh, used for every user; the user's own neutral face is still the zero.
+ */
+export const MESH_RESPONSE = Object.freeze({
+  browInner: 0.44, browMid: 0.52, browOuter: 0.34, browGap: 0.06, lidUpper: 0.11, lidLower: 0, cheek: 0.11,
+  corner: 0.80, mouthWidth: 0.57, lipGap: 0.64, lipLower: 1.19, chin: 0.34,
+});
+
+/**
+ * The fit's ridge (fitAus), in squared inter-ocular distances. With MESH_RESPONSE, AUs whose
+ * motion the mesh hardly reports (AU43's lids at 0.1, AU6's cheeks at 0) have small basis vectors,
+ * and a least-squares fit would read any landmark noise there as a large weight (AU43 1.0 on
+ * raised brows and on a smile); the ridge holds those down and barely touches the AUs the mesh
+ * sees. Chosen on the same renders (bench/camera/au-renders.js): the mean error over all renders
+ * and AUs is 0.135 at 0, 0.106 at 3e-4, 0.095 at 1e-3, 0.092 at 2e-3 and 0.091 at 4e-3, while the
+ * mean estimate of the AUs shown falls from 0.51 (at 1e-3) to 0.42 (true mean 0.74): 1e-3 keeps
+ * most of what is shown.
+ */
+export const FIT_RIDGE = 0.001;
+
+/** A feature's name in MESH_RESPONSE (the side dropped: cornerRy -> corner). @param {string} feature */
+export const responseKey = (feature) => feature.replace(/(R|L)y?$/, '');
+
 /** The features measured along the eye line (the others are heights). */
 const HORIZONTAL = FEATURE_NAMES.map((n) => n === 'browGap' || n === 'mouthWidth');
 
@@ -106,12 +137,16 @@ export function faceFeatures(points) {
   f[k++] = Y(L.lidLowerL) - eyeYL;
   f[k++] = (Y(L.infraorbitalR) + Y(L.malarR)) / 2;
   f[k++] = (Y(L.infraorbitalL) + Y(L.malarL)) / 2;
-  f[k++] = Y(L.cornerR);
-  f[k++] = Y(L.cornerL);
+  // the mouth's heights from the nose tip, the rigid point nearest to them: the face mesh moves
+  // its lower face as a whole with some expressions (in a smile the nose tip, lips and chin all
+  // drop about 0.05 inter-ocular distances below the eye line), which this reference cancels
+  const mref = Y(L.noseTip);
+  f[k++] = Y(L.cornerR) - mref;
+  f[k++] = Y(L.cornerL) - mref;
   f[k++] = X(L.cornerL) - X(L.cornerR);
   f[k++] = Y(L.lipUpperInner) - Y(L.lipLowerInner);
-  f[k++] = Y(L.lipLower);
-  f[k++] = Y(L.chin);
+  f[k++] = Y(L.lipLower) - mref;
+  f[k++] = Y(L.chin) - mref;
   return { features: f, nose: [X(L.noseTip), Y(L.noseTip)], rollDeg: fr.rollDeg, iodPx: iod };
 }
 
@@ -143,23 +178,33 @@ export function modelLandmarks(model, au, weights = {}) {
 }
 
 /**
- * What one unit of each AU does to the features on the standard face: the basis of the fit.
+ * What one unit of each AU does to the features on the standard face, as the face mesh reports it:
+ * the basis of the fit.
  * @param {object} model face-model.json
  * @param {object} au au.json
  * @param {readonly string[]} [aus=CAMERA_AUS]
- * @returns {{aus: string[], basis: Float64Array[], noseDepth: number}} basis[a][feature];
- *   noseDepth: how far the nose tip stands in front of the eyes, in inter-ocular distances (head pose)
+ * @param {Record<string, number>|null} [response=MESH_RESPONSE] the face mesh's response per feature;
+ *   null: the model's geometry as it is (landmarks that follow the face exactly)
+ * @returns {{aus: string[], basis: Float64Array[], noseDepth: number, depth: Float64Array}}
+ *   basis[a][feature]; noseDepth: how far the nose tip stands in front of the eyes, in inter-ocular
+ *   distances (head pose); depth[feature]: for a height, the same difference of the landmarks'
+ *   depths (toward the camera, inter-ocular distances), which a nod turns into height by sin(pitch);
+ *   0 for the horizontal features
  */
-export function auBasis(model, au, aus = CAMERA_AUS) {
+export function auBasis(model, au, aus = CAMERA_AUS, response = MESH_RESPONSE) {
   const neutralPts = modelLandmarks(model, au);
   const neutral = faceFeatures(neutralPts).features;
+  const gain = FEATURE_NAMES.map((n) => (response ? response[responseKey(n)] ?? 1 : 1));
   const basis = aus.map((name) => {
     const f = faceFeatures(modelLandmarks(model, au, { [name]: 1 })).features;
-    return Float64Array.from(f, (v, i) => v - neutral[i]);
+    return Float64Array.from(f, (v, i) => gain[i] * (v - neutral[i]));
   });
   const eyeZ = (neutralPts[L.eyeOuterR][2] + neutralPts[L.eyeInnerR][2] + neutralPts[L.eyeOuterL][2] + neutralPts[L.eyeInnerL][2]) / 4;
   const iod = faceFrame(neutralPts).iod;
-  return { aus: [...aus], basis, noseDepth: (neutralPts[L.noseTip][2] - eyeZ) / iod };
+  // the features of the face with each landmark's depth in place of its height (image y down: -z)
+  const depthFeatures = faceFeatures(neutralPts.map((p) => [p[0], -(p[2] - eyeZ)])).features;
+  const depth = Float64Array.from(depthFeatures, (v, i) => (HORIZONTAL[i] ? 0 : v));
+  return { aus: [...aus], basis, noseDepth: (neutralPts[L.noseTip][2] - eyeZ) / iod, depth };
 }
 
 /**
@@ -170,9 +215,11 @@ export function auBasis(model, au, aus = CAMERA_AUS) {
  * @param {ArrayLike<number>} delta feature change from neutral
  * @param {ArrayLike<number>} [featureWeights]
  * @param {number} [iterations=40]
+ * @param {number} [ridge=0] adds ridge x Σ w² to the squared residual: a weight whose motion
+ *   the features hardly show (a small basis vector) is not pushed up by landmark noise
  * @returns {Float64Array} weights, one per basis vector
  */
-export function fitAus(basis, delta, featureWeights = FEATURE_WEIGHTS, iterations = 40) {
+export function fitAus(basis, delta, featureWeights = FEATURE_WEIGHTS, iterations = 40, ridge = 0) {
   const A = basis.length;
   const F = delta.length;
   const w = new Float64Array(A);
@@ -184,7 +231,7 @@ export function fitAus(basis, delta, featureWeights = FEATURE_WEIGHTS, iteration
       const b = basis[a];
       let dot = 0;
       for (let i = 0; i < F; i++) dot += featureWeights[i] * b[i] * residual[i];
-      const next = Math.min(1, Math.max(0, w[a] + dot / norms[a]));
+      const next = Math.min(1, Math.max(0, (dot + norms[a] * w[a]) / (norms[a] + ridge)));
       const step = next - w[a];
       if (step !== 0) {
         for (let i = 0; i < F; i++) residual[i] -= step * b[i];
@@ -209,16 +256,20 @@ export class AuEstimator {
    * @param {number} [o.sensitivity=1] scales the estimate (au.json's motions are 1.3-2x a relaxed
    *   adult's, docs/face-model.md, so a real face may want 1.5)
    * @param {number} [o.deadZone=0.05] weights below this are shown as 0 (landmark jitter)
+   * @param {Record<string, number>|null} [o.meshResponse=MESH_RESPONSE] see auBasis; null for
+   *   landmarks that follow the face exactly (the unit tests' deformed model)
    */
-  constructor({ model, au, calibrationS = 1, smoothingS = 0.08, sensitivity = 1, deadZone = 0.05 }) {
-    const b = auBasis(model, au);
+  constructor({ model, au, calibrationS = 1, smoothingS = 0.08, sensitivity = 1, deadZone = 0.05, meshResponse = MESH_RESPONSE, ridge = FIT_RIDGE }) {
+    const b = auBasis(model, au, CAMERA_AUS, meshResponse);
     this.aus = b.aus;
     this.basis = b.basis;
     this.noseDepth = b.noseDepth;
+    this.depth = b.depth;
     this.calibrationS = calibrationS;
     this.smoothingS = smoothingS;
     this.sensitivity = sensitivity;
     this.deadZone = deadZone;
+    this.ridge = ridge;
     /** @type {{features: Float64Array, nose: number[], rollDeg: number}|null} the user's neutral face */
     this.neutral = null;
     this.collect = null;
@@ -270,12 +321,16 @@ export class AuEstimator {
         rollDeg: ff.rollDeg - this.neutral.rollDeg,
       };
       // A turned head shortens the eye line (the length unit) by cos(yaw), which would lengthen
-      // every vertical ratio; a nodding one shortens the vertical distances by about cos(pitch).
-      // Undone here, so that turning away is not read as lowered lip corners.
+      // every height; a nod shortens the heights by cos(pitch) and shifts each landmark by its
+      // depth x sin(pitch) (the brows, in front of the eyes, rise as the head tips back). Undone
+      // here with the standard face's depths, so that turning away or nodding is not read as
+      // lowered lip corners or raised brows.
       const rad = Math.PI / 180;
-      const vertical = Math.cos(head.yawDeg * rad) / Math.cos(head.pitchDeg * rad);
-      const delta = ff.features.map((v, i) => (HORIZONTAL[i] ? v : v * vertical) - this.neutral.features[i]);
-      const w = fitAus(this.basis, delta);
+      const cy = Math.cos(head.yawDeg * rad);
+      const cp = Math.cos(head.pitchDeg * rad);
+      const sp = Math.sin(head.pitchDeg * rad);
+      const delta = ff.features.map((v, i) => (HORIZONTAL[i] ? v : (v * cy - this.depth[i] * sp) / cp) - this.neutral.features[i]);
+      const w = fitAus(this.basis, delta, FEATURE_WEIGHTS, 40, this.ridge);
       for (let a = 0; a < w.length; a++) raw[a] = Math.min(1, w[a] * this.sensitivity);
     }
     const dt = this.lastS === null ? Infinity : Math.max(0, nowS - this.lastS);

@@ -1,8 +1,12 @@
 /**
  * The camera side of camera-driven expression on the page (issue 19): opens the camera only when
- * the user switches it on, shows it in a <video> (the panel's self-view), hands frames to the
- * camera worker as transferred ImageBitmaps and receives AU weights and head angles. No frame
- * leaves the browser: frames go to the worker only, and only the numbers come back.
+ * the user switches it on, shows it in a <video> (the panel's self-view), hands the camera's frames
+ * to the camera worker and receives AU weights and head angles. Where the browser has
+ * MediaStreamTrackProcessor (Chromium), the worker gets the track's frames as a transferred stream
+ * and takes the newest whenever it is free, with no turn of the page's main thread per frame (the
+ * room's rendering keeps that thread busy); elsewhere the page grabs the newest video frame as an
+ * ImageBitmap each time an estimate comes back. No frame leaves the browser: frames go to the
+ * worker only, and only the numbers come back.
  * @module web/camera/camera-expression
  */
 import { CAMERA_MSG as CameraMsg } from '../../protocol/thread-messages.js';
@@ -44,6 +48,10 @@ export class CameraExpression {
     this.video = Object.assign(document.createElement('video'), { muted: true, playsInline: true, autoplay: true });
     this.video.id = 'camera-video';
     this.stream = null;
+    /** the clone of the camera track whose frames the worker reads (stream mode), or null */
+    this.workerTrack = null;
+    /** 'stream' (frames read by the worker) or 'bitmap' (frames sent by the page) once running */
+    this.frameSource = null;
     this.worker = null;
     this.latest = null;
     this.backend = null;
@@ -52,6 +60,21 @@ export class CameraExpression {
     this.times = []; // arrival times of the last estimates (s), for the rate
     this.detectMs = [];
     this.generation = 0;
+    /** a test's probe rectangle (setProbe), or null */
+    this.probe = null;
+    /** with a probe: the last estimates, {timeS, arrivedS, probe, face, aus} (times on this page's clock, s) */
+    this.trace = [];
+  }
+
+  /**
+   * For tests: the worker reports the mean green level of this part of each frame with the
+   * frame's estimate (CameraMsg.PROBE), and the estimates are kept in `trace` (the last 600).
+   * @param {{x: number, y: number, w: number, h: number}|null} rect fractions of the frame
+   */
+  setProbe(rect) {
+    this.probe = rect;
+    this.trace = [];
+    this.worker?.postMessage({ type: CameraMsg.PROBE, rect });
   }
 
   setState(s) {
@@ -80,8 +103,35 @@ export class CameraExpression {
       this.worker.onerror = (ev) => { resolve(false); this.fail('ERR_CAMERA_MODEL', ev.message ?? 'worker error'); };
     });
     if (!(await ready) || gen !== this.generation) return false;
+    if (this.probe) this.worker.postMessage({ type: CameraMsg.PROBE, rect: this.probe });
     this.calibrate();
-    this.sendFrame(gen);
+    if (!this.streamFrames()) {
+      this.frameSource = 'bitmap';
+      this.sendFrame(gen);
+    }
+    return true;
+  }
+
+  /**
+   * Hands the worker the camera track's frames as a stream (a clone of the track, so the self-view
+   * keeps its own; a buffer of one frame, so the worker always gets the newest).
+   * @returns {boolean} false where the browser cannot (no MediaStreamTrackProcessor, or streams
+   *   not transferable): the page sends bitmaps instead
+   */
+  streamFrames() {
+    const track = this.stream?.getVideoTracks()[0];
+    if (typeof MediaStreamTrackProcessor !== 'function' || !track) return false;
+    let clone = null;
+    try {
+      clone = track.clone();
+      const { readable } = new MediaStreamTrackProcessor({ track: clone, maxBufferSize: 1 });
+      this.worker.postMessage({ type: CameraMsg.STREAM, readable, frameWidth: this.frameWidth, timeOrigin: performance.timeOrigin }, [readable]);
+    } catch {
+      clone?.stop();
+      return false;
+    }
+    this.workerTrack = clone;
+    this.frameSource = 'stream';
     return true;
   }
 
@@ -106,6 +156,9 @@ export class CameraExpression {
 
   stopTracks() {
     for (const t of this.stream?.getTracks() ?? []) t.stop();
+    this.workerTrack?.stop();
+    this.workerTrack = null;
+    this.frameSource = null;
     this.stream = null;
     this.video.srcObject = null;
   }
@@ -137,9 +190,13 @@ export class CameraExpression {
       this.detectMs.push(m.detectMs + m.estimateMs);
       if (this.detectMs.length > 30) this.detectMs.shift();
       this.latest = { ...m, latencyMs: (nowS - m.timeS) * 1000 };
+      if (this.probe) {
+        this.trace.push({ timeS: m.timeS, arrivedS: nowS, probe: m.probe, face: m.face, calibrated: m.calibrated && !m.calibrating, aus: m.aus, head: m.head, detected: m.detected, workerMs: m.detectMs + m.estimateMs });
+        if (this.trace.length > 2000) this.trace.shift();
+      }
       if (this.state !== CAMERA_STATE.OFF && this.state !== CAMERA_STATE.ERROR) this.setState(m.calibrating ? CAMERA_STATE.CALIBRATING : CAMERA_STATE.RUNNING);
       this.onEstimate(this.latest);
-      this.sendFrame(this.generation);
+      if (this.frameSource === 'bitmap') this.sendFrame(this.generation);
     }
   }
 
@@ -162,7 +219,7 @@ export class CameraExpression {
       return;
     }
     if (gen !== this.generation || !this.worker) { bitmap.close(); return; }
-    this.worker.postMessage({ type: CameraMsg.FRAME, bitmap, timeS }, [bitmap]);
+    this.worker.postMessage({ type: CameraMsg.FRAME, bitmap, timeS, frameWidth: this.frameWidth }, [bitmap]);
   }
 
   /** Estimates a second over the last 2 s. */
@@ -192,8 +249,11 @@ export class CameraExpression {
       workerMs: ms.length ? Math.round((ms.reduce((a, b) => a + b, 0) / ms.length) * 10) / 10 : null,
       latencyMs: l ? Math.round(l.latencyMs) : null,
       backend: this.backend,
+      frameSource: this.frameSource,
       loadMs: this.loadMs === null ? null : Math.round(this.loadMs),
       videoTracks: this.stream?.getVideoTracks().filter((t) => t.readyState === 'live').length ?? 0,
+      // every live camera track of the page: the stream's own and the worker's clone
+      liveTracks: [...(this.stream?.getVideoTracks() ?? []), ...(this.workerTrack ? [this.workerTrack] : [])].filter((t) => t.readyState === 'live').length,
     };
   }
 }

@@ -44,17 +44,25 @@ const CONFIG = {
 /**
  * The configuration for a Human instance, for the fitting tool's photos or for camera frames.
  * @param {{video?: boolean}} [o] video=false: a photo (the detector also looks for rotated faces);
- *   video: consecutive camera frames (web/camera/camera-worker.js): an upright face, the detector
- *   re-run only every few frames (the mesh follows the face between)
+ *   video: consecutive camera frames (web/camera/camera-worker.js): the detector runs only when
+ *   asked (web/camera/face-tracker.js) or when the face is lost; the mesh follows the face between
  * @returns {object} a fresh copy
  */
 export function humanConfig({ video = false } = {}) {
   const c = structuredClone(CONFIG);
   if (video) {
-    Object.assign(c.face.detector, { skipFrames: 10, skipTime: 1000 });
-    // Human's input cache is off: at its default it took a smile (a change round the mouth only)
-    // for the same picture as the neutral face before it and returned the neutral mesh again.
-    c.cacheSensitivity = 0;
+    // The face box follows the face: each frame's mesh runs on a box centred on the last frame's
+    // mesh, and the detector (blazeface at 256x256, three quarters of a frame's time when it runs
+    // on every frame: docs/camera.md) runs only when the caller asks for it (see
+    // web/camera/face-tracker.js, which re-runs it every few seconds and when the face is lost) or
+    // when the mesh loses the face (its confidence under minConfidence). Human lets a frame reuse
+    // the box only when its input cache calls the frame "unchanged" (mean squared difference from
+    // the last one <= cacheSensitivity): a sensitivity no difference exceeds makes every frame one
+    // that may reuse it. The mesh still runs on every frame (the cache only gates the detector
+    // here: emotion, description and the like are off), so a smile is read from its own frame.
+    // (With the cache off, at 0, the detector ran on every frame.)
+    Object.assign(c.face.detector, { skipFrames: Number.MAX_SAFE_INTEGER, skipTime: Infinity });
+    c.cacheSensitivity = Number.MAX_VALUE;
   }
   return c;
 }

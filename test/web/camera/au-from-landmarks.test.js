@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { model, au, fields } from '../../face/standard-face.js';
-import { AuEstimator, CAMERA_AUS, faceFeatures, faceFrame, fitAus, modelLandmarks, auBasis } from '../../../web/camera/au-from-landmarks.js';
+import { AuEstimator, CAMERA_AUS, FEATURE_NAMES, MESH_RESPONSE, faceFeatures, faceFrame, fitAus, modelLandmarks, auBasis, responseKey } from '../../../web/camera/au-from-landmarks.js';
 import { seededRandom } from '../../../protocol/seeded-random.js';
 
 /**
@@ -39,6 +39,13 @@ function camera(weights = {}, { pxPerMm = 3, rollDeg = 0, yawDeg = 0, pitchDeg =
   return out;
 }
 
+/**
+ * These landmarks follow the face exactly (the deformed model), unlike the face mesh, which
+ * reports only part of each motion: the estimator reads them with the model's own geometry
+ * (no mesh response) and no ridge, except where a test says otherwise.
+ */
+const EXACT = { meshResponse: null, ridge: 0 };
+
 /** Runs a calibrated estimator over `frames` frames of one expression, 30 fps; returns the last output. */
 function estimate(est, weights, opts, { startS = 2, frames = 15 } = {}) {
   let out;
@@ -47,7 +54,7 @@ function estimate(est, weights, opts, { startS = 2, frames = 15 } = {}) {
 }
 
 function calibrated(o = {}) {
-  const est = new AuEstimator({ model, au, ...o });
+  const est = new AuEstimator({ model, au, ...EXACT, ...o });
   est.calibrate(0);
   for (let k = 0; k <= 31; k++) est.update(camera({}, o.camera), k / 30);
   assert.equal(est.calibrated, true);
@@ -65,7 +72,7 @@ test('the feature vector does not change when the face moves, scales or rolls on
 });
 
 test('each AU alone, and the test clip\'s mixtures, are recovered from the deformed standard face', () => {
-  const { basis } = auBasis(model, au);
+  const { basis } = auBasis(model, au, CAMERA_AUS, null);
   const n0 = faceFeatures(modelLandmarks(model, au)).features;
   const cases = [
     ...CAMERA_AUS.map((name) => ({ [name]: 0.8 })),
@@ -99,7 +106,7 @@ test('calibrated on a neutral face, the estimator follows smiles, raised brows a
 test('the user\'s own neutral face is the zero: a face that differs from the standard one reads neutral after calibration', () => {
   // someone whose resting mouth is wider and brows higher than the standard face's
   const own = { AU12: 0.3, AU2: 0.4 };
-  const est = new AuEstimator({ model, au });
+  const est = new AuEstimator({ model, au, ...EXACT });
   est.calibrate(0);
   let out;
   for (let k = 0; k <= 31; k++) out = est.update(camera(own), k / 30);
@@ -151,4 +158,49 @@ test('smoothing: a step reaches 1 - e^-1 of its height after one time constant; 
   const lost = est.update(null, 4);
   assert.equal(lost.face, false);
   assert.ok(lost.aus.AU12 < 0.01, `AU12 ${lost.aus.AU12}`);
+});
+
+test('the face mesh reports only part of each motion (MESH_RESPONSE): the default estimator reads the clip\'s expressions at full weight', () => {
+  // landmarks that move by MESH_RESPONSE's share of the model's motion, landmark by landmark (the
+  // eye corners, the frame's reference, held still)
+  const share = new Map();
+  const set = (indices, key, axis = 'xy') => { for (const i of indices) share.set(i, { ...(share.get(i) ?? { x: 0, y: 0 }), ...(axis.includes('x') ? { x: MESH_RESPONSE[key] } : {}), ...(axis.includes('y') ? { y: MESH_RESPONSE[key] } : {}) }); };
+  set([107, 55, 336, 285], 'browInner', 'y'); set([107, 336], 'browGap', 'x');
+  set([105, 334], 'browMid'); set([70, 46, 300, 276], 'browOuter');
+  set([159, 386], 'lidUpper'); set([145, 374], 'lidLower'); set([119, 348, 50, 280], 'cheek');
+  set([61, 291], 'corner', 'y'); set([61, 291], 'mouthWidth', 'x');
+  set([13, 14], 'lipGap'); set([17], 'lipLower'); set([152], 'chin');
+  const mesh = (weights) => {
+    const n = camera({}, { pxPerMm: 2 });
+    return camera(weights, { pxPerMm: 2 }).map((p, i) => { const s = share.get(i) ?? { x: 0, y: 0 }; return [n[i][0] + s.x * (p[0] - n[i][0]), n[i][1] + s.y * (p[1] - n[i][1])]; });
+  };
+  for (const key of new Set(FEATURE_NAMES.map(responseKey))) assert.ok(key in MESH_RESPONSE, `${key} has a response`);
+  const read = (o) => {
+    const est = new AuEstimator({ model, au, smoothingS: 0, ...o });
+    est.calibrate(0);
+    for (let k = 0; k <= 11; k++) est.update(mesh({}), k / 10);
+    return (weights) => est.update(mesh(weights), 2).aus;
+  };
+  const byDefault = read({});
+  const exact = read(EXACT);
+  for (const name of CAMERA_AUS) assert.ok(byDefault({})[name] < 0.1, `neutral ${name}`);
+  const smile = byDefault({ AU12: 1, AU6: 1 });
+  const brows = byDefault({ AU1: 1, AU2: 1 });
+  const jaw = byDefault({ AU26: 1 });
+  assert.ok(smile.AU12 > 0.8 && smile.AU1 < 0.2 && smile.AU26 < 0.2, `smile ${JSON.stringify(smile)}`);
+  assert.ok(brows.AU1 > 0.8 && brows.AU2 > 0.8 && brows.AU12 < 0.2, `brows ${JSON.stringify(brows)}`);
+  assert.ok(jaw.AU26 > 0.8 && jaw.AU12 < 0.2 && jaw.AU1 < 0.2, `jaw ${JSON.stringify(jaw)}`);
+  // read with the model's own geometry, the same landmarks come out at about the mesh's share
+  const weak = exact({ AU1: 1, AU2: 1 });
+  assert.ok(weak.AU1 < 0.7 && weak.AU2 < 0.7, `brows read as exact landmarks ${JSON.stringify(weak)}`);
+});
+
+test('with the mesh response, a turned or nodding head is still not read as an expression', () => {
+  const est = new AuEstimator({ model, au, smoothingS: 0 });
+  est.calibrate(0);
+  for (let k = 0; k <= 11; k++) est.update(camera({}, { pxPerMm: 2 }), k / 10);
+  for (const pose of [{ yawDeg: 20 }, { pitchDeg: 15 }, { pitchDeg: -15 }, { rollDeg: 20 }]) {
+    const out = est.update(camera({}, { pxPerMm: 2, ...pose }), 3);
+    for (const name of CAMERA_AUS) assert.ok(out.aus[name] < 0.3, `${JSON.stringify(pose)}: ${name} = ${out.aus[name]}`);
+  }
 });
