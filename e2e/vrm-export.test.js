@@ -13,6 +13,7 @@ import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
 import { launchUser, screenshot, waitForState, framesDrawn, ARTIFACTS } from './helpers/browser.js';
 import { startServerWithProfileStore } from './helpers/server.js';
+import { openFitTool } from './helpers/fit-flow.js';
 import { parseGlb, imageBytes } from '../protocol/glb.js';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
@@ -63,8 +64,7 @@ test('fit the astronaut, download as VRM: valid glTF, every expression, loads ba
   const user = await launchUser({ viewport: { width: 1280, height: 800 } });
   const { page } = user;
   try {
-    await page.goto(`${server.url}/fit/index.html?new`);
-    await waitForState(page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmExport, { timeoutMs: 60000 });
+    await openFitTool(page, server.url);
     // a custom emotion of the AU editor's set goes in as a custom expression
     await page.evaluate(() => localStorage.setItem('cyberspace.emotions.v1', JSON.stringify({ version: 1, emotions: { wink: { key: 'F8', aus: { AU12: 0.6, AU6: 0.4 }, balloon: {} } } })));
     await page.setInputFiles('#file', PHOTO);
@@ -261,8 +261,7 @@ test('a plain head as glTF; without a photo the VRM download says what to do', {
   const user = await launchUser({ viewport: { width: 1280, height: 800 } });
   const { page } = user;
   try {
-    await page.goto(`${server.url}/fit/index.html?new`);
-    await waitForState(page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmExport, { timeoutMs: 60000 });
+    await openFitTool(page, server.url);
     // no photo yet, the photo face chosen: refused with its code, nothing downloaded
     let downloads = 0;
     page.on('download', () => { downloads++; });

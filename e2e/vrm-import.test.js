@@ -8,12 +8,11 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { launchUser, screenshot, waitForState, ARTIFACTS } from './helpers/browser.js';
 import { startServerWithProfileStore } from './helpers/server.js';
+import { openFitTool, fitAndSave, downloadAs } from './helpers/fit-flow.js';
 import { parseGlb } from '../protocol/glb.js';
 
-const PHOTO = path.resolve(path.dirname(fileURLToPath(import.meta.url)), 'fixtures/astronaut.png');
 let server;
 
 before(async () => {
@@ -26,17 +25,9 @@ test('fit, export, Use a VRM avatar, and in the room: Bob sees the VRM avatar sm
   const user = await launchUser({ viewport: { width: 1280, height: 800 } });
   const { page } = user;
   try {
-    await page.goto(`${server.url}/fit/index.html?new`);
-    await waitForState(page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmExport, { timeoutMs: 60000 });
-    await page.setInputFiles('#file', PHOTO);
-    await waitForState(page, () => { const s = window.cyberspace.fit.state(); return s.faceFound && !s.busy; }, { timeoutMs: 90000, what: 'the photo fitted' });
-    await page.getByLabel('Profile name').fill('Eileen');
-    await page.getByRole('button', { name: 'Save profile' }).click();
-    const saved = await waitForState(page, () => { const s = window.cyberspace.fit.state(); return (s.saved || s.error) && s; }, { timeoutMs: 30000 });
-    assert.equal(saved.error, null, JSON.stringify(saved.error));
-    const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 120000 }), page.getByRole('button', { name: 'Download as VRM' }).click()]);
-    const vrmFile = { file: path.join(ARTIFACTS, 'vrm-import.vrm') };
-    await dl.saveAs(vrmFile.file);
+    await openFitTool(page, server.url);
+    const saved = await fitAndSave(page, 'Eileen');
+    const vrmFile = { file: await downloadAs(page, 'Download as VRM', 'vrm-import.vrm') };
     vrmFile.bytes = readFileSync(vrmFile.file);
     await page.goto(`${server.url}/fit/profiles.html`);
     await waitForState(page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmUpload);

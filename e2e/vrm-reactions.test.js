@@ -10,6 +10,7 @@ import assert from 'node:assert/strict';
 import { readFileSync, mkdirSync } from 'node:fs';
 import { launchUser, screenshot, waitForState, ARTIFACTS } from './helpers/browser.js';
 import { startServerWithProfileStore } from './helpers/server.js';
+import { openFitTool } from './helpers/fit-flow.js';
 import { addSpringBones } from '../test/profiles/vrm-fixtures.js';
 
 let server;
@@ -66,8 +67,7 @@ test('a VRM avatar with spring bones: the string swings and settles; anger and h
   const maker = await launchUser({ viewport: { width: 1280, height: 800 } });
   let exported;
   try {
-    await maker.page.goto(`${server.url}/fit/index.html?new`);
-    await waitForState(maker.page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmExport, { timeoutMs: 60000 });
+    await openFitTool(maker.page, server.url);
     // a blue balloon (the lobby's look), so that anger's red shows
     await maker.page.evaluate(() => localStorage.setItem('cyberspace.look.v1', JSON.stringify({ balloonColor: '#3366cc', faceStyle: 'cartoon' })));
     await maker.page.reload();

@@ -16,12 +16,12 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchUser, waitForState, ARTIFACTS } from './helpers/browser.js';
 import { startServerWithProfileStore } from './helpers/server.js';
+import { openFitTool, fitAndSave, downloadAs } from './helpers/fit-flow.js';
 import { installVrmProbe, captureVrm, releaseVrm, vrmFrameLog } from './helpers/vrm-probe.js';
 import { parseGlb, imageBytes } from '../protocol/glb.js';
 import { encodeWav, parseWav } from '../tools/lipsync/wav.js';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
-const PHOTO = path.resolve(HERE, 'fixtures/astronaut.png');
 const mouthJson = JSON.parse(readFileSync(path.resolve(HERE, '../static/models/mouth.json'), 'utf8'));
 const VOWEL_KEYS = { aa: 'a', ih: 'i', ou: 'u', ee: 'e', oh: 'o' };
 const NO_VOWEL = { aa: 0.01, ih: 0.01, ou: 0.01, ee: 0.01, oh: 0.01 };
@@ -90,17 +90,9 @@ test('in the room, Bob sees Eileen\'s imported VRM: the photo\'s colours, the mo
   let bob = null;
   try {
     // 1. fit, save, export VRM (as in e2e/vrm-import.test.js), and store the file as her VRM avatar
-    await page.goto(`${server.url}/fit/index.html?new`);
-    await waitForState(page, () => document.body.dataset.ready === 'true' && window.cyberspace?.vrmExport, { timeoutMs: 60000 });
-    await page.setInputFiles('#file', PHOTO);
-    await waitForState(page, () => { const s = window.cyberspace.fit.state(); return s.faceFound && !s.busy; }, { timeoutMs: 90000, what: 'the photo fitted' });
-    await page.getByLabel('Profile name').fill('Eileen');
-    await page.getByRole('button', { name: 'Save profile' }).click();
-    const saved = await waitForState(page, () => { const s = window.cyberspace.fit.state(); return (s.saved || s.error) && s; }, { timeoutMs: 30000 });
-    assert.equal(saved.error, null, JSON.stringify(saved.error));
-    const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 120000 }), page.getByRole('button', { name: 'Download as VRM' }).click()]);
-    const vrmPath = path.join(ARTIFACTS, 'vrm-room.vrm');
-    await dl.saveAs(vrmPath);
+    await openFitTool(page, server.url);
+    const saved = await fitAndSave(page, 'Eileen');
+    const vrmPath = await downloadAs(page, 'Download as VRM', 'vrm-room.vrm');
     const vrmBytes = readFileSync(vrmPath);
     const { id, token } = await page.evaluate(() => {
       const pid = localStorage.getItem('cyberspace.profileId');
