@@ -11,6 +11,7 @@ import { framesDrawn, launchUser, screenshot, waitForState } from './helpers/bro
 import { startTestServer } from './helpers/server.js';
 import { chooseMenuItem } from './helpers/room-menu.js';
 import { STORAGE_KEYS } from '../protocol/storage-keys.js';
+import { DEFAULT_LIMITS } from '../protocol/wire.js';
 
 const WIDE = { width: 1280, height: 720 };
 const PHONE = { width: 390, height: 844 };
@@ -222,7 +223,11 @@ test('the people panel lists everyone alike, tells who came and went, sets volum
   for (const page of [A, B]) await waitForState(page, () => window.cyberspace.state().people.length === 2, { ...LONG, what: 'two people left in the panel' });
   const goneMs = noticeAtA - leftAt;
   t.diagnostic(`Aiko saw the leave notice ${goneMs} ms after the click`);
-  assert.ok(goneMs < 5000, `a clean leave, not a held seat (${goneMs} ms; a lost connection is held for 15 s)`);
+  // A lost connection's seat is held resumeGraceMs (15 s) before the leave shows; a clean leave shows
+  // at once (a few hundred ms quiet; 5.0 s was seen on a loaded 2-core CI machine): two thirds of
+  // the grace still tell them apart.
+  const grace = DEFAULT_LIMITS.resumeGraceMs;
+  assert.ok(goneMs < grace * 2 / 3, `a clean leave, not a held seat (${goneMs} ms; a lost connection is held for ${grace / 1000} s)`);
   const after = await B.evaluate(() => window.cyberspace.state().people.map((p) => p.label).sort());
   assert.deepEqual(after, ['Aiko', 'Bob'], 'with one Aiko left her name needs no suffix');
   await framesDrawn(A, 3);
