@@ -99,17 +99,25 @@ test('voice: mouth follows the voice in order, distance gain, hearing radius, pa
 
   // Follow A's mouth at B, and B's output level, until A's mouth went through a i u e o (the
   // recording loops, ~15 s a pass: at most two and a half passes).
-  const vowels = [];
-  let loudSamples = 0;
+  // Sampled in B's page every 40 ms and read in batches: one DevTools round trip per sample was
+  // too slow on a loaded machine (a 1.7 s vowel then got fewer than the three samples of a run).
+  await B.page.evaluate(() => {
+    window.voiceTestSamples = [];
+    window.voiceTestTimer = setInterval(() => {
+      const s = window.cyberspace.state();
+      window.voiceTestSamples.push({ vowel: s.peers.find((p) => p.name === 'Alice')?.vowel ?? null, loud: s.audio.outputLevelDb > -60 });
+    }, 40);
+  });
+  let samples = [];
   const t0 = Date.now();
   const inOrder = (seq) => { let k = 0; for (const v of seq) if (v === VOWELS[k]) k++; return k; };
-  while (Date.now() - t0 < 42000 && inOrder(vowelRuns(vowels)) < VOWELS.length) {
-    const s = await B.page.evaluate(() => window.cyberspace.state());
-    const a = s.peers.find((p) => p.name === 'Alice');
-    vowels.push(a.vowel);
-    if (s.audio.outputLevelDb > -60) loudSamples++;
-    await new Promise((r) => setTimeout(r, 40));
+  while (Date.now() - t0 < 42000 && inOrder(vowelRuns(samples.map((x) => x.vowel))) < VOWELS.length) {
+    await new Promise((r) => setTimeout(r, 500));
+    samples = await B.page.evaluate(() => window.voiceTestSamples.slice());
   }
+  await B.page.evaluate(() => clearInterval(window.voiceTestTimer));
+  const vowels = samples.map((x) => x.vowel);
+  const loudSamples = samples.filter((x) => x.loud).length;
   const seq = vowelRuns(vowels);
   await screenshot(B.page, '20-bob-hears-alice');
   const atB = await B.page.evaluate(() => window.cyberspace.state().peers.find((p) => p.name === 'Alice'));
